@@ -1,0 +1,13 @@
+//! Python bindings of racingline: conversions and error mapping only; every algorithm is in the core crate.
+
+use pyo3::prelude::*;
+
+mod errors;
+
+/// The compiled core of the `racingline` Python package.
+#[pymodule]
+fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add("__version__", racingline::VERSION)?;
+    errors::register(m)?;
+    Ok(())
+}

@@ -1,0 +1,407 @@
+//! Filled ellipses in the plane z = 0 (the regions of Gentilini et al.'s TSPN instances).
+//!
+//! Point constriction (RBA step) is exact where geometry allows: when the segment between the two tour
+//! neighbours crosses the ellipse every point of the chord is optimal, and the one nearest the current point
+//! is taken. Otherwise the optimum lies on the boundary, where `g(t) = |a - P(t)| + |P(t) - b|` is minimised
+//! over the angle parameter `t` by bracketing the sign change of `g'(t)` and the Illinois variant of regula
+//! falsi (a safeguarded bisection, as Section 4.4 of the dissertation suggests, converging superlinearly).
+//! Neighbours off the plane are handled by reflecting one of them through the plane.
+
+use super::{check_finite, check_positive, detour, Aabb, Point, Region};
+use serde::{Deserialize, Serialize};
+use std::f64::consts::PI;
+
+/// A filled ellipse `((u / a)^2 + (v / b)^2 <= 1)` in local axes rotated by `angle` about z.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Ellipse {
+    /// Centre (x, y).
+    pub center: [f64; 2],
+    /// Semi-axis along the local x axis.
+    pub a: f64,
+    /// Semi-axis along the local y axis.
+    pub b: f64,
+    /// Rotation of the local x axis from the global x axis, radians (0 = axis-aligned).
+    #[serde(default)]
+    pub angle: f64,
+}
+
+impl Ellipse {
+    /// An axis-aligned ellipse.
+    pub fn axis_aligned(cx: f64, cy: f64, a: f64, b: f64) -> Self {
+        Ellipse { center: [cx, cy], a, b, angle: 0.0 }
+    }
+    /// A rotated ellipse; `angle` in radians.
+    pub fn rotated(cx: f64, cy: f64, a: f64, b: f64, angle: f64) -> Self {
+        Ellipse { center: [cx, cy], a, b, angle }
+    }
+    pub(crate) fn conic(&self) -> Conic {
+        Conic::new(self.center, self.a, self.b, self.angle)
+    }
+}
+
+impl Region for Ellipse {
+    fn kind(&self) -> &'static str {
+        "ellipse"
+    }
+    fn dim(&self) -> usize {
+        2
+    }
+    fn center(&self) -> Point {
+        Point::new(self.center[0], self.center[1], 0.0)
+    }
+    fn bbox(&self) -> Aabb {
+        let (c, s) = (self.angle.cos(), self.angle.sin());
+        let hx = ((self.a * c).powi(2) + (self.b * s).powi(2)).sqrt();
+        let hy = ((self.a * s).powi(2) + (self.b * c).powi(2)).sqrt();
+        Aabb::new(
+            Point::new(self.center[0] - hx, self.center[1] - hy, 0.0),
+            Point::new(self.center[0] + hx, self.center[1] + hy, 0.0),
+        )
+    }
+    fn distance(&self, p: &Point) -> f64 {
+        (p - self.closest_point(p)).norm()
+    }
+    fn closest_point(&self, p: &Point) -> Point {
+        self.conic().closest_point(p)
+    }
+    fn contains(&self, p: &Point, tol: f64) -> bool {
+        self.conic().contains(p, tol)
+    }
+    fn boundary_point(&self, t: f64) -> Option<Point> {
+        Some(self.conic().at(2.0 * PI * t))
+    }
+    fn constrict(&self, a: &Point, b: &Point, current: &Point, mu: f64) -> Point {
+        self.conic().constrict(a, b, current, mu)
+    }
+    fn validate(&self) -> crate::Result<()> {
+        check_finite("center.x", None, self.center[0])?;
+        check_finite("center.y", None, self.center[1])?;
+        check_positive("a", None, self.a)?;
+        check_positive("b", None, self.b)?;
+        check_finite("angle", None, self.angle)
+    }
+}
+
+/// The shared machinery of disks and ellipses: a filled conic in z = 0.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Conic {
+    cx: f64,
+    cy: f64,
+    a: f64,
+    b: f64,
+    cos: f64,
+    sin: f64,
+}
+
+impl Conic {
+    pub(crate) fn new(center: [f64; 2], a: f64, b: f64, angle: f64) -> Self {
+        Conic { cx: center[0], cy: center[1], a, b, cos: angle.cos(), sin: angle.sin() }
+    }
+
+    /// Local (rotated, unscaled) coordinates of the projection of `p` onto the plane.
+    #[inline]
+    fn local(&self, p: &Point) -> (f64, f64) {
+        let (dx, dy) = (p.x - self.cx, p.y - self.cy);
+        (self.cos * dx + self.sin * dy, -self.sin * dx + self.cos * dy)
+    }
+
+    #[inline]
+    fn global(&self, u: f64, v: f64) -> Point {
+        Point::new(self.cx + self.cos * u - self.sin * v, self.cy + self.sin * u + self.cos * v, 0.0)
+    }
+
+    /// Boundary point at angle parameter `t`.
+    #[inline]
+    pub(crate) fn at(&self, t: f64) -> Point {
+        self.global(self.a * t.cos(), self.b * t.sin())
+    }
+
+    #[inline]
+    fn tangent(&self, t: f64) -> (f64, f64) {
+        let (u, v) = (-self.a * t.sin(), self.b * t.cos());
+        (self.cos * u - self.sin * v, self.sin * u + self.cos * v)
+    }
+
+    /// Scaled coordinates: the ellipse becomes the unit disk.
+    #[inline]
+    fn scaled(&self, p: &Point) -> (f64, f64) {
+        let (u, v) = self.local(p);
+        (u / self.a, v / self.b)
+    }
+
+    pub(crate) fn contains(&self, p: &Point, tol: f64) -> bool {
+        if p.z.abs() > tol {
+            return false;
+        }
+        let (s, t) = self.scaled(p);
+        let r2 = s * s + t * t;
+        if r2 <= 1.0 {
+            return true;
+        }
+        // Outside the implicit form: measure the true distance (only near the boundary).
+        let p2 = Point::new(p.x, p.y, 0.0);
+        let q = self.closest_point(&p2);
+        ((p2 - q).norm_squared() + p.z * p.z).sqrt() <= tol
+    }
+
+    /// Closest point in the filled ellipse (Eberly's robust bisection on the Lagrange multiplier).
+    pub(crate) fn closest_point(&self, p: &Point) -> Point {
+        let (u, v) = self.local(p);
+        if (u / self.a).powi(2) + (v / self.b).powi(2) <= 1.0 {
+            return Point::new(p.x, p.y, 0.0);
+        }
+        // Solve in the first quadrant, with e0 >= e1.
+        let (swap, e0, e1, y0, y1) = if self.a >= self.b {
+            (false, self.a, self.b, u.abs(), v.abs())
+        } else {
+            (true, self.b, self.a, v.abs(), u.abs())
+        };
+        let (x0, x1) = if y1 > 0.0 {
+            if y0 > 0.0 {
+                let z0 = y0 / e0;
+                let z1 = y1 / e1;
+                let g = z0 * z0 + z1 * z1 - 1.0;
+                let r0 = (e0 / e1).powi(2);
+                let sbar = bisect_root(r0, z0, z1, g);
+                (r0 * y0 / (sbar + r0), y1 / (sbar + 1.0))
+            } else {
+                (0.0, e1)
+            }
+        } else {
+            let numer0 = e0 * y0;
+            let denom0 = e0 * e0 - e1 * e1;
+            if numer0 < denom0 {
+                let xde0 = numer0 / denom0;
+                (e0 * xde0, e1 * (1.0 - xde0 * xde0).max(0.0).sqrt())
+            } else {
+                (e0, 0.0)
+            }
+        };
+        let (mut lu, mut lv) = if swap { (x1, x0) } else { (x0, x1) };
+        lu = lu.copysign(u);
+        lv = lv.copysign(v);
+        self.global(lu, lv)
+    }
+
+    /// Point constriction: see the module documentation.
+    pub(crate) fn constrict(&self, a: &Point, b: &Point, current: &Point, mu: f64) -> Point {
+        // Reflect b through the plane when both neighbours lie on the same side of it.
+        let b_ref = if a.z * b.z > 0.0 { Point::new(b.x, b.y, -b.z) } else { *b };
+        let dz = a.z - b_ref.z;
+        let on_plane = a.z.abs() <= 1e-12 * (1.0 + a.amax()) && b_ref.z.abs() <= 1e-12 * (1.0 + b_ref.amax());
+        let near; // a point of the plane on the neighbours' line, giving the near side of the boundary
+        if on_plane {
+            let (sa, ta) = self.scaled(a);
+            let (sb, tb) = self.scaled(b);
+            let (ds, dt) = (sb - sa, tb - ta);
+            let aa = ds * ds + dt * dt;
+            let bb = 2.0 * (sa * ds + ta * dt);
+            let cc = sa * sa + ta * ta - 1.0;
+            if aa <= 1e-300 {
+                if cc <= 0.0 {
+                    return Point::new(a.x, a.y, 0.0);
+                }
+                near = *a;
+            } else {
+                let disc = bb * bb - 4.0 * aa * cc;
+                if disc >= 0.0 {
+                    let sq = disc.sqrt();
+                    let s0 = ((-bb - sq) / (2.0 * aa)).max(0.0);
+                    let s1 = ((-bb + sq) / (2.0 * aa)).min(1.0);
+                    if s0 <= s1 {
+                        // The segment crosses the region: every chord point is optimal.
+                        let d = b - a;
+                        let s = ((current - a).dot(&d) / d.norm_squared()).clamp(s0, s1);
+                        let p = a + d * s;
+                        return Point::new(p.x, p.y, 0.0);
+                    }
+                }
+                let s = (-(sa * ds + ta * dt) / aa).clamp(0.0, 1.0);
+                near = a + (b - a) * s;
+            }
+        } else {
+            // The line a -> b_ref crosses the plane at one point q (or a lies on the plane).
+            let s = if dz.abs() > 0.0 { a.z / dz } else { 0.0 };
+            let q = a + (b_ref - a) * s;
+            let q = Point::new(q.x, q.y, 0.0);
+            let (sq, tq) = self.scaled(&q);
+            if sq * sq + tq * tq <= 1.0 {
+                return q;
+            }
+            near = q;
+        }
+        self.constrict_boundary(a, b, current, &near, mu)
+    }
+
+    /// Minimise `g(t)` over the boundary, starting from the better of the current point's parameter and the
+    /// near-side direction.
+    fn constrict_boundary(&self, a: &Point, b: &Point, current: &Point, near: &Point, mu: f64) -> Point {
+        let param = |p: &Point| {
+            let (s, t) = self.scaled(p);
+            if s * s + t * t < 1e-24 {
+                None
+            } else {
+                Some(t.atan2(s))
+            }
+        };
+        let g = |t: f64| detour(a, &self.at(t), b);
+        let dg = |t: f64| {
+            let p = self.at(t);
+            let (tx, ty) = self.tangent(t);
+            let (ua, ub) = (p - a, p - b);
+            let (na, nb) = (ua.norm().max(1e-300), ub.norm().max(1e-300));
+            tx * (ua.x / na + ub.x / nb) + ty * (ua.y / na + ub.y / nb)
+        };
+        let t_near = param(near).unwrap_or(0.0);
+        let mut t0 = t_near;
+        if let Some(tc) = param(current) {
+            if g(tc) < g(t_near) {
+                t0 = tc;
+            }
+        }
+        let scale = self.a.max(self.b);
+        let tol = (mu / scale).max(1e-15);
+        let mut f0 = dg(t0);
+        if f0 == 0.0 {
+            return self.best_of(self.at(t0), current, a, b);
+        }
+        // Bracket the sign change of g' walking downhill, with doubling steps.
+        let dir = -f0.signum();
+        let mut h = (0.05f64).max(4.0 * tol);
+        let mut t1 = t0 + dir * h;
+        let mut f1 = dg(t1);
+        let mut walked = h;
+        while f1 * f0 > 0.0 {
+            if walked > 2.0 * PI {
+                // No sign change found (degenerate): keep the best point seen.
+                return self.best_of(self.at(t1), current, a, b);
+            }
+            t0 = t1;
+            f0 = f1;
+            h *= 2.0;
+            t1 = t0 + dir * h;
+            f1 = dg(t1);
+            walked += h;
+        }
+        // Illinois regula falsi on g' in [t0, t1].
+        let (mut ta, mut fa, mut tb, mut fb) = (t0, f0, t1, f1);
+        for _ in 0..200 {
+            if (tb - ta).abs() <= tol {
+                break;
+            }
+            let mut tc = tb - fb * (tb - ta) / (fb - fa);
+            if !tc.is_finite() || (tc - ta) * (tc - tb) > 0.0 {
+                tc = 0.5 * (ta + tb);
+            }
+            let fc = dg(tc);
+            if fc == 0.0 {
+                ta = tc;
+                tb = tc;
+                break;
+            }
+            if fc * fb < 0.0 {
+                ta = tb;
+                fa = fb;
+            } else {
+                fa *= 0.5;
+            }
+            tb = tc;
+            fb = fc;
+        }
+        let t = if g(ta) <= g(tb) { ta } else { tb };
+        let _ = fa;
+        self.best_of(self.at(t), current, a, b)
+    }
+
+    /// The better of a boundary point and the current point (when the current point is in the region).
+    fn best_of(&self, p: Point, current: &Point, a: &Point, b: &Point) -> Point {
+        let (s, t) = self.scaled(current);
+        if current.z == 0.0 && s * s + t * t <= 1.0 && detour(a, current, b) < detour(a, &p, b) {
+            *current
+        } else {
+            p
+        }
+    }
+}
+
+/// Root of `F(s) = (r0 z0 / (s + r0))^2 + (z1 / (s + 1))^2 - 1` by bisection (Eberly, "Distance from a
+/// point to an ellipse").
+fn bisect_root(r0: f64, z0: f64, z1: f64, g: f64) -> f64 {
+    let n0 = r0 * z0;
+    let mut s0 = z1 - 1.0;
+    let mut s1 = if g < 0.0 { 0.0 } else { (n0 * n0 + z1 * z1).sqrt() - 1.0 };
+    let mut s = 0.0;
+    for _ in 0..1100 {
+        s = 0.5 * (s0 + s1);
+        if s == s0 || s == s1 {
+            break;
+        }
+        let ratio0 = n0 / (s + r0);
+        let ratio1 = z1 / (s + 1.0);
+        let gs = ratio0 * ratio0 + ratio1 * ratio1 - 1.0;
+        if gs > 0.0 {
+            s0 = s;
+        } else if gs < 0.0 {
+            s1 = s;
+        } else {
+            break;
+        }
+    }
+    s
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn p(x: f64, y: f64) -> Point {
+        Point::new(x, y, 0.0)
+    }
+
+    #[test]
+    fn chord_case_returns_point_on_segment() {
+        let e = Ellipse::axis_aligned(0.0, 0.0, 2.0, 1.0);
+        let q = e.constrict(&p(-5.0, 0.0), &p(5.0, 0.0), &p(0.5, 0.5), 1e-12);
+        assert!((q - p(0.5, 0.0)).norm() < 1e-12);
+    }
+
+    #[test]
+    fn boundary_case_matches_dense_sampling() {
+        let e = Ellipse::rotated(1.0, 2.0, 3.0, 1.0, 0.7);
+        let (a, b) = (p(6.0, 8.0), p(-4.0, 7.0));
+        let q = e.constrict(&a, &b, &e.center(), 1e-12);
+        assert!(e.contains(&q, 1e-9));
+        let best = (0..200_000)
+            .map(|k| detour(&a, &e.at(2.0 * PI * k as f64 / 200_000.0), &b))
+            .fold(f64::INFINITY, f64::min);
+        assert!(detour(&a, &q, &b) <= best + 1e-9, "{} vs {}", detour(&a, &q, &b), best);
+    }
+
+    #[test]
+    fn off_plane_neighbours_use_reflection() {
+        let e = Ellipse::axis_aligned(0.0, 0.0, 1.0, 1.0);
+        let a = Point::new(-1.0, 0.0, 1.0);
+        let b = Point::new(1.0, 0.0, 1.0);
+        let q = e.constrict(&a, &b, &e.center(), 1e-12);
+        assert!(q.norm() < 1e-12);
+    }
+
+    #[test]
+    fn closest_point_is_on_boundary_and_nearest() {
+        let e = Ellipse::rotated(0.0, 0.0, 4.0, 1.5, 0.3);
+        let x = p(5.0, 3.0);
+        let q = e.closest_point(&x);
+        let best = (0..100_000)
+            .map(|k| (x - e.conic().at(2.0 * PI * k as f64 / 100_000.0)).norm())
+            .fold(f64::INFINITY, f64::min);
+        assert!(((x - q).norm() - best).abs() < 1e-6);
+        assert!(e.contains(&q, 1e-9));
+    }
+
+    #[test]
+    fn invalid_semi_axis_is_named() {
+        let e = Ellipse::axis_aligned(0.0, 0.0, -1.0, 1.0);
+        assert_eq!(e.validate().unwrap_err().to_string(), "a: -1: must be positive");
+    }
+}

@@ -1,0 +1,1 @@
+//! Instance readers: one module per format.

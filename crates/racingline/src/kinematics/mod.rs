@@ -1,0 +1,1 @@
+//! Robot models and kinematics (see the robot-model issue).

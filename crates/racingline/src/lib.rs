@@ -1,0 +1,29 @@
+//! # racingline
+//!
+//! Robot trajectory optimisation for relaxed effective tasks, after the dissertation
+//! "Robot Trajectory Optimization for Relaxed Effective Tasks" (Alatartsev, 2015).
+//!
+//! The crate is the pure-Rust core: every algorithm lives here, the Python bindings only convert.
+//! Units are SI and radians everywhere; degrees appear only in file formats and controller exports.
+//!
+//! Module map (dependencies point one way: `geometry` ← `tpp` ← `tspn`):
+//! - [`geometry`]: regions (neighbourhoods) — disks, ellipses, polygons, closed contours, 3-D volumes —
+//!   with membership, closest point, boundary parametrisation and the point-constriction step of the RBA.
+//! - [`tpp`]: the Touring-a-sequence-of-Polygons Problem: Rubber-Band Algorithm (Algorithm 4.2), mRBA and
+//!   the [`tpp::Constrict`] trait that the sequencing heuristics are generic over.
+//! - [`tspn`]: the Traveling Salesman Problem with Neighbourhoods: constructions (CIH, NN, random,
+//!   convex hull), improvements (C3-Opt, 2-/3-Opt, 2-/3-Impr.) and the [`tspn::solve`] driver.
+//! - [`io`]: one reader per instance format (Gentilini `.dat`, Mennell `.cetsp`, racingline JSON/YAML).
+//! - [`kinematics`]: robot models, analytic inverse kinematics, robot-space metrics.
+
+pub mod error;
+pub mod geometry;
+pub mod io;
+pub mod kinematics;
+pub mod tpp;
+pub mod tspn;
+
+pub use error::{Error, Result};
+
+/// The version of this crate, as recorded in results files.
+pub const VERSION: &str = env!("CARGO_PKG_VERSION");

@@ -1,0 +1,318 @@
+//! The Traveling Salesman Problem with Neighbourhoods (Chapter 4 of the dissertation).
+//!
+//! [`solve`] runs a named combination of a construction and an improvement ([`Algorithm`]) and returns a
+//! [`TspnResult`] whose every point lies in its region. Constructions and improvements are generic over the
+//! constricting step ([`crate::tpp::Constrict`]); `solve` uses the Euclidean one.
+//!
+//! - [`construct`]: Constricting Insertion Heuristic (Algorithm 4.3), Nearest Neighbour, file order, hull.
+//! - [`c3opt`]: Constricting 3-Opt (Algorithms 4.4, 4.5).
+//! - [`kopt`]: 2-Opt / 3-Opt on fixed points and 2-Impr. / 3-Impr.
+//! - [`verify`]: the independent feasibility check of a tour.
+
+pub mod budget;
+pub mod c3opt;
+pub mod construct;
+pub mod kopt;
+pub mod verify;
+
+pub use budget::Budget;
+pub use c3opt::{c3opt, C3OptSettings};
+pub use construct::{cih, convex_hull_order, nearest_neighbour_order, CihSettings};
+pub use kopt::{k_impr, three_opt, two_opt, KOpt};
+pub use verify::verify_tour;
+
+use crate::geometry::{validate_all, Point, Region, Shape};
+use crate::tpp::{mrba, Euclidean, RbaResult, RbaSettings, Tour};
+use crate::{Error, Result};
+use rand::SeedableRng;
+use std::str::FromStr;
+use std::sync::atomic::AtomicBool;
+
+/// How the first tour is built.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[non_exhaustive]
+pub enum Construction {
+    /// Constricting Insertion Heuristic (Algorithm 4.3 of the dissertation).
+    Cih,
+    /// Nearest Neighbour on the region centres (the NN→C3-Opt start of Section 7.1.1).
+    NearestNeighbour,
+    /// The regions in file order ("Rand" of Section 7.1.1).
+    FileOrder,
+    /// TSP→TPP (Section 7.1.1, after Mennell's LK-SOCP): Nearest Neighbour and 3-Opt on the region centres,
+    /// then RBA on that order.
+    TspTpp,
+}
+
+/// How the tour is improved after construction.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[non_exhaustive]
+pub enum Improvement {
+    /// No improvement (the construction's final mRBA only).
+    None,
+    /// Constricting 3-Opt (Algorithm 4.4).
+    C3Opt,
+    /// 2-Impr.: 2-Opt on fixed points alternated with mRBA (Section 7.1.1).
+    TwoImpr,
+    /// 3-Impr.: 3-Opt on fixed points alternated with mRBA (Section 7.1.1).
+    ThreeImpr,
+    /// 2-Opt on fixed points, then mRBA once.
+    TwoOpt,
+    /// 3-Opt on fixed points, then mRBA once.
+    ThreeOpt,
+}
+
+/// A named algorithm combination, e.g. `cih+c3opt`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Algorithm {
+    /// The construction.
+    pub construction: Construction,
+    /// The improvement.
+    pub improvement: Improvement,
+}
+
+/// The algorithm names of Tables 7.1–7.3, in the order they are benchmarked.
+pub const ALGORITHM_NAMES: &[&str] =
+    &["tsp-tpp", "tsp-tpp+3impr", "cih", "cih+2impr", "cih+3impr", "nn+c3opt", "rand+c3opt", "cih+c3opt"];
+
+/// The default algorithm.
+pub const DEFAULT_ALGORITHM: &str = "cih+c3opt";
+
+impl FromStr for Algorithm {
+    type Err = Error;
+    fn from_str(s: &str) -> Result<Self> {
+        let bad = || {
+            Error::invalid(
+                "algorithm",
+                None,
+                s,
+                format!(
+                    "unknown algorithm; use CONSTRUCTION[+IMPROVEMENT] with CONSTRUCTION in cih, nn, rand, tsp-tpp \
+                     and IMPROVEMENT in c3opt, 2impr, 3impr, 2opt, 3opt (e.g. {})",
+                    ALGORITHM_NAMES.join(", ")
+                ),
+            )
+        };
+        let lower = s.trim().to_ascii_lowercase();
+        let (c, i) = match lower.split_once('+') {
+            Some((c, i)) => (c, Some(i)),
+            None => (lower.as_str(), None),
+        };
+        let construction = match c {
+            "cih" => Construction::Cih,
+            "nn" => Construction::NearestNeighbour,
+            "rand" | "file" => Construction::FileOrder,
+            "tsp-tpp" => Construction::TspTpp,
+            _ => return Err(bad()),
+        };
+        let improvement = match i {
+            None => Improvement::None,
+            Some("c3opt") => Improvement::C3Opt,
+            Some("2impr") => Improvement::TwoImpr,
+            Some("3impr") => Improvement::ThreeImpr,
+            Some("2opt") => Improvement::TwoOpt,
+            Some("3opt") => Improvement::ThreeOpt,
+            Some(_) => return Err(bad()),
+        };
+        Ok(Algorithm { construction, improvement })
+    }
+}
+
+impl std::fmt::Display for Algorithm {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let c = match self.construction {
+            Construction::Cih => "cih",
+            Construction::NearestNeighbour => "nn",
+            Construction::FileOrder => "rand",
+            Construction::TspTpp => "tsp-tpp",
+        };
+        let i = match self.improvement {
+            Improvement::None => "",
+            Improvement::C3Opt => "+c3opt",
+            Improvement::TwoImpr => "+2impr",
+            Improvement::ThreeImpr => "+3impr",
+            Improvement::TwoOpt => "+2opt",
+            Improvement::ThreeOpt => "+3opt",
+        };
+        write!(f, "{c}{i}")
+    }
+}
+
+/// Settings of [`solve`].
+#[derive(Debug, Clone)]
+pub struct SolveSettings {
+    /// The algorithm combination.
+    pub algorithm: Algorithm,
+    /// Accuracy ε on tour length (length unit); default `1e-4 ×` the instance's bounding-box diagonal.
+    pub eps: Option<f64>,
+    /// Placement accuracy μ (length unit); default `1e-4 ×` the instance's bounding-box diagonal.
+    pub mu: Option<f64>,
+    /// Seed of the random choices (CIH's random pick).
+    pub seed: u64,
+    /// Wall-clock limit in seconds; the best tour so far is returned when it runs out.
+    pub time_limit: Option<f64>,
+    /// CIH picks the next region at random (Section 7.1.4 speed-up); default: on for more than 100 regions.
+    pub random_pick: Option<bool>,
+    /// ε of CIH's trial insertions; default ε (Section 7.1.4 uses a coarser value on large instances).
+    pub trial_eps: Option<f64>,
+}
+
+impl Default for SolveSettings {
+    fn default() -> Self {
+        SolveSettings {
+            algorithm: DEFAULT_ALGORITHM.parse().expect("default algorithm name parses"),
+            eps: None,
+            mu: None,
+            seed: 0,
+            time_limit: None,
+            random_pick: None,
+            trial_eps: None,
+        }
+    }
+}
+
+/// Why the solver stopped.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[non_exhaustive]
+pub enum TspnStatus {
+    /// The algorithm ran to its end (no further improving move).
+    Converged,
+    /// The time limit ran out or a stop was requested; the best tour so far is returned.
+    TimeLimit,
+}
+
+/// Work counters.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct Counts {
+    /// Point constrictions evaluated.
+    pub constrictions: usize,
+    /// RBA sweeps.
+    pub rba_sweeps: usize,
+    /// Candidate tours built by C3-Opt.
+    pub candidates: usize,
+    /// Improving moves applied.
+    pub improvements: usize,
+}
+
+impl Counts {
+    pub(crate) fn add(&mut self, r: &RbaResult) {
+        self.constrictions += r.constrictions;
+        self.rba_sweeps += r.sweeps;
+    }
+}
+
+/// The result of [`solve`].
+#[derive(Debug, Clone)]
+pub struct TspnResult {
+    /// Region indices in visiting order (a permutation of `0..n`).
+    pub order: Vec<usize>,
+    /// `points[i]` lies in region `order[i]`.
+    pub points: Vec<Point>,
+    /// Length of the closed tour through `points`.
+    pub length: f64,
+    /// Wall-clock seconds.
+    pub seconds: f64,
+    /// Why the solver stopped.
+    pub status: TspnStatus,
+    /// Work counters.
+    pub counts: Counts,
+    /// The algorithm that ran.
+    pub algorithm: Algorithm,
+}
+
+/// Bounding-box diagonal of the regions (at least a tiny positive number).
+pub fn instance_scale<R: Region>(regions: &[R]) -> f64 {
+    let mut it = regions.iter();
+    let Some(first) = it.next() else { return 1.0 };
+    let bb = it.fold(first.bbox(), |acc, r| acc.union(&r.bbox()));
+    bb.diagonal().max(1e-12)
+}
+
+/// Solves a TSPN instance with the algorithm of `settings`.
+pub fn solve(regions: &[Shape], settings: &SolveSettings) -> Result<TspnResult> {
+    solve_with_stop(regions, settings, None)
+}
+
+/// [`solve`], interruptible through `stop` (set it from another thread, e.g. on Ctrl-C).
+pub fn solve_with_stop(regions: &[Shape], settings: &SolveSettings, stop: Option<&AtomicBool>) -> Result<TspnResult> {
+    if regions.is_empty() {
+        return Err(Error::invalid("regions", None, 0, "the instance has no regions"));
+    }
+    validate_all(regions)?;
+    for (name, v) in [("eps", settings.eps), ("mu", settings.mu), ("trial_eps", settings.trial_eps)] {
+        if let Some(x) = v {
+            if !(x.is_finite() && x > 0.0) {
+                return Err(Error::invalid(name, None, x, "must be a positive number"));
+            }
+        }
+    }
+    if let Some(t) = settings.time_limit {
+        if !(t.is_finite() && t > 0.0) {
+            return Err(Error::invalid("time_limit", None, t, "must be a positive number of seconds"));
+        }
+    }
+    let budget = Budget::new(settings.time_limit, stop);
+    let step = Euclidean::new(regions);
+    let scale = instance_scale(regions);
+    let eps = settings.eps.unwrap_or(1e-4 * scale);
+    let mu = settings.mu.unwrap_or(1e-4 * scale);
+    let rba = RbaSettings::new(eps, mu);
+    let polish = RbaSettings::new(1e-10 * scale, 1e-10 * scale);
+    let mut counts = Counts::default();
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(settings.seed);
+    let n = regions.len();
+    let alg = settings.algorithm;
+
+    let mut tour: Tour<Point> = match alg.construction {
+        Construction::Cih => {
+            let s = CihSettings {
+                rba,
+                trial: RbaSettings::new(settings.trial_eps.unwrap_or(eps), mu),
+                random_pick: settings.random_pick.unwrap_or(n > 100),
+            };
+            cih(&step, &s, &mut rng, &budget, &mut counts)
+        }
+        Construction::NearestNeighbour => Tour::from_order(&step, nearest_neighbour_order(&step)),
+        Construction::FileOrder => Tour::from_order(&step, (0..n).collect()),
+        Construction::TspTpp => {
+            let mut t = Tour::from_order(&step, nearest_neighbour_order(&step));
+            counts.improvements += three_opt(&step, &mut t, &budget);
+            let mut t = Tour::from_order(&step, t.order);
+            counts.add(&mrba(&step, &mut t, &rba));
+            t
+        }
+    };
+    match alg.improvement {
+        Improvement::None => {}
+        Improvement::C3Opt => {
+            let s = C3OptSettings { rba, mu };
+            tour = c3opt(&step, tour, &s, &budget, &mut counts);
+        }
+        Improvement::TwoImpr => k_impr(&step, &mut tour, KOpt::Two, &rba, &budget, &mut counts),
+        Improvement::ThreeImpr => k_impr(&step, &mut tour, KOpt::Three, &rba, &budget, &mut counts),
+        Improvement::TwoOpt => {
+            counts.improvements += two_opt(&step, &mut tour, &budget);
+        }
+        Improvement::ThreeOpt => {
+            counts.improvements += three_opt(&step, &mut tour, &budget);
+        }
+    }
+    // Final polish: mRBA at fine accuracy, so every algorithm reports converged placements.
+    counts.add(&mrba(&step, &mut tour, &polish));
+    let status = if budget.expired() { TspnStatus::TimeLimit } else { TspnStatus::Converged };
+    let length = tour.cost(&step);
+    Ok(TspnResult {
+        order: tour.order,
+        points: tour.places,
+        length,
+        seconds: budget.elapsed(),
+        status,
+        counts,
+        algorithm: alg,
+    })
+}
+
+/// Length of the closed tour visiting `points` (convenience re-export).
+pub fn tour_length(points: &[Point]) -> f64 {
+    crate::geometry::closed_length(points)
+}
+

@@ -1,8 +1,7 @@
 //! Filled ellipses in the plane z = 0 (the regions of Gentilini et al.'s TSPN instances).
 //!
 //! Point constriction (RBA step) is exact where geometry allows: when the segment between the two tour
-//! neighbours crosses the ellipse every point of the chord is optimal, and the one nearest the current point
-//! is taken. Otherwise the optimum lies on the boundary, where `g(t) = |a - P(t)| + |P(t) - b|` is minimised
+//! neighbours crosses the ellipse every point of the chord is optimal, and the chord's midpoint is taken. Otherwise the optimum lies on the boundary, where `g(t) = |a - P(t)| + |P(t) - b|` is minimised
 //! over the angle parameter `t` by bracketing the sign change of `g'(t)` and the Illinois variant of regula
 //! falsi (a safeguarded bisection, as Section 4.4 of the dissertation suggests, converging superlinearly).
 //! Neighbours off the plane are handled by reflecting one of them through the plane.
@@ -210,9 +209,12 @@ impl Conic {
                     let s0 = ((-bb - sq) / (2.0 * aa)).max(0.0);
                     let s1 = ((-bb + sq) / (2.0 * aa)).min(1.0);
                     if s0 <= s1 {
-                        // The segment crosses the region: every chord point is optimal.
                         let d = b - a;
-                        let s = ((current - a).dot(&d) / d.norm_squared()).clamp(s0, s1);
+                        // The segment crosses the region: every chord point is optimal. The chord's
+                        // midpoint is taken. (Taking the chord point nearest the current point lets the
+                        // coordinate descent of RBA stall where regions overlap: on tspn2DE7_1, RBA on the
+                        // optimal order then ended 2.5 % above the optimum.)
+                        let s = 0.5 * (s0 + s1);
                         let p = a + d * s;
                         return Point::new(p.x, p.y, 0.0);
                     }
@@ -360,10 +362,13 @@ mod tests {
     }
 
     #[test]
-    fn chord_case_returns_point_on_segment() {
-        let e = Ellipse::axis_aligned(0.0, 0.0, 2.0, 1.0);
+    fn chord_case_returns_chord_midpoint() {
+        let e = Ellipse::axis_aligned(1.0, 0.0, 2.0, 1.0);
         let q = e.constrict(&p(-5.0, 0.0), &p(5.0, 0.0), &p(0.5, 0.5), 1e-12);
-        assert!((q - p(0.5, 0.0)).norm() < 1e-12);
+        assert!((q - p(1.0, 0.0)).norm() < 1e-12, "{q:?}");
+        // A neighbour inside the region: the chord runs from it to the exit point.
+        let q = e.constrict(&p(2.0, 0.0), &p(9.0, 0.0), &p(1.0, 0.5), 1e-12);
+        assert!((q - p(2.5, 0.0)).norm() < 1e-12, "{q:?}");
     }
 
     #[test]

@@ -159,7 +159,7 @@ pub fn c3opt<C: Constrict>(
                         } else {
                             cand.len + step.cost(&last, first)
                         };
-                        if closed < lgth - 1e-12 * lgth.abs().max(1.0) {
+                        if closed < lgth - s.rba.eps {
                             // Assemble the full candidate tour and polish it.
                             let mut order = Vec::with_capacity(n);
                             let mut places = Vec::with_capacity(n);

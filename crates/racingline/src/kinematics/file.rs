@@ -1,0 +1,381 @@
+//! Robot files (YAML): racingline's own format for any OPW arm, and ROS-Industrial `opw_kinematics`
+//! parameter files.
+//!
+//! racingline format (angles in `angle_unit`, default `deg`; lengths in m; `base`, `tool`, `flange`,
+//! `name` optional):
+//! ```yaml
+//! name: KUKA KR 30 L16
+//! angle_unit: deg            # deg or rad: offsets, limits, velocities, accelerations, rotations
+//! opw: {a1: 0.350, a2: -0.145, b: 0.0, c1: 0.815, c2: 1.200, c3: 1.545, c4: 0.158}
+//! offsets: [0, -90, 0, 0, 0, 0]
+//! sign_corrections: [-1, 1, 1, -1, 1, -1]
+//! flange: kuka               # kuka (x out of the flange) or ros (z out: ROS-Industrial tool0), default ros
+//! joint_limits:
+//!   min: [-185, -135, -120, -350, -130, -350]
+//!   max: [185, 35, 158, 350, 130, 350]
+//! max_velocity: [99.7, 79.6, 79.6, 229.8, 164.4, 248.7]           # per second
+//! max_acceleration: [249.8, 249.8, 249.8, 499.6, 499.6, 999.8]    # per second squared
+//! base: {xyz: [0, 0, 0], rpy: [0, 0, 0]}   # in the world frame
+//! tool: {xyz: [0, 0, 0.2], abc: [0, 90, 0]}  # TCP in the flange frame
+//! ```
+//! Rotations are `rpy: [rx, ry, rz]` (fixed axes X, then Y, then Z: R = Rz·Ry·Rx, as in URDF) or KUKA's
+//! `abc: [a, b, c]` (the same rotation written [rz, ry, rx]).
+//!
+//! ROS-Industrial format (recognised by the key `opw_kinematics_geometric_parameters`, at the top level
+//! or one level down): `a1 … c4`, `opw_kinematics_joint_offsets` in rad (numbers, or strings `deg(x)` /
+//! `rad(x)`), `opw_kinematics_joint_sign_corrections`, optional `dof: 6`. Such a file has no limits or
+//! speeds: every joint gets [−180°, 180°] (one solution per branch), 1 rad/s and 1 rad/s², and the ROS
+//! `tool0` flange.
+
+use std::path::Path;
+
+use nalgebra::{Isometry3, Translation3, UnitQuaternion};
+use serde_norway::{Mapping, Value};
+
+use super::{FlangeFrame, Joints, OpwParameters, Robot, RobotSpec};
+use crate::{Error, Result};
+
+/// Unit of the angles in a racingline robot file.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum AngleUnit {
+    /// Degrees (the default).
+    Deg,
+    /// Radians.
+    Rad,
+}
+
+const KEYS: [&str; 11] = [
+    "name", "angle_unit", "opw", "offsets", "sign_corrections", "flange", "joint_limits", "max_velocity",
+    "max_acceleration", "base", "tool",
+];
+const ROS_KEY: &str = "opw_kinematics_geometric_parameters";
+const OPW_KEYS: [&str; 7] = ["a1", "a2", "b", "c1", "c2", "c3", "c4"];
+
+impl Robot {
+    /// Reads a robot file: racingline YAML or a ROS-Industrial `opw_kinematics` parameter file.
+    pub fn from_file(path: impl AsRef<Path>) -> Result<Robot> {
+        let path = path.as_ref();
+        let shown = path.display().to_string();
+        let text = std::fs::read_to_string(path).map_err(|source| Error::Io { path: shown.clone(), source })?;
+        let stem = path.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
+        Robot::from_yaml_str(&text, &shown, &stem)
+    }
+
+    /// Parses robot YAML `text`; `path` names it in error messages, `default_name` is used when the file
+    /// has no `name`.
+    pub fn from_yaml_str(text: &str, path: &str, default_name: &str) -> Result<Robot> {
+        let doc: Value = serde_norway::from_str(text).map_err(|e| {
+            let line = e.location().map_or(0, |l| l.line());
+            Error::parse(path, line, "yaml", "", e.to_string())
+        })?;
+        let Value::Mapping(top) = &doc else {
+            return Err(Error::parse(path, 0, "(document)", "", "a robot file must be a YAML mapping"));
+        };
+        let ros = ros_section(top);
+        let file = File { path, text, ros: ros.is_some() };
+        let spec = match ros {
+            Some((prefix, map)) => file.ros_spec(prefix, map, top, default_name)?,
+            None => file.racingline_spec(top, default_name)?,
+        };
+        Robot::new(spec).map_err(|e| file.locate(e, &doc))
+    }
+
+    /// This robot in racingline's YAML format, angles in `unit`; [`Robot::from_yaml_str`] reads it back.
+    pub fn to_yaml(&self, unit: AngleUnit) -> String {
+        let s = self.spec();
+        let a = |x: f64| if unit == AngleUnit::Deg { x.to_degrees() } else { x };
+        let list = |v: &[f64]| v.iter().map(|x| format!("{x}")).collect::<Vec<_>>().join(", ");
+        let angles = |v: &Joints| list(&v.map(a));
+        let frame = |iso: &Isometry3<f64>| {
+            let (r, p, y) = iso.rotation.euler_angles();
+            format!("{{xyz: [{}], rpy: [{}]}}", list(iso.translation.vector.as_slice()), list(&[a(r), a(p), a(y)]))
+        };
+        let o = &s.opw;
+        format!(
+            "# racingline robot file\nname: {:?}\nangle_unit: {}\nopw: {{a1: {}, a2: {}, b: {}, c1: {}, c2: {}, c3: {}, c4: {}}}\n\
+             offsets: [{}]\nsign_corrections: [{}]\nflange: {}\njoint_limits:\n  min: [{}]\n  max: [{}]\n\
+             max_velocity: [{}]\nmax_acceleration: [{}]\nbase: {}\ntool: {}\n",
+            s.name,
+            if unit == AngleUnit::Deg { "deg" } else { "rad" },
+            o.a1, o.a2, o.b, o.c1, o.c2, o.c3, o.c4,
+            angles(&s.offsets),
+            s.sign_corrections.map(|x| x.to_string()).join(", "),
+            if s.flange == FlangeFrame::Kuka { "kuka" } else { "ros" },
+            angles(&s.min),
+            angles(&s.max),
+            angles(&s.max_velocity),
+            angles(&s.max_acceleration),
+            frame(&s.base),
+            frame(&s.tool),
+        )
+    }
+}
+
+/// The mapping holding the ROS-Industrial keys, with the name of its parent key (or "" at the top).
+fn ros_section(top: &Mapping) -> Option<(String, &Mapping)> {
+    if top.contains_key(ROS_KEY) {
+        return Some((String::new(), top));
+    }
+    top.iter().find_map(|(k, v)| match (k, v) {
+        (Value::String(k), Value::Mapping(m)) if m.contains_key(ROS_KEY) => Some((format!("{k}."), m)),
+        _ => None,
+    })
+}
+
+struct File<'a> {
+    path: &'a str,
+    text: &'a str,
+    /// ROS-Industrial file: angle expressions `deg(x)` / `rad(x)` are allowed.
+    ros: bool,
+}
+
+impl File<'_> {
+    /// 1-based line of the field `path` (best effort: the deepest key found; 0 if none).
+    fn line_of(&self, path: &[&str]) -> usize {
+        let lines: Vec<&str> = self.text.lines().map(|l| l.split('#').next().unwrap_or("")).collect();
+        let (mut start, mut found) = (0, 0);
+        for key in path {
+            let pat = format!("{}:", key.split('[').next().unwrap_or(key));
+            let hit = lines.iter().enumerate().skip(start).find(|(_, l)| {
+                let t = l.trim_start().trim_start_matches("- ");
+                t.starts_with(&pat) || l.contains(&format!(" {pat}")) || l.contains(&format!("{{{pat}"))
+            });
+            match hit {
+                Some((i, _)) => (start, found) = (i, i + 1),
+                None => break,
+            }
+        }
+        found
+    }
+
+    fn err(&self, path: &[&str], value: impl std::fmt::Display, reason: impl Into<String>) -> Error {
+        Error::parse(self.path, self.line_of(path), path.join("."), value, reason)
+    }
+
+    /// Gives a validation error of [`Robot::new`] the file's line, field path and value as written.
+    fn locate(&self, e: Error, doc: &Value) -> Error {
+        let Error::InvalidInput { field, index, value, reason } = e else { return e };
+        let parts: Vec<&str> = field.split('.').collect();
+        let shown = match index {
+            Some(i) if field == "joint_limits" => {
+                let get = |k: &str| lookup(doc, &["joint_limits", k]).and_then(|v| v.get(i)).map(show);
+                match (get("min"), get("max")) {
+                    (Some(lo), Some(hi)) => format!("[{lo}, {hi}]"),
+                    _ => value,
+                }
+            }
+            Some(i) => lookup(doc, &parts).and_then(|v| v.get(i)).map(show).unwrap_or(value),
+            None => lookup(doc, &parts).map(show).unwrap_or(value),
+        };
+        let name = match index {
+            Some(i) => format!("{field}[{i}]"),
+            None => field.clone(),
+        };
+        Error::parse(self.path, self.line_of(&parts), name, shown, reason)
+    }
+
+    fn get<'m>(&self, map: &'m Mapping, path: &[&str]) -> Result<&'m Value> {
+        map.get(path[path.len() - 1]).ok_or_else(|| self.err(path, "(missing)", "required field is missing"))
+    }
+
+    fn number(&self, v: &Value, path: &[&str]) -> Result<f64> {
+        match v {
+            Value::Number(n) => n.as_f64().ok_or_else(|| self.err(path, show(v), "must be a number")),
+            Value::String(s) if self.ros => {
+                parse_angle_expr(s).ok_or_else(|| self.err(path, s, "must be a number, deg(x) or rad(x)"))
+            }
+            _ => Err(self.err(path, show(v), "must be a number")),
+        }
+    }
+
+    fn numbers<const N: usize>(&self, v: &Value, path: &[&str]) -> Result<[f64; N]> {
+        let Value::Sequence(items) = v else {
+            return Err(self.err(path, show(v), format!("must be a list of {N} numbers")));
+        };
+        if items.len() != N {
+            return Err(self.err(path, show(v), format!("must have {N} values, not {}", items.len())));
+        }
+        let mut out = [0.0; N];
+        for (i, item) in items.iter().enumerate() {
+            let field = format!("{}[{i}]", path[path.len() - 1]);
+            let mut p = path.to_vec();
+            *p.last_mut().unwrap() = &field;
+            out[i] = self.number(item, &p)?;
+        }
+        Ok(out)
+    }
+
+    fn signs(&self, v: &Value, path: &[&str]) -> Result<[i8; 6]> {
+        let raw: Joints = self.numbers(v, path)?;
+        let mut out = [1i8; 6];
+        for i in 0..6 {
+            if raw[i] != 1.0 && raw[i] != -1.0 {
+                return Err(self.err(path, show(v), format!("entry {i} is {}: each must be -1 or 1", raw[i])));
+            }
+            out[i] = raw[i] as i8;
+        }
+        Ok(out)
+    }
+
+    fn opw(&self, map: &Mapping, key: &str, prefix: &[&str]) -> Result<OpwParameters> {
+        let mut path = prefix.to_vec();
+        path.push(key);
+        let Value::Mapping(m) = self.get(map, &path)? else {
+            return Err(self.err(&path, "", "must be a mapping with a1, a2, b, c1, c2, c3, c4"));
+        };
+        let mut v = [0.0; 7];
+        for (i, k) in OPW_KEYS.iter().enumerate() {
+            let mut p = path.clone();
+            p.push(k);
+            v[i] = self.number(self.get(m, &p)?, &p)?;
+        }
+        let [a1, a2, b, c1, c2, c3, c4] = v;
+        Ok(OpwParameters { a1, a2, b, c1, c2, c3, c4 })
+    }
+
+    fn ros_spec(&self, prefix: String, map: &Mapping, top: &Mapping, default_name: &str) -> Result<RobotSpec> {
+        let pre: Vec<&str> = prefix.strip_suffix('.').into_iter().collect();
+        let at = |k: &'static str| -> Vec<&str> { pre.iter().copied().chain([k]).collect() };
+        let opw = self.opw(map, ROS_KEY, &pre)?;
+        let offsets = match map.get("opw_kinematics_joint_offsets") {
+            Some(v) => self.numbers(v, &at("opw_kinematics_joint_offsets"))?,
+            None => [0.0; 6],
+        };
+        let sign_corrections = match map.get("opw_kinematics_joint_sign_corrections") {
+            Some(v) => self.signs(v, &at("opw_kinematics_joint_sign_corrections"))?,
+            None => [1; 6],
+        };
+        if let Some(dof) = map.get("dof").or_else(|| top.get("dof")) {
+            if dof.as_f64() != Some(6.0) {
+                return Err(self.err(&at("dof"), show(dof), "only 6-axis arms are supported"));
+            }
+        }
+        let pi = std::f64::consts::PI;
+        Ok(RobotSpec {
+            name: default_name.to_string(),
+            opw,
+            offsets,
+            sign_corrections,
+            flange: FlangeFrame::Ros,
+            min: [-pi; 6],
+            max: [pi; 6],
+            max_velocity: [1.0; 6],
+            max_acceleration: [1.0; 6],
+            base: Isometry3::identity(),
+            tool: Isometry3::identity(),
+        })
+    }
+
+    fn racingline_spec(&self, top: &Mapping, default_name: &str) -> Result<RobotSpec> {
+        for k in top.keys() {
+            let key = k.as_str().unwrap_or("");
+            if !KEYS.contains(&key) {
+                return Err(self.err(&[key], show(k), format!("unknown field; expected one of {}", KEYS.join(", "))));
+            }
+        }
+        let unit = match top.get("angle_unit").map(|v| (v, v.as_str())) {
+            None | Some((_, Some("deg"))) => AngleUnit::Deg,
+            Some((_, Some("rad"))) => AngleUnit::Rad,
+            Some((v, _)) => return Err(self.err(&["angle_unit"], show(v), "must be deg or rad")),
+        };
+        let ang = |x: f64| if unit == AngleUnit::Deg { x.to_radians() } else { x };
+        let angles = |key: &[&str], v: &Value| -> Result<Joints> { Ok(self.numbers::<6>(v, key)?.map(ang)) };
+        let name = match top.get("name") {
+            None => default_name.to_string(),
+            Some(Value::String(s)) => s.clone(),
+            Some(v) => show(v),
+        };
+        let flange = match top.get("flange").map(|v| (v, v.as_str())) {
+            None | Some((_, Some("ros"))) => FlangeFrame::Ros,
+            Some((_, Some("kuka"))) => FlangeFrame::Kuka,
+            Some((v, _)) => return Err(self.err(&["flange"], show(v), "must be kuka or ros")),
+        };
+        let Value::Mapping(limits) = self.get(top, &["joint_limits"])? else {
+            return Err(self.err(&["joint_limits"], "", "must be a mapping with min and max"));
+        };
+        let frame = |key: &str| -> Result<Isometry3<f64>> {
+            match top.get(key) {
+                None => Ok(Isometry3::identity()),
+                Some(v) => self.frame(v, key, &ang),
+            }
+        };
+        Ok(RobotSpec {
+            name,
+            opw: self.opw(top, "opw", &[])?,
+            offsets: angles(&["offsets"], self.get(top, &["offsets"])?)?,
+            sign_corrections: self.signs(self.get(top, &["sign_corrections"])?, &["sign_corrections"])?,
+            flange,
+            min: angles(&["joint_limits", "min"], self.get(limits, &["joint_limits", "min"])?)?,
+            max: angles(&["joint_limits", "max"], self.get(limits, &["joint_limits", "max"])?)?,
+            max_velocity: angles(&["max_velocity"], self.get(top, &["max_velocity"])?)?,
+            max_acceleration: angles(&["max_acceleration"], self.get(top, &["max_acceleration"])?)?,
+            base: frame("base")?,
+            tool: frame("tool")?,
+        })
+    }
+
+    fn frame(&self, v: &Value, key: &str, ang: &dyn Fn(f64) -> f64) -> Result<Isometry3<f64>> {
+        let Value::Mapping(m) = v else {
+            return Err(self.err(&[key], show(v), "must be a mapping {xyz: [x, y, z], rpy: [rx, ry, rz]}"));
+        };
+        for k in m.keys() {
+            if !matches!(k.as_str(), Some("xyz" | "rpy" | "abc")) {
+                return Err(self.err(&[key], show(k), "unknown field; expected xyz, rpy or abc"));
+            }
+        }
+        let xyz = match m.get("xyz") {
+            Some(v) => self.numbers::<3>(v, &[key, "xyz"])?,
+            None => [0.0; 3],
+        };
+        let rotation = match (m.get("rpy"), m.get("abc")) {
+            (Some(_), Some(_)) => return Err(self.err(&[key], "rpy and abc", "give one rotation, not both")),
+            (Some(v), None) => {
+                let [r, p, y] = self.numbers::<3>(v, &[key, "rpy"])?.map(ang);
+                UnitQuaternion::from_euler_angles(r, p, y)
+            }
+            (None, Some(v)) => {
+                let [a, b, c] = self.numbers::<3>(v, &[key, "abc"])?.map(ang);
+                UnitQuaternion::from_euler_angles(c, b, a)
+            }
+            (None, None) => UnitQuaternion::identity(),
+        };
+        Ok(Isometry3::from_parts(Translation3::new(xyz[0], xyz[1], xyz[2]), rotation))
+    }
+}
+
+fn lookup<'v>(doc: &'v Value, path: &[&str]) -> Option<&'v Value> {
+    path.iter().try_fold(doc, |v, k| v.get(*k))
+}
+
+/// A YAML value as compact one-line text for messages.
+fn show(v: &Value) -> String {
+    match v {
+        Value::Null => "null".into(),
+        Value::Bool(b) => b.to_string(),
+        Value::Number(n) => n.to_string(),
+        Value::String(s) => s.clone(),
+        Value::Sequence(items) => format!("[{}]", items.iter().map(show).collect::<Vec<_>>().join(", ")),
+        Value::Mapping(m) => {
+            format!("{{{}}}", m.iter().map(|(k, v)| format!("{}: {}", show(k), show(v))).collect::<Vec<_>>().join(", "))
+        }
+        Value::Tagged(t) => show(&t.value),
+    }
+}
+
+/// `deg(x)` → x in rad, `rad(x)` → x (ROS-Industrial's xacro-style expressions), or a plain number.
+fn parse_angle_expr(s: &str) -> Option<f64> {
+    let s = s.trim();
+    let (deg, inner) = if let Some(r) = s.strip_prefix("deg(") {
+        (true, r.strip_suffix(')')?)
+    } else if let Some(r) = s.strip_prefix("rad(") {
+        (false, r.strip_suffix(')')?)
+    } else {
+        (false, s)
+    };
+    let x = inner.trim().parse::<f64>().ok().filter(|x| x.is_finite())?;
+    Some(if deg { x.to_radians() } else { x })
+}
+
+#[cfg(test)]
+#[path = "file_tests.rs"]
+mod tests;

@@ -1,0 +1,321 @@
+//! [`Robot`]: an OPW arm with joint limits, velocity and acceleration bounds, base and tool; forward and
+//! inverse kinematics (Definitions 3 and 4 of the dissertation).
+
+use std::f64::consts::{PI, TAU};
+
+use nalgebra::{Isometry3, Quaternion, Translation3, UnitQuaternion, Vector3};
+
+use super::branch::Branch;
+use super::metrics::{self, Metric};
+use super::opw::OpwSolver;
+use super::Joints;
+use crate::{Error, Result};
+
+/// The seven OPW lengths of Brandstötter, Angerer and Hofbaur (2014), in metres.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct OpwParameters {
+    /// Offset of axis 2 from axis 1 along x.
+    pub a1: f64,
+    /// Offset of the forearm (axis 4) from axis 3, perpendicular to the forearm.
+    pub a2: f64,
+    /// Lateral offset (y) of axis 2; 0 for most arms.
+    pub b: f64,
+    /// Height of axis 2 above the base frame.
+    pub c1: f64,
+    /// Length of the lower arm (axis 2 to axis 3).
+    pub c2: f64,
+    /// Length of the forearm (axis 3 to the wrist centre).
+    pub c3: f64,
+    /// Wrist centre to flange.
+    pub c4: f64,
+}
+
+/// Which frame the robot calls its flange; the tool is given relative to it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum FlangeFrame {
+    /// ROS-Industrial `tool0` (also ABB's `tool0`): z out of the flange along axis 6.
+    Ros,
+    /// KUKA's flange frame: x out of the flange along axis 6; `tool0` is this frame turned by +90° about
+    /// its y axis.
+    Kuka,
+}
+
+impl FlangeFrame {
+    /// The flange frame expressed in `tool0`.
+    pub fn in_tool0(self) -> Isometry3<f64> {
+        match self {
+            FlangeFrame::Ros => Isometry3::identity(),
+            FlangeFrame::Kuka => Isometry3::rotation(Vector3::y() * -PI / 2.0),
+        }
+    }
+}
+
+/// Everything that defines a robot; [`Robot::new`] validates it. Angles in radians, lengths in metres.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RobotSpec {
+    /// Human-readable name.
+    pub name: String,
+    /// Arm geometry.
+    pub opw: OpwParameters,
+    /// Joint offsets, rad, each within ±2π: model angle `θ_i = q_i · sign_i − offset_i`.
+    pub offsets: Joints,
+    /// Sign corrections, each −1 or +1.
+    pub sign_corrections: [i8; 6],
+    /// The flange convention.
+    pub flange: FlangeFrame,
+    /// Lower joint limits, rad.
+    pub min: Joints,
+    /// Upper joint limits, rad (a range may exceed 2π; at most 8π).
+    pub max: Joints,
+    /// Maximum joint speeds, rad/s.
+    pub max_velocity: Joints,
+    /// Maximum joint accelerations, rad/s².
+    pub max_acceleration: Joints,
+    /// Robot base frame in the world frame.
+    pub base: Isometry3<f64>,
+    /// Tool centre point (TCP) in the flange frame.
+    pub tool: Isometry3<f64>,
+}
+
+/// One inverse-kinematics solution: joint values (rad, within the limits) and configuration branch.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct IkSolution {
+    /// Joint values, rad.
+    pub q: Joints,
+    /// Configuration branch.
+    pub branch: Branch,
+}
+
+/// Solutions may exceed a joint limit by this much (rad) to absorb roundoff at the limit.
+pub const LIMIT_TOLERANCE: f64 = 1e-12;
+/// An IK solution is kept only if its `tool0` position is within this distance (m) of the target...
+pub const IK_POSITION_TOLERANCE: f64 = 1e-10;
+/// ... and its orientation within this angle (rad).
+pub const IK_ROTATION_TOLERANCE: f64 = 1e-10;
+
+/// A validated 6-axis OPW robot (see the module documentation of [`crate::kinematics`]).
+#[derive(Debug, Clone)]
+pub struct Robot {
+    spec: RobotSpec,
+    solver: OpwSolver,
+    /// `tool0` → TCP.
+    tool0_tcp: Isometry3<f64>,
+    /// TCP → `tool0`.
+    tcp_tool0: Isometry3<f64>,
+    base_inverse: Isometry3<f64>,
+}
+
+impl Robot {
+    /// Validates `spec` and builds the solver.
+    pub fn new(spec: RobotSpec) -> Result<Robot> {
+        validate(&spec)?;
+        let solver = OpwSolver::new(&spec.opw, &spec.offsets, &spec.sign_corrections);
+        let tool0_tcp = spec.flange.in_tool0() * spec.tool;
+        Ok(Robot {
+            solver,
+            tool0_tcp,
+            tcp_tool0: tool0_tcp.inverse(),
+            base_inverse: spec.base.inverse(),
+            spec,
+        })
+    }
+
+    /// The defining data.
+    pub fn spec(&self) -> &RobotSpec {
+        &self.spec
+    }
+
+    /// The robot's name.
+    pub fn name(&self) -> &str {
+        &self.spec.name
+    }
+
+    /// The same robot with another tool (TCP in the flange frame).
+    pub fn with_tool(&self, tool: Isometry3<f64>) -> Result<Robot> {
+        Robot::new(RobotSpec { tool, ..self.spec.clone() })
+    }
+
+    /// The same robot on another base (base frame in the world frame).
+    pub fn with_base(&self, base: Isometry3<f64>) -> Result<Robot> {
+        Robot::new(RobotSpec { base, ..self.spec.clone() })
+    }
+
+    /// Whether every joint is within its limits (inclusive, up to [`LIMIT_TOLERANCE`]).
+    pub fn within_limits(&self, q: &Joints) -> bool {
+        (0..6).all(|i| q[i] >= self.spec.min[i] - LIMIT_TOLERANCE && q[i] <= self.spec.max[i] + LIMIT_TOLERANCE)
+    }
+
+    /// Flange pose in the world frame. Joint limits are not checked; non-finite joints give a NaN pose.
+    pub fn fk_flange(&self, q: &Joints) -> Isometry3<f64> {
+        match self.solver.forward(q) {
+            Some(tool0) => self.spec.base * tool0 * self.spec.flange.in_tool0(),
+            None => nan_isometry(),
+        }
+    }
+
+    /// TCP pose in the world frame. Joint limits are not checked; non-finite joints give a NaN pose.
+    pub fn fk(&self, q: &Joints) -> Isometry3<f64> {
+        match self.solver.forward(q) {
+            Some(tool0) => self.spec.base * tool0 * self.tool0_tcp,
+            None => nan_isometry(),
+        }
+    }
+
+    /// Every joint vector within the limits whose TCP is at `pose` (world frame), including the ±2π
+    /// variants of joints whose range allows them; empty if the pose is unreachable. Sorted by branch,
+    /// then by joint values. At a singular pose the family of solutions is represented by a few members.
+    pub fn ik(&self, pose: &Isometry3<f64>) -> Vec<IkSolution> {
+        self.ik_tool0(&(self.base_inverse * pose * self.tcp_tool0))
+    }
+
+    /// As [`Robot::ik`] for a flange pose (world frame), ignoring the tool.
+    pub fn ik_flange(&self, pose: &Isometry3<f64>) -> Vec<IkSolution> {
+        self.ik_tool0(&(self.base_inverse * pose * self.spec.flange.in_tool0().inverse()))
+    }
+
+    fn ik_tool0(&self, tool0: &Isometry3<f64>) -> Vec<IkSolution> {
+        let mut out = Vec::with_capacity(16);
+        for q in self.solver.inverse(tool0) {
+            // The crate accepts solutions up to 1e-6 of the robot size; keep only exact ones.
+            let Some(check) = self.solver.forward(&q) else { continue };
+            if (check.translation.vector - tool0.translation.vector).norm() > IK_POSITION_TOLERANCE
+                || rotation_angle(&check.rotation, &tool0.rotation) > IK_ROTATION_TOLERANCE
+            {
+                continue;
+            }
+            let branch = self.branch(&q);
+            self.push_turn_variants(q, branch, &mut out);
+        }
+        out.sort_by(|a, b| a.branch.cmp(&b.branch).then_with(|| a.q.partial_cmp(&b.q).unwrap()));
+        out
+    }
+
+    /// Pushes every `q + 2πk` (per joint) within the limits.
+    fn push_turn_variants(&self, q: Joints, branch: Branch, out: &mut Vec<IkSolution>) {
+        let mut choices: [([f64; 5], usize); 6] = [([0.0; 5], 0); 6];
+        for i in 0..6 {
+            let (lo, hi) = (self.spec.min[i] - LIMIT_TOLERANCE, self.spec.max[i] + LIMIT_TOLERANCE);
+            let k_lo = ((lo - q[i]) / TAU).ceil() as i64;
+            let k_hi = ((hi - q[i]) / TAU).floor() as i64;
+            for k in k_lo..=k_hi {
+                let v = q[i] + k as f64 * TAU;
+                if v >= lo && v <= hi && choices[i].1 < 5 {
+                    choices[i].0[choices[i].1] = v;
+                    choices[i].1 += 1;
+                }
+            }
+            if choices[i].1 == 0 {
+                return;
+            }
+        }
+        let mut idx = [0usize; 6];
+        loop {
+            out.push(IkSolution { q: std::array::from_fn(|i| choices[i].0[idx[i]]), branch });
+            let mut i = 0;
+            loop {
+                idx[i] += 1;
+                if idx[i] < choices[i].1 {
+                    break;
+                }
+                idx[i] = 0;
+                i += 1;
+                if i == 6 {
+                    return;
+                }
+            }
+        }
+    }
+
+    /// The configuration branch of `q` (see [`Branch`]).
+    pub fn branch(&self, q: &Joints) -> Branch {
+        let s = &self.spec;
+        let theta = std::array::from_fn(|i| q[i] * f64::from(s.sign_corrections[i]) - s.offsets[i]);
+        Branch::of_model_angles(&theta, &s.opw)
+    }
+
+    /// Euclidean joint distance, rad (Section 7.2).
+    pub fn cspace_distance(&self, q0: &Joints, q1: &Joints) -> f64 {
+        metrics::cspace_distance(q0, q1)
+    }
+
+    /// Rest-to-rest PTP time, s, with independent joint profiles (OpenRAVE's parabolic retimer).
+    pub fn ptp_time(&self, q0: &Joints, q1: &Joints) -> f64 {
+        metrics::ptp_time(q0, q1, &self.spec.max_velocity, &self.spec.max_acceleration)
+    }
+
+    /// Rest-to-rest PTP time, s, with all joints on one shared trapezoid.
+    pub fn ptp_time_synchronised(&self, q0: &Joints, q1: &Joints) -> f64 {
+        metrics::ptp_time_synchronised(q0, q1, &self.spec.max_velocity, &self.spec.max_acceleration)
+    }
+
+    /// `metric` between two configurations, with this robot's velocity and acceleration bounds.
+    pub fn metric(&self, metric: &Metric, q0: &Joints, q1: &Joints) -> f64 {
+        metric.eval(q0, q1, &self.spec.max_velocity, &self.spec.max_acceleration)
+    }
+}
+
+/// Angle (rad) of the rotation between `a` and `b`, accurate for small angles (unlike `acos`).
+pub fn rotation_angle(a: &UnitQuaternion<f64>, b: &UnitQuaternion<f64>) -> f64 {
+    let d = a.inverse() * b;
+    2.0 * d.imag().norm().atan2(d.w.abs())
+}
+
+fn nan_isometry() -> Isometry3<f64> {
+    let n = f64::NAN;
+    Isometry3::from_parts(Translation3::new(n, n, n), UnitQuaternion::new_unchecked(Quaternion::new(n, n, n, n)))
+}
+
+fn isometry_is_finite(iso: &Isometry3<f64>) -> bool {
+    iso.translation.vector.iter().chain(iso.rotation.coords.iter()).all(|x| x.is_finite())
+}
+
+fn validate(s: &RobotSpec) -> Result<()> {
+    let o = &s.opw;
+    for (field, v) in [("a1", o.a1), ("a2", o.a2), ("b", o.b), ("c1", o.c1), ("c2", o.c2), ("c3", o.c3), ("c4", o.c4)] {
+        if !v.is_finite() {
+            return Err(Error::invalid(format!("opw.{field}"), None, v, "must be a finite length in m"));
+        }
+    }
+    if o.c2 <= 0.0 {
+        return Err(Error::invalid("opw.c2", None, o.c2, "the lower-arm length must be positive"));
+    }
+    if o.a2 == 0.0 && o.c3 == 0.0 {
+        return Err(Error::invalid("opw.c3", None, o.c3, "a2 and c3 must not both be zero"));
+    }
+    for i in 0..6 {
+        let off = s.offsets[i];
+        if !(off.is_finite() && off.abs() <= TAU) {
+            return Err(Error::invalid("offsets", Some(i), off, "must be finite and within ±2π rad"));
+        }
+        if s.sign_corrections[i].abs() != 1 {
+            return Err(Error::invalid("sign_corrections", Some(i), s.sign_corrections[i], "must be -1 or 1"));
+        }
+        let (lo, hi) = (s.min[i], s.max[i]);
+        if !(lo.is_finite() && hi.is_finite()) {
+            return Err(Error::invalid("joint_limits", Some(i), format!("[{lo}, {hi}]"), "limits must be finite"));
+        }
+        if lo > hi {
+            return Err(Error::invalid(
+                "joint_limits",
+                Some(i),
+                format!("[{lo}, {hi}]"),
+                "lower bound must not exceed upper bound",
+            ));
+        }
+        if hi - lo > 4.0 * TAU {
+            return Err(Error::invalid("joint_limits", Some(i), format!("[{lo}, {hi}]"), "range must not exceed 8π"));
+        }
+        for (field, v) in [("max_velocity", s.max_velocity[i]), ("max_acceleration", s.max_acceleration[i])] {
+            if !(v.is_finite() && v > 0.0) {
+                return Err(Error::invalid(field, Some(i), v, "must be positive and finite"));
+            }
+        }
+    }
+    if !isometry_is_finite(&s.base) {
+        return Err(Error::invalid("base", None, "NaN/inf", "must be finite"));
+    }
+    if !isometry_is_finite(&s.tool) {
+        return Err(Error::invalid("tool", None, "NaN/inf", "must be finite"));
+    }
+    Ok(())
+}

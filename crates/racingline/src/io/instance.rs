@@ -115,8 +115,11 @@ fn excerpt(text: &str, line: usize) -> String {
 
 fn parse_with<S: Syntax>(text: &str, path: &str) -> Result<Instance> {
     let text = text.strip_prefix('\u{feff}').unwrap_or(text);
-    let raw = S::raw(text).map_err(|(line, msg)| Error::parse(path, line, "line", excerpt(text, line), msg))?;
-    let line = |t: Target<'_>| S::line(text, t).unwrap_or(0);
+    // libyaml can place an error at the end of input one line past the last one: report the last line.
+    let last = text.split('\n').count();
+    let raw =
+        S::raw(text).map_err(|(line, msg)| Error::parse(path, line.min(last), "line", excerpt(text, line), msg))?;
+    let line = |t: Target<'_>| S::line(text, t).unwrap_or(0).min(last);
     let mut regions = Vec::with_capacity(raw.regions.len());
     for (i, v) in raw.regions.into_iter().enumerate() {
         let kind = S::kind(&v).unwrap_or_else(|| "(no kind)".into());
@@ -295,6 +298,11 @@ regions:
     }
     use super::super::assert_errors;
 
+    /// serde's message for an unknown region kind; it lists every kind `Shape` has, which grows.
+    fn unknown_kind(kind: &str) -> String {
+        serde_json::from_value::<Shape>(serde_json::json!({ "kind": kind })).unwrap_err().to_string()
+    }
+
     #[test]
     fn syntax_and_type_errors_carry_serdes_line_and_message() {
         let cases = [
@@ -338,25 +346,36 @@ regions:
         assert_errors(yaml, &cases);
     }
 
+    /// Found by `tests/io_fuzz.rs`: libyaml put this error on line 7 of a 6-line input.
+    #[test]
+    fn an_error_at_the_end_of_input_is_on_the_last_line() {
+        let cases = [("{\"name\": \"j\", \"dim\": 3, \"depot\": 1, \"reference\": 2.5, \"regions\": [\n  {\"kind\": \"ellipse\", \"center\": [0, 0],1, \"reference\": 2.5, \"regions\": [\n  {\"kind\": \"ellipse\", \"center\": [0, 0], \"a\": 1, \"b\": 2, \"ane\": 0.5},\n  {\"kind\": \"point\", \"at\": [1, 2, 3], \"dim\": 3},\n  {\"kind\": \"disk\", \"center\": [3, 0], \"radius\": 1}\n]}",
+            "m.yaml:6: line = (end of file): did not find expected ',' or ']', while parsing a flow sequence at line 1 \
+             column 66 (column 1)",
+        )];
+        assert_errors(yaml, &cases);
+    }
+
     #[test]
     fn region_errors_point_at_the_region() {
         let cases = [
             (
                 YAML.replace("kind: disk", "kind: blob"),
-                "m.yaml:7: regions[1] = blob: unknown variant `blob`, expected one of `ellipse`, `disk`, `point`",
+                format!("m.yaml:7: regions[1] = blob: {}", unknown_kind("blob")),
             ),
-            (YAML.replace("kind: disk\n    ", ""), "m.yaml:7: regions[1] = (no kind): missing field `kind`"),
-            (YAML.replace("radius: 1", "radius: -1"), "m.yaml:7: regions[1].radius = -1: must be positive"),
-            (YAML.replace("b: 1,", "b: .nan,"), "m.yaml:6: regions[0].b = NaN: must be a finite number"),
+            (YAML.replace("kind: disk\n    ", ""), "m.yaml:7: regions[1] = (no kind): missing field `kind`".into()),
+            (YAML.replace("radius: 1", "radius: -1"), "m.yaml:7: regions[1].radius = -1: must be positive".into()),
+            (YAML.replace("b: 1,", "b: .nan,"), "m.yaml:6: regions[0].b = NaN: must be a finite number".into()),
             (
                 YAML.replace("radius: 1", "radius: 1\n    r: 2"),
-                "m.yaml:7: regions[1] = disk: unknown field `r`, expected `center` or `radius`",
+                "m.yaml:7: regions[1] = disk: unknown field `r`, expected `center` or `radius`".into(),
             ),
             (
                 YAML.replace("[2, 4, 0]}", "[2, 4, 1], dim: 3}"),
-                "m.yaml:10: regions[2].kind = point: a 3-D region in a 2-D instance (set dim to 3)",
+                "m.yaml:10: regions[2].kind = point: a 3-D region in a 2-D instance (set dim to 3)".into(),
             ),
         ];
+        assert!(unknown_kind("blob").starts_with("unknown variant `blob`, expected one of `ellipse`, `disk`, `point`"));
         assert_errors(yaml, &cases);
         let doc = "{\"name\": \"a\", \"dim\": 2, \"regions\": [\n  {\"kind\": \"disk\", \"center\": [0, 0], \"radius\": 1},\n  \
                    {\"kind\": \"ellipse\", \"center\": [0, 0], \"a\": 1}\n]}";
@@ -379,12 +398,15 @@ regions:
         let cases = [
             (
                 text.replacen("- kind: disk", "- kind: blob", 1),
-                "mixed.yaml:13: regions[3] = blob: unknown variant `blob`, expected one of `ellipse`, `disk`, `point`",
+                format!("mixed.yaml:13: regions[3] = blob: {}", unknown_kind("blob")),
             ),
-            (text.replacen("radius: 1.0", "radius: -1", 1), "mixed.yaml:12: regions[2].radius = -1: must be positive"),
+            (
+                text.replacen("radius: 1.0", "radius: -1", 1),
+                "mixed.yaml:12: regions[2].radius = -1: must be positive".into(),
+            ),
             (
                 text.replacen("depot: 4", "depot: 5", 1),
-                "mixed.yaml:5: depot = 5: must be the index of a region (0 to 4)",
+                "mixed.yaml:5: depot = 5: must be the index of a region (0 to 4)".into(),
             ),
         ];
         assert_errors(|t| parse_instance_yaml(t, "mixed.yaml"), &cases);

@@ -18,7 +18,7 @@ mod probe;
 mod text;
 
 pub use gentilini::{parse_gentilini, parse_gentilini_optima, read_gentilini, read_gentilini_optima, GentiliniOptimum};
-pub use instance::{parse_instance_json, parse_instance_yaml, write_instance_json};
+pub use instance::{instance_to_json, parse_instance_json, parse_instance_yaml, write_instance_json};
 pub use mennell::{parse_mennell, parse_mennell_best_known, read_mennell, read_mennell_best_known, MennellBestKnown};
 
 use crate::geometry::{validate_all, Region, Shape};
@@ -199,13 +199,17 @@ pub(crate) fn insert_unique<T>(
 /// Asserts that `parse` fails on every input of `cases` with exactly the message given; lists every
 /// mismatch at once.
 #[cfg(test)]
-pub(crate) fn assert_errors<T: std::fmt::Debug, S: AsRef<str>>(parse: impl Fn(&str) -> Result<T>, cases: &[(S, &str)]) {
+pub(crate) fn assert_errors<T: std::fmt::Debug, S: AsRef<str>, W: AsRef<str>>(
+    parse: impl Fn(&str) -> Result<T>,
+    cases: &[(S, W)],
+) {
     let wrong: Vec<String> = cases
         .iter()
         .filter_map(|(input, want)| {
-            let got = parse(input.as_ref()).map_err(|e| e.to_string());
+            let (input, want) = (input.as_ref(), want.as_ref());
+            let got = parse(input).map_err(|e| e.to_string());
             (got.as_ref().err().map(String::as_str) != Some(want))
-                .then(|| format!("input {:?}\n  want {want}\n  got  {got:?}", input.as_ref()))
+                .then(|| format!("input {input:?}\n  want {want}\n  got  {got:?}"))
         })
         .collect();
     assert!(wrong.is_empty(), "{} of {} cases wrong:\n{}", wrong.len(), cases.len(), wrong.join("\n"));

@@ -2,12 +2,17 @@
 
 use pyo3::prelude::*;
 
+mod conversions;
 mod errors;
+mod io;
+mod tspn;
 
 /// The compiled core of the `racingline` Python package.
 #[pymodule]
 fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("__version__", racingline::VERSION)?;
     errors::register(m)?;
+    tspn::register(m)?;
+    io::register(m)?;
     Ok(())
 }

@@ -1,0 +1,124 @@
+"""The ``racingline`` command line: ``racingline tspn solve|bench``, ``racingline demo`` (and ``racingline robot``
+when the robot bindings are installed).
+
+Bad input gives one line on stderr, ``racingline: error: <file>:<line>: <field> = <value>: <reason>``, and exit
+code 2; Ctrl-C during a solve prints the best tour so far and exits with 130. Never a traceback.
+"""
+
+from __future__ import annotations
+
+import argparse
+import importlib
+import importlib.util
+import logging
+import sys
+from typing import Any, List, Optional, Sequence
+
+from ._common import EXIT_BAD_INPUT, EXIT_INTERRUPTED, CliError
+
+__all__ = ["main", "build_parser"]
+
+log = logging.getLogger("racingline")
+
+#: Sub-command modules, each with ``add_parser(subparsers)``; optional ones are skipped when absent.
+COMMANDS = ("tspn", "demo")
+OPTIONAL_COMMANDS = ("robot",)
+
+
+def _version() -> str:
+    try:
+        from .. import __version__
+
+        return __version__
+    except ImportError:  # pragma: no cover - broken installation
+        return "unknown"
+
+
+def _command_modules(sub: Any) -> List[Any]:
+    mods = [importlib.import_module(f"{__name__}.{name}") for name in COMMANDS]
+    for name in OPTIONAL_COMMANDS:
+        full = f"{__name__}.{name}"
+        if importlib.util.find_spec(full) is None:
+            continue
+        try:
+            mods.append(importlib.import_module(full))
+        except Exception as e:  # the module is there but its bindings are not built: say so when it is used
+            _unavailable(sub, name, e)
+    return mods
+
+
+def _unavailable(sub: Any, name: str, error: BaseException) -> None:
+    def fail(args: argparse.Namespace) -> int:
+        raise CliError(f"the {name} commands are unavailable in this installation: {_one_line(error)}")
+
+    p = sub.add_parser(name, help=f"({name} commands unavailable in this installation)")
+    p.add_argument("args", nargs=argparse.REMAINDER)
+    p.set_defaults(func=fail)
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """The argument parser with every available sub-command."""
+    parser = argparse.ArgumentParser(
+        prog="racingline",
+        description="Robot trajectory optimisation for relaxed effective tasks (TSP with neighbourhoods).",
+    )
+    parser.add_argument("--version", action="version", version=f"racingline {_version()}")
+    parser.add_argument("-v", "--verbose", action="count", default=0, help="log progress (-vv: debug)")
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND")
+    for mod in _command_modules(sub):
+        mod.add_parser(sub)
+    return parser
+
+
+def _one_line(e: BaseException) -> str:
+    msg = " ".join(str(e).split())
+    return msg or type(e).__name__
+
+
+def _os_error(e: OSError) -> str:
+    if e.filename is not None and e.strerror:
+        return f"{e.filename}: {e.strerror}"
+    return _one_line(e)
+
+
+def main(argv: Optional[Sequence[str]] = None) -> int:
+    """Runs the CLI with ``argv`` (default ``sys.argv[1:]``) and returns the exit code."""
+    from .._core import RacinglineError
+
+    parser = build_parser()
+    try:
+        args = parser.parse_args(argv)
+    except SystemExit as e:  # argparse: --help, --version (0) or a usage error (2)
+        return e.code if isinstance(e.code, int) else EXIT_BAD_INPUT
+    if not getattr(args, "func", None):
+        parser.print_usage(sys.stderr)
+        print("racingline: error: a command is required (see racingline --help)", file=sys.stderr)
+        return EXIT_BAD_INPUT
+
+    handler = logging.StreamHandler(sys.stderr)
+    handler.setFormatter(logging.Formatter("racingline: %(message)s"))
+    level = logging.WARNING if args.verbose == 0 else logging.INFO if args.verbose == 1 else logging.DEBUG
+    old_level = log.level
+    log.addHandler(handler)
+    log.setLevel(level)
+    try:
+        return int(args.func(args) or 0)
+    except CliError as e:
+        print(f"racingline: error: {_one_line(e)}", file=sys.stderr)
+        return e.code
+    except RacinglineError as e:
+        print(f"racingline: error: {_one_line(e)}", file=sys.stderr)
+        return EXIT_BAD_INPUT
+    except OSError as e:
+        print(f"racingline: error: {_os_error(e)}", file=sys.stderr)
+        return EXIT_BAD_INPUT
+    except KeyboardInterrupt:
+        print("racingline: interrupted", file=sys.stderr)
+        return EXIT_INTERRUPTED
+    finally:
+        log.removeHandler(handler)
+        log.setLevel(old_level)
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())

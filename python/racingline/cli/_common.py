@@ -1,0 +1,83 @@
+"""Helpers shared by the sub-commands: the one-line error, atomic file writes, number formats."""
+
+from __future__ import annotations
+
+import argparse
+import math
+import os
+import tempfile
+from pathlib import Path
+from typing import Union
+
+#: Exit codes of the CLI.
+EXIT_OK, EXIT_FAILED, EXIT_BAD_INPUT, EXIT_INTERRUPTED = 0, 1, 2, 130
+
+
+class CliError(Exception):
+    """An error the CLI reports as one line ``racingline: error: <message>`` with exit code ``code``."""
+
+    def __init__(self, message: str, code: int = EXIT_BAD_INPUT) -> None:
+        super().__init__(message)
+        self.code = code
+
+
+def atomic_write(path: Union[str, "os.PathLike[str]"], text: str) -> Path:
+    """Writes ``text`` to ``path`` through a temporary file in the same directory and ``os.replace``,
+    so a reader never sees a half-written file."""
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+    try:
+        with os.fdopen(fd, "w", encoding="utf-8", newline="") as f:
+            f.write(text)
+        os.replace(tmp, path)
+    except BaseException:
+        try:
+            os.unlink(tmp)
+        except OSError:
+            pass
+        raise
+    return path
+
+
+def fmt_seconds(s: float) -> str:
+    """A duration for people: ``0.84 ms``, ``12.3 s``."""
+    return f"{s * 1e3:.3g} ms" if s < 1.0 else f"{s:.3g} s"
+
+
+def deviation_pct(length: float, reference: float) -> float:
+    """Deviation of a tour length from a reference length, in percent."""
+    return 100.0 * (length - reference) / reference
+
+
+def positive_float(text: str) -> float:
+    """argparse type: a finite number > 0."""
+    try:
+        x = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not a number") from None
+    if not (math.isfinite(x) and x > 0):
+        raise argparse.ArgumentTypeError(f"{text} must be a positive number")
+    return x
+
+
+def non_negative_int(text: str) -> int:
+    """argparse type: an integer >= 0."""
+    try:
+        i = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not an integer") from None
+    if i < 0:
+        raise argparse.ArgumentTypeError(f"{text} must not be negative")
+    return i
+
+
+def add_solver_options(p: argparse.ArgumentParser) -> None:
+    """The accuracy, seed and time options shared by ``solve`` and ``bench``."""
+    p.add_argument("--eps", type=positive_float, metavar="E",
+                   help="accuracy on tour length, absolute (default 1e-4 x bounding-box diagonal)")
+    p.add_argument("--mu", type=positive_float, metavar="M",
+                   help="accuracy of point placement, absolute (default 1e-4 x bounding-box diagonal)")
+    p.add_argument("--seed", type=non_negative_int, default=0, metavar="S", help="random seed (default 0)")
+    p.add_argument("--time-limit", type=positive_float, metavar="SEC",
+                   help="wall-clock limit per solve; the best tour so far is returned")

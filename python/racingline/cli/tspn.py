@@ -1,0 +1,108 @@
+"""``racingline tspn solve`` and ``racingline tspn bench``: the TSP with neighbourhoods from the command line."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import logging
+import sys
+from pathlib import Path
+from typing import Any, Dict, List
+
+import numpy as np
+
+from ..tspn import DEFAULT_ALGORITHM, Instance, TspnResult, algorithm_name, read_instance, solve
+from ._common import EXIT_FAILED, EXIT_INTERRUPTED, EXIT_OK, CliError, add_solver_options, deviation_pct, fmt_seconds
+
+log = logging.getLogger("racingline")
+
+PLOT_SUFFIXES = (".png", ".svg", ".pdf")
+
+
+def add_parser(subparsers: Any) -> None:
+    """Registers ``tspn solve`` and ``tspn bench``."""
+    from . import bench
+
+    tspn = subparsers.add_parser("tspn", help="TSP with neighbourhoods: solve an instance, run the benchmarks",
+                                 description="TSP with neighbourhoods (Chapter 4 of the dissertation).")
+    sub = tspn.add_subparsers(dest="tspn_command", metavar="COMMAND")
+
+    p = sub.add_parser("solve", help="solve one instance file",
+                       description="Solve an instance (.dat Gentilini, .cetsp Mennell, .json/.yaml racingline).")
+    p.add_argument("instance", metavar="INSTANCE", help="instance file")
+    p.add_argument("--algorithm", "-a", default=DEFAULT_ALGORITHM, metavar="NAME",
+                   help=f"algorithm, e.g. cih, cih+2impr, rand+c3opt, tsp-tpp (default {DEFAULT_ALGORITHM})")
+    add_solver_options(p)
+    p.add_argument("--json", action="store_true", help="print one JSON object with the tour")
+    p.add_argument("--plot", metavar="FILE", help="write a picture of the tour (.png, .svg or .pdf)")
+    p.set_defaults(func=run_solve)
+
+    bench.add_parser(sub)
+
+
+def tour_points(result: TspnResult, dim: int) -> List[List[float]]:
+    """The tour's points as lists of ``dim`` coordinates (2-D instances drop z, 3-D ones get z = 0 if absent)."""
+    pts = np.asarray(result.points, dtype=float)
+    if pts.shape[1] < dim:
+        pts = np.hstack([pts, np.zeros((len(pts), dim - pts.shape[1]))])
+    return pts[:, :dim].tolist()
+
+
+def solution_json(inst: Instance, result: TspnResult) -> Dict[str, Any]:
+    """The JSON object of ``tspn solve --json`` (issue 2, section 4)."""
+    return {
+        "instance": inst.name,
+        "algorithm": result.algorithm,
+        "length": result.length,
+        "seconds": result.seconds,
+        "order": [int(i) for i in result.order],
+        "points": tour_points(result, inst.dim),
+    }
+
+
+def run_solve(args: argparse.Namespace) -> int:
+    algorithm = algorithm_name(args.algorithm)
+    if args.plot and Path(args.plot).suffix.lower() not in PLOT_SUFFIXES:
+        raise CliError(f"--plot {args.plot}: unknown picture format; use a file name ending in "
+                       + ", ".join(PLOT_SUFFIXES))
+    if not Path(args.instance).is_file():
+        raise CliError(f"{args.instance}: no such file")
+    inst = read_instance(args.instance)
+    log.info("solving %s (%d regions) with %s; Ctrl-C returns the best tour so far", inst.name, len(inst), algorithm)
+    result = solve(inst, algorithm, eps=args.eps, mu=args.mu, seed=args.seed, time_limit=args.time_limit)
+    problem = result.verify(inst)
+
+    if args.json:
+        print(json.dumps(solution_json(inst, result)))
+    else:
+        print(f"instance   {inst.name} ({len(inst)} regions, {inst.dim}-D, {inst.format})")
+        print(f"algorithm  {result.algorithm}")
+        line = f"length     {result.length:.6f}"
+        if inst.reference:
+            line += f"  (reference {inst.reference:g}: {deviation_pct(result.length, inst.reference):+.3f} %)"
+        print(line)
+        print(f"time       {fmt_seconds(result.seconds)}")
+        print(f"status     {result.status}")
+        print(f"feasible   {'yes' if problem is None else 'NO: ' + problem} (independent check)")
+    if args.plot:
+        write_plot(args.plot, inst, result)
+        if not args.json:
+            print(f"picture    {args.plot}")
+    sys.stdout.flush()
+    if result.interrupted:
+        print("racingline: interrupted (Ctrl-C): the output is the best tour found so far", file=sys.stderr)
+        return EXIT_INTERRUPTED
+    if problem is not None:
+        print(f"racingline: error: the tour failed the independent feasibility check: {problem}", file=sys.stderr)
+        return EXIT_FAILED
+    return EXIT_OK
+
+
+def write_plot(path: str, inst: Instance, result: TspnResult) -> None:
+    """Writes the tour picture; a missing matplotlib is a one-line error."""
+    try:
+        from ..plot import save_tour_plot
+
+        save_tour_plot(path, inst, result, title=f"{inst.name}: {result.algorithm}, length {result.length:.3f}")
+    except ImportError as e:
+        raise CliError(str(e)) from None

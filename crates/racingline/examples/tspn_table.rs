@@ -69,6 +69,7 @@ fn main() {
             let feasible = verify_tour(&inst.regions, &r.order, &r.points, r.length);
             let d: Vec<f64> = refs.iter().map(|v| 100.0 * (r.length - v) / v).collect();
             let ds: Vec<String> = d.iter().map(|x| format!("{x:8.3}%")).collect();
+            if std::env::var("COUNTS").is_ok() { eprintln!("{:?}", r.counts); }
             println!(
                 "{alg:14} {name:20} n={:4} len {:10.4} dev {} t {:10.4} s {:?} {}",
                 inst.regions.len(),

@@ -378,7 +378,7 @@ mod tests {
         let q = e.constrict(&a, &b, &e.center(), 1e-12);
         assert!(e.contains(&q, 1e-9));
         let best = (0..200_000)
-            .map(|k| detour(&a, &e.at(2.0 * PI * k as f64 / 200_000.0), &b))
+            .map(|k| detour(&a, &e.conic().at(2.0 * PI * k as f64 / 200_000.0), &b))
             .fold(f64::INFINITY, f64::min);
         assert!(detour(&a, &q, &b) <= best + 1e-9, "{} vs {}", detour(&a, &q, &b), best);
     }

@@ -70,7 +70,7 @@ impl Disk {
             let (au, bu) = (ax * cs + ay * sn, bx * cs + by * sn);
             let g1 = -r * (aup / da + bup / db);
             let g2 = -r * (-au / da + r * aup * aup / (da * da * da) - bu / db + r * bup * bup / (db * db * db));
-            if !(g2 > 0.0) {
+            if g2.is_nan() || g2 <= 0.0 {
                 return None;
             }
             let step = g1 / g2;

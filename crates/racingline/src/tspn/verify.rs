@@ -22,12 +22,13 @@ pub fn verify_tour<R: Region>(regions: &[R], order: &[usize], points: &[Point], 
     for (i, (&r, p)) in order.iter().zip(points).enumerate() {
         let tol = feasibility_tolerance(p);
         let d = regions[r].distance(p);
-        if !(d <= tol) {
+        if d.is_nan() || d > tol {
             return Err(format!("point {i} ({p:?}) is {d:e} outside region {r} (tolerance {tol:e})"));
         }
     }
     let l = closed_length(points);
-    if !((l - length).abs() <= 1e-9 * l.max(1.0)) {
+    let diff = (l - length).abs();
+    if diff.is_nan() || diff > 1e-9 * l.max(1.0) {
         return Err(format!("reported length {length} differs from recomputed {l}"));
     }
     Ok(())

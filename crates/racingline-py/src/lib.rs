@@ -5,6 +5,7 @@ use pyo3::prelude::*;
 mod conversions;
 mod errors;
 mod io;
+mod robot;
 mod tspn;
 
 /// The compiled core of the `racingline` Python package.
@@ -14,5 +15,6 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     errors::register(m)?;
     tspn::register(m)?;
     io::register(m)?;
+    robot::register(m)?;
     Ok(())
 }

@@ -4,19 +4,7 @@
 use super::*;
 use crate::kinematics::{preset, rotation_angle};
 
-const KR30: &str = "\
-name: KUKA KR 30 L16
-angle_unit: deg
-opw: {a1: 0.350, a2: -0.145, b: 0.0, c1: 0.815, c2: 1.200, c3: 1.545, c4: 0.158}
-offsets: [0, -90, 0, 0, 0, 0]
-sign_corrections: [-1, 1, 1, -1, 1, -1]
-flange: kuka
-joint_limits:
-  min: [-185, -135, -120, -350, -130, -350]
-  max: [185, 35, 158, 350, 130, 350]
-max_velocity: [1.74, 1.39, 1.39, 4.01, 2.87, 4.34]
-max_acceleration: [4.36, 4.36, 4.36, 8.72, 8.72, 17.45]
-";
+const KR30: &str = include_str!("../../tests/data/kr30l16.yaml");
 
 fn parse(text: &str) -> Result<Robot> {
     Robot::from_yaml_str(text, "kr.yaml", "kr")
@@ -37,7 +25,6 @@ fn same_fk(a: &Robot, b: &Robot, tol: f64) {
 #[test]
 fn racingline_file_matches_the_preset_geometry_and_limits() {
     let text = KR30.replace("angle_unit: deg", "angle_unit: deg  # comment");
-    let text = text.replace("max_velocity: [1.74, 1.39, 1.39, 4.01, 2.87, 4.34]", "max_velocity: [99.7, 79.6, 79.6, 229.8, 164.4, 248.7]");
     let r = parse(&text).unwrap();
     let p = preset("kr30l16").unwrap();
     same_fk(&r, &p, 1e-14);
@@ -111,7 +98,7 @@ fn missing_field() {
         "kr.yaml:3: opw.c4 = (missing): required field is missing"
     );
     assert_eq!(
-        err(&KR30.replace("max_velocity: [1.74, 1.39, 1.39, 4.01, 2.87, 4.34]\n", "")),
+        err(&KR30.replace("max_velocity: [99.7, 79.6, 79.6, 229.8, 164.4, 248.7]\n", "")),
         "kr.yaml:0: max_velocity = (missing): required field is missing"
     );
     assert_eq!(
@@ -143,11 +130,11 @@ fn min_greater_than_max() {
 #[test]
 fn non_positive_velocity_and_acceleration() {
     assert_eq!(
-        err(&KR30.replace("4.01, 2.87, 4.34]", "0, 2.87, 4.34]")),
+        err(&KR30.replace("229.8, 164.4, 248.7]", "0, 164.4, 248.7]")),
         "kr.yaml:10: max_velocity[3] = 0: must be positive and finite"
     );
     assert_eq!(
-        err(&KR30.replace("[4.36, 4.36, 4.36,", "[4.36, -1, 4.36,")),
+        err(&KR30.replace("[249.8, 249.8, 249.8,", "[249.8, -1, 249.8,")),
         "kr.yaml:11: max_acceleration[1] = -1: must be positive and finite"
     );
 }

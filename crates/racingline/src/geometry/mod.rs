@@ -8,13 +8,30 @@
 //! Points are 3-D ([`Point`]); a 2-D instance lives in the plane z = 0 and reports `dim() == 2`.
 //! All lengths are in the instance's unit (metres for robot cells).
 
+mod arc;
+mod box_region;
+mod contour;
+mod curve;
 mod disk;
 mod ellipse;
+mod ellipsoid;
+pub mod frame;
+pub(crate) mod minimise;
+mod planar;
 mod point;
+mod polygon;
+mod sphere;
 
+pub use box_region::BoxRegion;
+pub use contour::{Contour, Curve};
 pub use disk::Disk;
 pub use ellipse::Ellipse;
+pub use ellipsoid::Ellipsoid;
+pub use frame::{Frame, Rotation, RotationSpec};
+pub use planar::{PlaneRegion, Planar};
 pub use point::PointRegion;
+pub use polygon::Polygon;
+pub use sphere::Sphere;
 
 use serde::{Deserialize, Serialize};
 
@@ -97,6 +114,19 @@ pub enum Shape {
     Disk(Disk),
     /// A single point (a radius-0 region, e.g. a depot).
     Point(PointRegion),
+    /// A filled convex polygon in the plane z = 0 (either orientation; stored counter-clockwise).
+    Polygon(Polygon),
+    /// A closed curve — polyline, circle, rounded rectangle or stadium — entered at any of its points (a
+    /// closed-contour task); in z = 0 or placed in 3-D by a frame.
+    Contour(Contour),
+    /// A solid sphere in 3-D.
+    Sphere(Sphere),
+    /// A solid axis-aligned box in 3-D, given by its min and max corners.
+    Box(BoxRegion),
+    /// A solid ellipsoid in 3-D, optionally rotated.
+    Ellipsoid(Ellipsoid),
+    /// A planar region (ellipse, disk or polygon) in the local x-y plane of a frame in 3-D.
+    Planar(Planar),
 }
 
 macro_rules! dispatch {
@@ -105,6 +135,12 @@ macro_rules! dispatch {
             Shape::Ellipse($r) => $e,
             Shape::Disk($r) => $e,
             Shape::Point($r) => $e,
+            Shape::Polygon($r) => $e,
+            Shape::Contour($r) => $e,
+            Shape::Sphere($r) => $e,
+            Shape::Box($r) => $e,
+            Shape::Ellipsoid($r) => $e,
+            Shape::Planar($r) => $e,
         }
     };
 }

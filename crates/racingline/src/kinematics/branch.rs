@@ -17,6 +17,23 @@ use std::fmt;
 
 use super::{Joints, OpwParameters};
 
+/// The lengths and angles the branch tests need, computed once per robot.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct ArmShape {
+    a1: f64,
+    c2: f64,
+    /// `atan2(a2, c3)`: angle of the wrist centre seen from axis 3.
+    psi3: f64,
+    /// `hypot(a2, c3)`: distance from axis 3 to the wrist centre.
+    kappa: f64,
+}
+
+impl ArmShape {
+    pub(crate) fn new(opw: &OpwParameters) -> Self {
+        ArmShape { a1: opw.a1, c2: opw.c2, psi3: opw.a2.atan2(opw.c3), kappa: opw.a2.hypot(opw.c3) }
+    }
+}
+
 /// Side of axis 1 the wrist centre is on.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub enum Shoulder {
@@ -56,11 +73,10 @@ pub struct Branch {
 }
 
 impl Branch {
-    /// The branch of the model angles `theta` (radians) of an arm with geometry `opw`.
-    pub(crate) fn of_model_angles(theta: &Joints, opw: &OpwParameters) -> Branch {
-        let psi3 = opw.a2.atan2(opw.c3);
-        let kappa = opw.a2.hypot(opw.c3);
-        let reach = opw.c2 * theta[1].sin() + kappa * (theta[1] + theta[2] + psi3).sin() + opw.a1;
+    /// The branch of the model angles `theta` (radians) of an arm with geometry `arm`.
+    pub(crate) fn of_model_angles(theta: &Joints, arm: &ArmShape) -> Branch {
+        let psi3 = arm.psi3;
+        let reach = arm.c2 * theta[1].sin() + arm.kappa * (theta[1] + theta[2] + psi3).sin() + arm.a1;
         Branch {
             shoulder: if reach >= 0.0 { Shoulder::Front } else { Shoulder::Back },
             elbow: if (theta[2] + psi3).sin() >= 0.0 { Elbow::Up } else { Elbow::Down },

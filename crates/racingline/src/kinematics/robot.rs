@@ -5,7 +5,7 @@ use std::f64::consts::{PI, TAU};
 
 use nalgebra::{Isometry3, Quaternion, Translation3, UnitQuaternion, Vector3};
 
-use super::branch::Branch;
+use super::branch::{ArmShape, Branch};
 use super::metrics::{self, Metric};
 use super::opw::OpwSolver;
 use super::Joints;
@@ -98,6 +98,7 @@ pub const IK_ROTATION_TOLERANCE: f64 = 1e-10;
 pub struct Robot {
     spec: RobotSpec,
     solver: OpwSolver,
+    arm: ArmShape,
     /// `tool0` → TCP.
     tool0_tcp: Isometry3<f64>,
     /// TCP → `tool0`.
@@ -113,6 +114,7 @@ impl Robot {
         let tool0_tcp = spec.flange.in_tool0() * spec.tool;
         Ok(Robot {
             solver,
+            arm: ArmShape::new(&spec.opw),
             tool0_tcp,
             tcp_tool0: tool0_tcp.inverse(),
             base_inverse: spec.base.inverse(),
@@ -230,7 +232,7 @@ impl Robot {
     pub fn branch(&self, q: &Joints) -> Branch {
         let s = &self.spec;
         let theta = std::array::from_fn(|i| q[i] * f64::from(s.sign_corrections[i]) - s.offsets[i]);
-        Branch::of_model_angles(&theta, &s.opw)
+        Branch::of_model_angles(&theta, &self.arm)
     }
 
     /// Euclidean joint distance, rad (Section 7.2).

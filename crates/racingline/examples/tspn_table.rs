@@ -71,7 +71,7 @@ fn main() {
             let ds: Vec<String> = d.iter().map(|x| format!("{x:8.3}%")).collect();
             if std::env::var("COUNTS").is_ok() { eprintln!("{:?}", r.counts); }
             println!(
-                "{alg:14} {name:20} n={:4} len {:10.4} dev {} t {:10.4} s {:?} {}",
+                "{alg:14} {name:20} n={:4} len {:10.4} dev {} t {:12.6} s {:?} {}",
                 inst.regions.len(),
                 r.length,
                 ds.join(" "),

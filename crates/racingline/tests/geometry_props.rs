@@ -333,12 +333,11 @@ fn every_kind_round_trips_through_json() {
     }
 }
 
-/// Two cases the property tests found in the ellipse/disk constriction (`ellipse.rs`, `Conic`), kept
-/// here for its owner: the boundary search walks downhill from one start (the better of the current
-/// point's and the near side's parameter) and can stop in a local minimum when the detour has two on the
-/// boundary. The second one reaches the same code through a `planar` disk. Run with `--ignored`.
+/// Two cases the property tests found in the ellipse/disk constriction (`ellipse.rs`, `Conic`): with a
+/// neighbour off the plane the detour can have two local minima on the boundary, and a descent from one
+/// start stopped in the wrong one. The second case reaches the same code through a `planar` disk.
+/// Regression test for the multi-start (coarse boundary sample) in `Conic::constrict_boundary`.
 #[test]
-#[ignore = "known: Conic::constrict_boundary can stop in a local minimum (ellipse.rs)"]
 fn conic_boundary_search_local_minimum() {
     let ellipse = Shape::Ellipse(Ellipse::rotated(0.0, 0.0, 0.2, 2.4187173560035276, 1.7575658234012852));
     let probe = Probe {

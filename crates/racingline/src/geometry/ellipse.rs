@@ -233,12 +233,23 @@ impl Conic {
             }
             near = q;
         }
-        self.constrict_boundary(a, b, current, &near, mu)
+        self.constrict_boundary(a, b, current, &near, !on_plane, mu)
     }
 
     /// Minimise `g(t)` over the boundary, starting from the better of the current point's parameter and the
     /// near-side direction.
-    fn constrict_boundary(&self, a: &Point, b: &Point, current: &Point, near: &Point, mu: f64) -> Point {
+    ///
+    /// With neighbours off the plane the detour can have two local minima on the boundary: then a coarse
+    /// sample of the boundary (`multimodal`) supplies a third start, and the best start is descended.
+    fn constrict_boundary(
+        &self,
+        a: &Point,
+        b: &Point,
+        current: &Point,
+        near: &Point,
+        multimodal: bool,
+        mu: f64,
+    ) -> Point {
         let param = |p: &Point| {
             let (s, t) = self.scaled(p);
             if s * s + t * t < 1e-24 {
@@ -257,9 +268,23 @@ impl Conic {
         };
         let t_near = param(near).unwrap_or(0.0);
         let mut t0 = t_near;
+        let mut g0 = g(t_near);
         if let Some(tc) = param(current) {
-            if g(tc) < g(t_near) {
+            let gc = g(tc);
+            if gc < g0 {
                 t0 = tc;
+                g0 = gc;
+            }
+        }
+        if multimodal {
+            const SAMPLES: usize = 24;
+            for k in 0..SAMPLES {
+                let t = 2.0 * PI * k as f64 / SAMPLES as f64;
+                let gt = g(t);
+                if gt < g0 {
+                    t0 = t;
+                    g0 = gt;
+                }
             }
         }
         let scale = self.a.max(self.b);

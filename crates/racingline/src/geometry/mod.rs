@@ -93,9 +93,10 @@ pub trait Region {
     /// closed-contour region, around the contour). `None` for regions without a 1-D boundary (volumes).
     fn boundary_point(&self, t: f64) -> Option<Point>;
     /// Point constriction, the step of the Rubber-Band Algorithm: a point `p` of the region that minimises
-    /// `|a - p| + |p - b|`. `current` is the point the region has now (a warm start and a tie-breaker:
-    /// among equally good points the one nearest `current` is preferred); `mu` is the placement accuracy
-    /// (length unit). The result is never worse than `current` by more than the accuracy.
+    /// `|a - p| + |p - b|`. `current` is the point the region has now (a warm start; when the segment
+    /// a–b crosses the region every chord point is optimal and the chord's midpoint is returned, see
+    /// DEVELOPERS.md); `mu` is the placement accuracy (length unit). The result is never worse than
+    /// `current` by more than the accuracy.
     fn constrict(&self, a: &Point, b: &Point, current: &Point, mu: f64) -> Point;
     /// Checks the parameters (finite, positive sizes...).
     fn validate(&self) -> crate::Result<()>;

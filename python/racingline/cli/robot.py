@@ -87,7 +87,7 @@ def run_show(args: argparse.Namespace) -> int:
 def ik_table(robot: Robot, q: np.ndarray, branches: List[str]) -> str:
     """Solutions as a table in degrees, one row per solution."""
     head = f"{'#':>3}  {'branch':<17}" + "".join(f"{j:>10}" for j in JOINTS)
-    rows = [f"{i + 1:>3}  {b:<17}" + "".join(f"{v:>10.4f}" for v in np.degrees(row))
+    rows = [f"{i + 1:>3}  {b:<17}" + "".join(f"{round(v, 4) + 0.0:>10.4f}" for v in np.degrees(row))
             for i, (row, b) in enumerate(zip(q, branches))]
     return "\n".join([head, *rows])
 

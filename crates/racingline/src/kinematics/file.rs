@@ -83,7 +83,9 @@ impl Robot {
     /// This robot in racingline's YAML format, angles in `unit`; [`Robot::from_yaml_str`] reads it back.
     pub fn to_yaml(&self, unit: AngleUnit) -> String {
         let s = self.spec();
-        let a = |x: f64| if unit == AngleUnit::Deg { x.to_degrees() } else { x };
+        // Degrees are rounded to 1e-10 (≈ 2e-12 rad) so that -120° does not print as -119.99999999999999;
+        // radians are written exactly. `+ 0.0` turns -0 into 0.
+        let a = |x: f64| if unit == AngleUnit::Deg { (x.to_degrees() * 1e10).round() / 1e10 + 0.0 } else { x + 0.0 };
         let list = |v: &[f64]| v.iter().map(|x| format!("{x}")).collect::<Vec<_>>().join(", ");
         let angles = |v: &Joints| list(&v.map(a));
         let frame = |iso: &Isometry3<f64>| {

@@ -40,9 +40,10 @@ fn writer_round_trips_in_both_units() {
     let tool = Isometry3::from_parts(Translation3::new(0.0, 0.01, 0.2), UnitQuaternion::from_euler_angles(0.1, 1.2, -0.4));
     let base = Isometry3::from_parts(Translation3::new(1.0, 2.0, 0.0), UnitQuaternion::from_euler_angles(0.0, 0.0, 0.5));
     let robot = preset("kr30l16").unwrap().with_tool(tool).unwrap().with_base(base).unwrap();
-    for unit in [AngleUnit::Deg, AngleUnit::Rad] {
+    // Degrees are written rounded to 1e-10 (≈ 2e-12 rad), radians exactly.
+    for (unit, tol) in [(AngleUnit::Deg, 1e-10), (AngleUnit::Rad, 1e-14)] {
         let back = parse(&robot.to_yaml(unit)).unwrap();
-        same_fk(&robot, &back, 1e-12);
+        same_fk(&robot, &back, tol);
         assert_eq!(back.name(), robot.name());
         assert_eq!(back.spec().flange, FlangeFrame::Kuka);
         assert!((back.spec().max_acceleration[5] - 17.45).abs() < 1e-12);

@@ -29,11 +29,12 @@
 //! used only in the private `opw` module so the rest of racingline never names it. Decision record:
 //! - Kept rather than rewritten: its closed-form solution returns up to eight solutions, handles the
 //!   wrist and shoulder singularities, and is checked by its authors against the C++ `opw_kinematics`.
-//!   Measured here (tests/kinematics.rs, 10 000 random configurations per preset): every solution
-//!   it returns reproduces the pose to better than 1e-9 m and 1e-9 rad, and the generating configuration
-//!   is always among them; IK runs well above 10⁵ calls/s (benchmarks/RESULTS.md). The crate itself accepts
-//!   solutions within 1e-6 of the robot size, so the wrapper re-checks each one by FK and keeps only
-//!   those within [`IK_POSITION_TOLERANCE`] / [`IK_ROTATION_TOLERANCE`].
+//!   Measured here (tests/kinematics.rs, 10 000 random configurations per preset): the worst solution
+//!   reproduces its pose to 1.6e-12 m and 1.4e-12 rad, and the generating configuration is always among
+//!   the solutions (to 8e-12 rad); IK costs 4.2 µs of CPU per call for the KR 30 L16 (2.4 × 10⁵ calls
+//!   per CPU-second, about 3.5 µs of it inside the crate; benchmarks/RESULTS.md) — no reason to rewrite.
+//!   The crate itself accepts solutions within 1e-6 of the robot size, so the wrapper re-checks each one
+//!   by FK and keeps only those within [`IK_POSITION_TOLERANCE`] / [`IK_ROTATION_TOLERANCE`].
 //! - Its lean dependency tree (glam, anyhow, once_cell, rand 0.10) is small. Version 3 works in `glam`, not
 //!   nalgebra, so the two cannot be unified; the wrapper converts at the boundary (a quaternion and a
 //!   vector per call).

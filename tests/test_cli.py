@@ -62,7 +62,7 @@ def test_human_output(capsys):
     code, out, err = run(capsys, "tspn", "solve", DAT, "--algorithm", "cih", "--seed", "1", "--eps", "0.01")
     assert code == 0 and err == ""
     assert "tspn2DE5_1 (5 regions, 2-D, gentilini)" in out
-    for word in ("length", "time", "status     converged", "feasible   yes"):
+    for word in ("known optimum 191.255: deviation", "time", "status     converged", "feasible   yes"):
         assert word in out
 
 

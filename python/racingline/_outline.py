@@ -126,6 +126,9 @@ OUTLINES: Dict[str, Outline] = {
     "planar": _planar,
 }
 
+#: Kinds that live in 3-D (a contour is 3-D when it has a frame).
+SPATIAL_KINDS = frozenset({"sphere", "box", "ellipsoid", "planar"})
+
 #: Kinds whose region is the curve itself (drawn as a line, not filled).
 CURVE_KINDS = frozenset({"contour"})
 

@@ -11,7 +11,7 @@ from typing import Any, Dict, Optional
 
 import numpy as np
 
-from ._outline import CURVE_KINDS, outline
+from ._outline import CURVE_KINDS, SPATIAL_KINDS, outline
 from .geometry import to_dict
 
 __all__ = ["plot_tour", "save_tour_plot", "region_outline"]
@@ -78,9 +78,8 @@ def plot_tour(
 
     if ax is None:
         ax = Figure(figsize=(6.4, 6.4)).add_subplot()
-    items = getattr(regions, "regions", regions)
-    for r in items:
-        d = to_dict(r)
+    dicts = [to_dict(r) for r in getattr(regions, "regions", regions)]
+    for d in dicts:
         line = outline(d)
         if line is not None and len(line) > 2:
             curve = d.get("kind") in CURVE_KINDS
@@ -99,7 +98,9 @@ def plot_tour(
                 ax.annotate(str(i), (x, y), textcoords="offset points", xytext=(4, 4), fontsize=7)
     ax.set_aspect("equal", adjustable="datalim")
     ax.autoscale_view()
-    ax.set_xlabel("x")
+    spatial = (result is not None and np.asarray(result.points).shape[1] == 3) or any(
+        d.get("kind") in SPATIAL_KINDS or d.get("dim") == 3 or "frame" in d for d in dicts)
+    ax.set_xlabel("x (3-D, projected onto the x-y plane)" if spatial else "x")
     ax.set_ylabel("y")
     if title:
         ax.set_title(title)

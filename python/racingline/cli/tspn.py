@@ -7,11 +7,13 @@ import json
 import logging
 import sys
 from pathlib import Path
-from typing import Any, Dict, List
+from typing import Any, Dict, List, Optional, Tuple
 
 import numpy as np
 
+from .._core import RacinglineError
 from ..tspn import DEFAULT_ALGORITHM, Instance, TspnResult, algorithm_name, read_instance, solve
+from ..tspn import read_gentilini_optima, read_mennell_best_known
 from ._common import EXIT_FAILED, EXIT_INTERRUPTED, EXIT_OK, CliError, add_solver_options, deviation_pct, fmt_seconds
 
 log = logging.getLogger("racingline")
@@ -78,8 +80,9 @@ def run_solve(args: argparse.Namespace) -> int:
         print(f"instance   {inst.name} ({len(inst)} regions, {inst.dim}-D, {inst.format})")
         print(f"algorithm  {result.algorithm}")
         line = f"length     {result.length:.6f}"
-        if inst.reference:
-            line += f"  (reference {inst.reference:g}: {deviation_pct(result.length, inst.reference):+.3f} %)"
+        ref = reference_of(inst, Path(args.instance))
+        if ref is not None:
+            line += f"  ({ref[0]} {ref[1]:g}: deviation {deviation_pct(result.length, ref[1]):+.3f} %)"
         print(line)
         print(f"time       {fmt_seconds(result.seconds)}")
         print(f"status     {result.status}")
@@ -96,6 +99,21 @@ def run_solve(args: argparse.Namespace) -> int:
         print(f"racingline: error: the tour failed the independent feasibility check: {problem}", file=sys.stderr)
         return EXIT_FAILED
     return EXIT_OK
+
+
+def reference_of(inst: Instance, path: Path) -> Optional[Tuple[str, float]]:
+    """The instance's reference length: its own, else the benchmark table beside the file (Gentilini's
+    optimum in optima.csv, Mennell's best known value in best_known.csv)."""
+    if inst.reference is not None:
+        return "reference", inst.reference
+    try:
+        if inst.format == "gentilini" and (path.parent / "optima.csv").is_file():
+            return "known optimum", read_gentilini_optima(path.parent / "optima.csv")[inst.name]
+        if inst.format == "mennell" and (path.parent / "best_known.csv").is_file():
+            return "best known", read_mennell_best_known(path.parent / "best_known.csv")[inst.name]["best_known_value"]
+    except (KeyError, RacinglineError):
+        pass
+    return None
 
 
 def write_plot(path: str, inst: Instance, result: TspnResult) -> None:

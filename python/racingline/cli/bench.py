@@ -106,9 +106,9 @@ def find_set_dir(bench: BenchSet, explicit: Optional[str]) -> Path:
         for cand in [root / s for s in bench.subdirs] + [root]:
             if (cand / bench.reference_file).is_file() and any(cand.glob(f"*{bench.suffix}")):
                 return cand
-    where = ", ".join(f"{src} {root}" for src, root in roots) or "no benchmarks/instances above the cwd"
-    raise CliError(f"no {bench.name} instances found (looked in {where}); "
-                   f"pass --instances DIR or set {DATA_ENV}")
+    where = ", ".join(f"{src}: {root}" for src, root in roots)
+    where = f"looked in {where}" if where else "no benchmarks/instances above the current directory"
+    raise CliError(f"no {bench.name} instances found ({where}); pass --instances DIR or set {DATA_ENV}")
 
 
 def _natural(name: str) -> List[Any]:

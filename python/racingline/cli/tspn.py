@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import importlib.util
 import json
 import logging
 import sys
@@ -67,6 +68,8 @@ def run_solve(args: argparse.Namespace) -> int:
     if args.plot and Path(args.plot).suffix.lower() not in PLOT_SUFFIXES:
         raise CliError(f"--plot {args.plot}: unknown picture format; use a file name ending in "
                        + ", ".join(PLOT_SUFFIXES))
+    if args.plot and importlib.util.find_spec("matplotlib") is None:
+        raise CliError("--plot needs matplotlib; install it with: pip install 'racingline[plot]'")
     if not Path(args.instance).is_file():
         raise CliError(f"{args.instance}: no such file")
     inst = read_instance(args.instance)

@@ -155,3 +155,13 @@ def test_cli_bad_robot_is_one_line(capsys, tmp_path) -> None:
     assert main(["robot", "ik", str(bad), "--pose", "1", "0", "1", "0", "0", "0"]) == 2
     err = capsys.readouterr().err
     assert err == f"racingline: error: {bad}:10: max_velocity[3] = 0: must be positive and finite\n"
+
+
+def test_robot_is_exported_at_the_top_level():
+    import racingline
+
+    robot = racingline.Robot.preset("kr30l16")
+    q = np.radians([10.0, -80.0, 95.0, 20.0, 30.0, -40.0])
+    solutions = robot.ik(robot.fk(q))
+    assert solutions.shape[1] == 6
+    assert np.min(np.abs(solutions - q).max(axis=1)) < 1e-7

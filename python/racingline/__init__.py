@@ -17,6 +17,7 @@ import logging as _logging
 
 from ._core import FEASIBILITY_RTOL, InfeasibleError, InvalidInputError, RacinglineError
 from ._core import __version__ as __version__
+from .robot import Robot
 from .geometry import Box, Contour, Disk, Ellipse, Ellipsoid, Planar, Point, Polygon, Region, Sphere
 from .tspn import (
     ALGORITHM_NAMES,
@@ -44,6 +45,7 @@ __all__ = [
     "Point",
     "Polygon",
     "Region",
+    "Robot",
     "Sphere",
     "Instance",
     "TspnResult",

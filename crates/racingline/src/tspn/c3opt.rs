@@ -115,6 +115,11 @@ pub fn c3opt<C: Constrict>(
                 break 'restart;
             }
             for j in i + 1..=n - 1 {
+                // One j costs O(n^2) constrictions: poll the budget here so a time limit or Ctrl-C is
+                // honoured within a fraction of a second even on 1000 regions.
+                if budget.expired() {
+                    break 'restart;
+                }
                 // State after the prefix T[0..i): frozen c_0..c_{i-2}, then T[i-1] raw.
                 base.clear();
                 if i >= 2 {

@@ -11,6 +11,7 @@ import argparse
 import importlib
 import importlib.util
 import logging
+import os
 import sys
 from typing import Any, List, Optional, Sequence
 
@@ -109,6 +110,12 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
     except RacinglineError as e:
         print(f"racingline: error: {_one_line(e)}", file=sys.stderr)
         return EXIT_BAD_INPUT
+    except BrokenPipeError:  # the reader of our output went away (`racingline ... | head`): not an error
+        try:
+            sys.stdout = open(os.devnull, "w")  # Python flushes stdout again at exit
+        except OSError:
+            pass
+        return 0
     except OSError as e:
         print(f"racingline: error: {_os_error(e)}", file=sys.stderr)
         return EXIT_BAD_INPUT

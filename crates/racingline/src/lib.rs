@@ -15,11 +15,13 @@
 //!   convex hull), improvements (C3-Opt, 2-/3-Opt, 2-/3-Impr.) and the [`tspn::solve`] driver.
 //! - [`io`]: one reader per instance format (Gentilini `.dat`, Mennell `.cetsp`, racingline JSON/YAML).
 //! - [`kinematics`]: robot models, analytic inverse kinematics, robot-space metrics.
+//! - [`motion`]: motion laws, joint-space cubic splines, C-space trajectories and their jerk cost.
 
 pub mod error;
 pub mod geometry;
 pub mod io;
 pub mod kinematics;
+pub mod motion;
 pub mod tpp;
 pub mod tspn;
 

@@ -22,6 +22,7 @@ pub mod geometry;
 pub mod io;
 pub mod kinematics;
 pub mod motion;
+pub mod smoothed;
 pub mod tpp;
 pub mod tspn;
 

@@ -95,6 +95,8 @@ pub struct LimitCheck {
     amax: Joints,
     /// Maximum |jerk| so far, rad/s³.
     pub max_jerk: f64,
+    /// Sum over samples and joints of jerk⁸ (a smooth companion of the maximum, used to break ties).
+    pub sum8: f64,
     /// Worst violation so far (largest ratio; positions first).
     pub violation: Option<Violation>,
 }
@@ -103,11 +105,12 @@ impl LimitCheck {
     /// A checker for the limits of `robot`.
     pub fn new(robot: &Robot) -> Self {
         let s = robot.spec();
-        LimitCheck { min: s.min, max: s.max, vmax: s.max_velocity, amax: s.max_acceleration, max_jerk: 0.0, violation: None }
+        LimitCheck { min: s.min, max: s.max, vmax: s.max_velocity, amax: s.max_acceleration, max_jerk: 0.0, sum8: 0.0, violation: None }
     }
     /// Clears the running values.
     pub fn reset(&mut self) {
         self.max_jerk = 0.0;
+        self.sum8 = 0.0;
         self.violation = None;
     }
     /// Adds one sample at time `t`.
@@ -115,6 +118,9 @@ impl LimitCheck {
     pub fn push(&mut self, t: f64, q: &Joints, qd: &Joints, qdd: &Joints, qddd: &Joints) {
         for i in 0..6 {
             let j = qddd[i].abs();
+            let j2 = j * j;
+            let j4 = j2 * j2;
+            self.sum8 += j4 * j4;
             if j > self.max_jerk || j.is_nan() {
                 self.max_jerk = if j.is_nan() { f64::INFINITY } else { j };
             }

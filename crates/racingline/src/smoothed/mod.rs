@@ -1,0 +1,401 @@
+//! Component3: the Smoothed RBA (Algorithm 6.1 of the dissertation) — the jerk-optimal tool path inside
+//! a relaxed effective task under a given motion law — and motion-law optimisation for a fixed path
+//! (case "B" of Section 7.3).
+//!
+//! The relaxed task ([`task::SmoothTask`]) is discretised into via-neighbourhoods at
+//! `k ∈ {0, 1/m, …, 1}`. The search starts from the nominal path (every via at its nominal point and
+//! angles), computes the C-space trajectory with GetTrajectory ([`trajectory`], Algorithm 6.2) and its cost
+//! (Equation 7.1, the maximal joint jerk; an infeasible trajectory costs +∞), then sweeps the via points
+//! one by one. At each via a pattern search polls `±h` on every free variable (tip offset in the disk,
+//! angles a, b, c, tool length), the polls of one via evaluated on two threads; the best improving poll is
+//! taken (up to [`SmoothSettings::moves_per_visit`] moves per visit), otherwise that via's step halves.
+//! Steps persist across iterations as in the RBA. The entry via is fixed (the entry configuration comes
+//! from Component2), and for a closed contour so is the exit via (same pose, A6 one turn further).
+//! Stopping rule: iterations, time budget, or every step below [`SmoothSettings::min_step`] × its range.
+//! The result is never worse than the start; the cost after every iteration is reported (Figure 7.10).
+
+pub mod law_opt;
+pub mod scenario;
+pub mod task;
+pub mod trajectory;
+
+use std::time::Instant;
+
+use nalgebra::{Isometry3, Vector3};
+
+use crate::kinematics::{Joints, Robot};
+use crate::motion::{CspaceTrajectory, MotionLaw};
+use crate::{Error, Result};
+pub use law_opt::{optimise_law, LawOptResult};
+pub use scenario::{law_named, SmoothScenario, SMOOTH_SCENARIOS};
+pub use task::{Neighbourhood, NominalPath, SmoothTask, Via, ViaVars};
+pub use trajectory::{ik_nearest, Evaluation, Evaluator};
+
+/// Largest joint change between consecutive via points, rad (a 90° corner turns A6 by π/2 in one step).
+pub const MAX_VIA_STEP: f64 = 2.4;
+
+/// The tool path is kept inside the relaxation shrunk by this factor at the arc samples, so that it stays
+/// inside the full relaxation between them at the output frequency.
+pub const GUARD_MARGIN: f64 = 0.95;
+
+/// Settings and stopping rule of the Smoothed RBA.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SmoothSettings {
+    /// Number of via intervals m (m + 1 via points).
+    pub vias: usize,
+    /// Output frequency, Hz.
+    pub frequency: f64,
+    /// Maximum number of iterations (sweeps over all via points).
+    pub iterations: usize,
+    /// Time budget, s.
+    pub time_limit: f64,
+    /// Steps below this fraction of their range end the search.
+    pub min_step: f64,
+    /// Accepted moves per via and visit.
+    pub moves_per_visit: usize,
+    /// Worker threads for the polls of one via (1 = serial).
+    pub threads: usize,
+}
+
+impl Default for SmoothSettings {
+    fn default() -> Self {
+        SmoothSettings {
+            vias: 44,
+            frequency: 500.0,
+            iterations: 25,
+            time_limit: 100.0,
+            min_step: 1e-3,
+            moves_per_visit: 3,
+            threads: 2,
+        }
+    }
+}
+
+/// Why the search stopped.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum SmoothStatus {
+    /// Every step fell below the minimum.
+    Converged,
+    /// The iteration limit was reached.
+    IterationLimit,
+    /// The time budget ran out.
+    TimeLimit,
+}
+
+impl SmoothStatus {
+    /// `converged`, `iteration-limit`, `time-limit`.
+    pub fn name(self) -> &'static str {
+        match self {
+            SmoothStatus::Converged => "converged",
+            SmoothStatus::IterationLimit => "iteration-limit",
+            SmoothStatus::TimeLimit => "time-limit",
+        }
+    }
+}
+
+/// What the Smoothed RBA returns.
+#[derive(Debug, Clone)]
+pub struct SmoothResult {
+    /// Cost of the nominal path, rad/s³.
+    pub initial_max_jerk: f64,
+    /// Cost of the returned trajectory, rad/s³.
+    pub final_max_jerk: f64,
+    /// The returned trajectory (feasible).
+    pub trajectory: CspaceTrajectory,
+    /// The initial (nominal-path) trajectory.
+    pub initial_trajectory: CspaceTrajectory,
+    /// Parameters `k` of the via points.
+    pub via_k: Vec<f64>,
+    /// Final via variables `[dy, dz, a, b, c, R]`.
+    pub via_vars: Vec<ViaVars>,
+    /// Final via configurations, rad.
+    pub via_q: Vec<Joints>,
+    /// Cost after iteration 0 (the start), 1, 2, …
+    pub history: Vec<f64>,
+    /// Iterations done.
+    pub iterations: usize,
+    /// Trajectory evaluations.
+    pub evaluations: usize,
+    /// Wall time, s.
+    pub seconds: f64,
+    /// Why it stopped.
+    pub status: SmoothStatus,
+    /// Largest excess of the sampled tool path over the relaxation: (position m, angle rad); 0 = inside.
+    pub max_deviation: (f64, f64),
+}
+
+/// IK of every via on one branch, from `entry` (each the nearest continuation of its predecessor).
+pub fn chain_ik(robot: &Robot, poses: &[Isometry3<f64>], entry: &Joints) -> Option<Vec<Joints>> {
+    let mut out = Vec::with_capacity(poses.len());
+    let mut prev = *entry;
+    for p in poses {
+        let q = ik_nearest(robot, p, &prev, MAX_VIA_STEP)?;
+        out.push(q);
+        prev = q;
+    }
+    Some(out)
+}
+
+/// The tool tip in the TCP (`tool0`) frame: R along z for a contour task, the TCP itself for an arc.
+pub fn tip_offset(task: &SmoothTask) -> Vector3<f64> {
+    if task.is_closed() {
+        Vector3::new(0.0, 0.0, task.hood.nominal_length)
+    } else {
+        Vector3::zeros()
+    }
+}
+
+/// The via parameters `k_j = j / m`.
+pub fn via_params(m: usize) -> Vec<f64> {
+    (0..=m).map(|j| j as f64 / m as f64).collect()
+}
+
+/// Entry configurations to try when none is given: every IK solution of the first via pose.
+pub fn entry_candidates(robot: &Robot, via: &Via) -> Vec<Joints> {
+    robot.ik(&via.pose(&via.nominal())).into_iter().map(|s| s.q).collect()
+}
+
+/// The nominal path's via configurations and evaluation from the best feasible entry (or `entry`).
+pub fn nominal_start(
+    robot: &Robot,
+    task: &SmoothTask,
+    ev: &mut Evaluator,
+    m: usize,
+    entry: Option<Joints>,
+    exit: Option<Joints>,
+) -> Result<(Vec<Joints>, Evaluation)> {
+    task.validate()?;
+    if m < 3 {
+        return Err(Error::invalid("vias", None, m, "at least 3 via intervals are needed"));
+    }
+    let vias = task.discretise(m);
+    let poses: Vec<_> = vias.iter().map(|v| v.pose(&v.nominal())).collect();
+    let entries = match entry {
+        Some(q) => vec![q],
+        None => entry_candidates(robot, &vias[0]),
+    };
+    if entries.is_empty() {
+        return Err(Error::Infeasible(format!("task {}: the entry pose is unreachable", task.name)));
+    }
+    let mut best: Option<(Vec<Joints>, Evaluation)> = None;
+    let mut worst_violation = None;
+    let mut outside = false;
+    for q0 in entries {
+        let Some(q_via) = chain_ik(robot, &poses, &q0) else { continue };
+        if let Some(qe) = exit {
+            let d = (0..6).map(|i| (q_via[m][i] - qe[i]).abs()).fold(0.0, f64::max);
+            if d > 1e-6 {
+                continue;
+            }
+        }
+        let e = ev.evaluate(&q_via)?;
+        if e.feasible() {
+            if best.as_ref().map_or(true, |(_, b)| e.max_jerk < b.max_jerk) {
+                best = Some((q_via, e));
+            }
+        } else if let Some(v) = e.violation {
+            worst_violation = Some(v);
+        } else {
+            outside = true;
+        }
+    }
+    match (best, worst_violation) {
+        (Some(b), _) => Ok(b),
+        (None, Some(v)) if v.kind != crate::motion::LimitKind::Position => {
+            let dur = ev.law().duration();
+            let scale = match v.kind {
+                crate::motion::LimitKind::Velocity => v.ratio,
+                _ => v.ratio.sqrt(),
+            };
+            Err(Error::invalid(
+                "duration",
+                None,
+                format!("{dur} s"),
+                format!(
+                    "too short for the joint limits along the nominal path ({v}); try a duration of at least {:.2} s",
+                    dur * scale * 1.05
+                ),
+            ))
+        }
+        (None, Some(v)) => Err(Error::Infeasible(format!("task {}: the nominal path leaves the joint limits ({v})", task.name))),
+        (None, None) if outside => Err(Error::Infeasible(format!(
+            "task {}: the nominal path through {} via points leaves the relaxation between them; use more via points",
+            task.name,
+            m + 1
+        ))),
+        (None, None) => Err(Error::Infeasible(format!(
+            "task {}: no IK branch follows the nominal path from the entry within the joint limits{}",
+            task.name,
+            if exit.is_some() { " to the given exit configuration" } else { "" }
+        ))),
+    }
+}
+
+/// The Smoothed RBA (Algorithm 6.1) for `task` with the TCP of `robot` at `tool0`.
+pub fn smooth(
+    robot: &Robot,
+    task: &SmoothTask,
+    law: &MotionLaw,
+    entry: Option<Joints>,
+    exit: Option<Joints>,
+    settings: &SmoothSettings,
+    mut progress: impl FnMut(usize, f64),
+) -> Result<SmoothResult> {
+    let clock = Instant::now();
+    let m = settings.vias;
+    let mut ev = Evaluator::new(robot, tip_offset(task), law, settings.frequency)?;
+    ev.set_guard(task, GUARD_MARGIN);
+    let (mut q_via, start) = nominal_start(robot, task, &mut ev, m, entry, exit)?;
+    let vias = task.discretise(m);
+    let ks = via_params(m);
+    let mut xs: Vec<ViaVars> = vias.iter().map(|v| v.nominal()).collect();
+    let mut steps: Vec<ViaVars> = vias.iter().map(|v| v.ranges().map(|r| 0.5 * r)).collect();
+    let mut cost = (start.max_jerk, start.l8);
+    let mut history = vec![cost.0];
+    progress(0, cost.0);
+    let last_free = if task.is_closed() { m - 1 } else { m };
+    let mut status = SmoothStatus::IterationLimit;
+    let mut iterations = 0;
+    let threads = settings.threads.max(1);
+    let mut workers: Vec<(Evaluator, Vec<Joints>)> = (0..threads).map(|_| (ev.clone(), q_via.clone())).collect();
+    'outer: for it in 1..=settings.iterations {
+        let mut active = false;
+        for j in 1..=last_free {
+            if clock.elapsed().as_secs_f64() > settings.time_limit {
+                status = SmoothStatus::TimeLimit;
+                break 'outer;
+            }
+            let ranges = vias[j].ranges();
+            for _ in 0..settings.moves_per_visit {
+                let h = steps[j];
+                if (0..6).all(|v| ranges[v] == 0.0 || h[v] < settings.min_step * ranges[v]) {
+                    break;
+                }
+                active = true;
+                let mut cands: Vec<(ViaVars, Joints)> = Vec::with_capacity(12);
+                for v in 0..6 {
+                    if ranges[v] == 0.0 || h[v] < settings.min_step * ranges[v] {
+                        continue;
+                    }
+                    for sgn in [-1.0, 1.0] {
+                        let mut x = xs[j];
+                        x[v] += sgn * h[v];
+                        if !vias[j].contains(&x) {
+                            continue;
+                        }
+                        if let Some(q) = ik_nearest(robot, &vias[j].pose(&x), &q_via[j], 0.5) {
+                            cands.push((x, q));
+                        }
+                    }
+                }
+                let best = poll(&mut workers, &q_via, j, &cands)?;
+                match best {
+                    Some((c, i)) if better(c, cost) => {
+                        cost = c;
+                        xs[j] = cands[i].0;
+                        q_via[j] = cands[i].1;
+                        for w in workers.iter_mut() {
+                            w.1[j] = q_via[j];
+                        }
+                    }
+                    _ => {
+                        steps[j] = h.map(|s| 0.5 * s);
+                        break;
+                    }
+                }
+            }
+        }
+        iterations = it;
+        history.push(cost.0);
+        progress(it, cost.0);
+        if !active {
+            status = SmoothStatus::Converged;
+            break;
+        }
+    }
+    let evaluations = ev.evaluations + workers.iter().map(|w| w.0.evaluations).sum::<usize>();
+    let initial_trajectory = ev.trajectory(&nominal_start(robot, task, &mut ev.clone(), m, entry, exit)?.0)?;
+    let trajectory = ev.trajectory(&q_via)?;
+    let check = trajectory.check_limits(robot);
+    if let Some(v) = check {
+        return Err(Error::Infeasible(format!("internal: the returned trajectory violates a limit ({v})")));
+    }
+    let mut dev = (0.0f64, 0.0f64);
+    for q in &trajectory.q {
+        let d = task.deviation(&robot.fk(q));
+        dev = (dev.0.max(d.0), dev.1.max(d.1));
+    }
+    Ok(SmoothResult {
+        initial_max_jerk: start.max_jerk,
+        final_max_jerk: trajectory.max_jerk(),
+        trajectory,
+        initial_trajectory,
+        via_k: ks,
+        via_vars: xs,
+        via_q: q_via,
+        history,
+        iterations,
+        evaluations,
+        seconds: clock.elapsed().as_secs_f64(),
+        status,
+        max_deviation: dev,
+    })
+}
+
+/// Whether `(max, l8)` improves on `cur`: a lower maximum, or the same maximum and a lower L8 norm (the
+/// maximum is never allowed to grow).
+fn better(c: (f64, f64), cur: (f64, f64)) -> bool {
+    c.0 < cur.0 * (1.0 - 1e-9) || (c.0 <= cur.0 && c.1 < cur.1 * (1.0 - 1e-6))
+}
+
+/// Evaluates the candidates for via `j` (each replacing `q_via[j]`) on the workers; the best
+/// `(cost, index)`.
+fn poll(
+    workers: &mut [(Evaluator, Vec<Joints>)],
+    q_via: &[Joints],
+    j: usize,
+    cands: &[(ViaVars, Joints)],
+) -> Result<Option<((f64, f64), usize)>> {
+    if cands.is_empty() {
+        return Ok(None);
+    }
+    let n = workers.len().min(cands.len());
+    let chunk = cands.len().div_ceil(n);
+    let run = |w: &mut (Evaluator, Vec<Joints>), lo: usize| -> Result<Option<((f64, f64), usize)>> {
+        let mut best: Option<((f64, f64), usize)> = None;
+        for (i, c) in cands.iter().enumerate().skip(lo).take(chunk) {
+            w.1[j] = c.1;
+            let e = w.0.evaluate(&w.1)?;
+            let key = (e.cost(), if e.feasible() { e.l8 } else { f64::INFINITY });
+            if e.feasible() && best.map_or(true, |(b, _)| better(key, b)) {
+                best = Some((key, i));
+            }
+        }
+        w.1[j] = q_via[j];
+        Ok(best)
+    };
+    let results: Vec<Result<Option<((f64, f64), usize)>>> = if n == 1 {
+        vec![run(&mut workers[0], 0)]
+    } else {
+        std::thread::scope(|s| {
+            let handles: Vec<_> = workers[..n]
+                .iter_mut()
+                .enumerate()
+                .map(|(t, w)| {
+                    let run = &run;
+                    s.spawn(move || run(w, t * chunk))
+                })
+                .collect();
+            handles.into_iter().map(|h| h.join().expect("worker panicked")).collect()
+        })
+    };
+    let mut best: Option<((f64, f64), usize)> = None;
+    for r in results {
+        if let Some((c, i)) = r? {
+            if best.map_or(true, |(b, _)| better(c, b)) {
+                best = Some((c, i));
+            }
+        }
+    }
+    Ok(best)
+}

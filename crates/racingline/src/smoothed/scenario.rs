@@ -1,0 +1,193 @@
+//! Component3 scenario files (YAML): a robot, a relaxed task, the processing time, a motion law and the
+//! via-point density. Built-in: `plastic-cover/rectangle`, `plastic-cover/circle`, `c-arm`
+//! (`crates/racingline/data/smooth/*.yaml`, each documenting its geometry).
+//!
+//! ```yaml
+//! name: plastic-cover/circle
+//! robot: kr30l16             # preset name
+//! duration: 12.0             # T, s
+//! vias: 24                   # m via intervals (m + 1 via points)
+//! frequency: 500             # Hz of the output trajectory
+//! law: {type: trapezoidal, accel: 0.1, decel: 0.1, blend: 0.5}   # | {type: min_jerk}
+//! task:
+//!   kind: contour            # contour: origin, rpy_deg, curve, direction, tool_length, tolerance, window_deg, nominal_deg
+//!   ...                      # arc: isocentre, axis, start, sweep_deg, distance, radial_tolerance, cone_deg
+//! ```
+//! Angles are degrees in files, radians inside.
+
+use nalgebra::Vector3;
+use serde::Deserialize;
+
+use super::task::{Neighbourhood, NominalPath, SmoothTask};
+use crate::geometry::{Contour, Curve, Frame, Rotation};
+use crate::kinematics::{preset, Robot};
+use crate::motion::MotionLaw;
+use crate::{Error, Result};
+
+/// Built-in Component3 scenarios, by name.
+pub const SMOOTH_SCENARIOS: [(&str, &str); 3] = [
+    ("plastic-cover/rectangle", include_str!("../../data/smooth/rectangle.yaml")),
+    ("plastic-cover/circle", include_str!("../../data/smooth/circle.yaml")),
+    ("c-arm", include_str!("../../data/smooth/c-arm.yaml")),
+];
+
+/// A loaded Component3 scenario.
+#[derive(Debug, Clone)]
+pub struct SmoothScenario {
+    /// Name.
+    pub name: String,
+    /// The robot with its TCP at `tool0`.
+    pub robot: Robot,
+    /// The relaxed task.
+    pub task: SmoothTask,
+    /// The scenario's motion law.
+    pub law: MotionLaw,
+    /// Via intervals.
+    pub vias: usize,
+    /// Output frequency, Hz.
+    pub frequency: f64,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct Raw {
+    name: String,
+    robot: String,
+    duration: f64,
+    vias: usize,
+    frequency: f64,
+    law: RawLaw,
+    task: RawTask,
+}
+
+#[derive(Deserialize, Clone, Copy)]
+#[serde(tag = "type", rename_all = "snake_case", deny_unknown_fields)]
+enum RawLaw {
+    Trapezoidal { accel: f64, decel: f64, blend: f64 },
+    MinJerk,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct Win {
+    a: [f64; 2],
+    b: [f64; 2],
+    c: [f64; 2],
+}
+
+#[derive(Deserialize)]
+#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
+enum RawTask {
+    Contour {
+        origin: [f64; 3],
+        #[serde(default)]
+        rpy_deg: [f64; 3],
+        curve: Curve,
+        #[serde(default)]
+        k0: f64,
+        direction: String,
+        tool_length: f64,
+        tolerance: f64,
+        window_deg: Win,
+        nominal_deg: [f64; 3],
+    },
+    Arc {
+        isocentre: [f64; 3],
+        axis: [f64; 3],
+        start: [f64; 3],
+        sweep_deg: f64,
+        distance: f64,
+        radial_tolerance: f64,
+        cone_deg: f64,
+    },
+}
+
+/// The law `kind` (`trapezoidal`, `min-jerk`) of duration `duration` with the scenario's trapezoid
+/// parameters.
+pub fn law_named(kind: &str, duration: f64, scenario_law: &MotionLaw) -> Result<MotionLaw> {
+    match kind {
+        "trapezoidal" => match scenario_law {
+            MotionLaw::Trapezoidal { accel, decel, blend, .. } => MotionLaw::trapezoidal(duration, *accel, *decel, *blend),
+            _ => MotionLaw::trapezoidal(duration, 0.1, 0.1, 0.5),
+        },
+        "min-jerk" | "min_jerk" => MotionLaw::min_jerk(duration),
+        _ => Err(Error::invalid("law", None, kind, "must be trapezoidal, min-jerk or optimised")),
+    }
+}
+
+impl SmoothScenario {
+    /// A built-in scenario by name, or a file.
+    pub fn load(name_or_path: &str) -> Result<Self> {
+        if let Some((_, text)) = SMOOTH_SCENARIOS.iter().find(|(n, _)| *n == name_or_path) {
+            return Self::parse(text, name_or_path);
+        }
+        let path = std::path::Path::new(name_or_path);
+        if !path.exists() {
+            let names: Vec<_> = SMOOTH_SCENARIOS.iter().map(|(n, _)| *n).collect();
+            return Err(Error::invalid(
+                "scenario",
+                None,
+                name_or_path,
+                format!("no such built-in scenario or file; built-in: {}", names.join(", ")),
+            ));
+        }
+        let text = std::fs::read_to_string(path).map_err(|e| Error::Io { path: name_or_path.into(), source: e })?;
+        Self::parse(&text, name_or_path)
+    }
+
+    /// Parses a scenario; `origin` names it in messages.
+    pub fn parse(text: &str, origin: &str) -> Result<Self> {
+        let raw: Raw = serde_norway::from_str(text).map_err(|e| {
+            let line = e.location().map_or(0, |l| l.line());
+            Error::parse(origin, line, "scenario", "", e.to_string())
+        })?;
+        let base = preset(&raw.robot)?;
+        let robot = base.with_tool(base.spec().flange.in_tool0().inverse())?;
+        let law = match raw.law {
+            RawLaw::Trapezoidal { accel, decel, blend } => MotionLaw::trapezoidal(raw.duration, accel, decel, blend)?,
+            RawLaw::MinJerk => MotionLaw::min_jerk(raw.duration)?,
+        };
+        let d = f64::to_radians;
+        let task = match raw.task {
+            RawTask::Contour { origin: o, rpy_deg, curve, k0, direction, tool_length, tolerance, window_deg: w, nominal_deg } => {
+                let frame = Frame::new(o, Rotation::rpy(d(rpy_deg[0]), d(rpy_deg[1]), d(rpy_deg[2])));
+                let dir = match direction.as_str() {
+                    "ccw" => 1.0,
+                    "cw" => -1.0,
+                    other => return Err(Error::parse(origin, 0, "task.direction", other, "must be ccw or cw")),
+                };
+                SmoothTask {
+                    name: raw.name.clone(),
+                    path: NominalPath::Contour { contour: Contour::placed(curve, frame), k0, dir },
+                    hood: Neighbourhood {
+                        radius: tolerance,
+                        window: [[d(w.a[0]), d(w.a[1])], [d(w.b[0]), d(w.b[1])], [d(w.c[0]), d(w.c[1])]],
+                        nominal: nominal_deg.map(d),
+                        cone: None,
+                        length: [tool_length, tool_length],
+                        nominal_length: tool_length,
+                    },
+                }
+            }
+            RawTask::Arc { isocentre, axis, start, sweep_deg, distance, radial_tolerance, cone_deg } => {
+                let axis = Vector3::from(axis).normalize();
+                let start = Vector3::from(start).normalize();
+                let half = std::f64::consts::FRAC_PI_2;
+                SmoothTask {
+                    name: raw.name.clone(),
+                    path: NominalPath::Arc { isocentre: isocentre.into(), axis, start, sweep: d(sweep_deg) },
+                    hood: Neighbourhood {
+                        radius: 0.0,
+                        window: [[half - d(cone_deg), half + d(cone_deg)], [-d(cone_deg), d(cone_deg)], [0.0, 0.0]],
+                        nominal: [half, 0.0, 0.0],
+                        cone: Some(d(cone_deg)),
+                        length: [distance - radial_tolerance, distance + radial_tolerance],
+                        nominal_length: distance,
+                    },
+                }
+            }
+        };
+        task.validate().map_err(|e| Error::parse(origin, 0, "task", "", e.to_string()))?;
+        Ok(SmoothScenario { name: raw.name, robot, task, law, vias: raw.vias, frequency: raw.frequency })
+    }
+}

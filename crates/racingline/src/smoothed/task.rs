@@ -1,0 +1,288 @@
+//! The relaxed effective task as the Smoothed RBA sees it: a nominal tool path `k ∈ [0, 1]` with a
+//! neighbourhood at every `k`, discretised into via-neighbourhoods at `k ∈ {0, 1/m, …, 1}` (Section 6.3.1).
+//!
+//! Temporary, Component3-local types: they cover the two kinds of the case studies — a tool-tip path on a
+//! closed contour with a disk relaxation and an orientation window (the knife of Section 7.2), and an arc
+//! of a source around an isocentre with a truncated-cone relaxation (the C-arm of Section 7.3.1) — and use
+//! the neighbourhood frame convention and GetGoal (Equation 5.1) of the relaxed-task issue: X_w = surface
+//! normal (for the arc: from the isocentre to the nominal source), Z_w = tangent in the direction of
+//! processing, Y_w = Z_w × X_w; flange position = task point + R·(sin a cos b, sin a sin b, cos a) in M_w,
+//! orientation `M_w·RotZ(b)·RotY(a)·RotZ(c)·RotX(180°)` (flange z axis pointing at the task point).
+
+use nalgebra::{Isometry3, Matrix3, Rotation3, Translation3, UnitQuaternion, Vector3};
+
+use crate::geometry::{Contour, Point};
+use crate::{Error, Result};
+
+/// The nominal path of a task.
+#[derive(Debug, Clone)]
+pub enum NominalPath {
+    /// The tool tip follows a closed contour from `k0` once round, counter-clockwise (`dir = 1`) or
+    /// clockwise (`dir = −1`) about the contour's normal.
+    Contour {
+        /// The contour.
+        contour: Contour,
+        /// Entry parameter.
+        k0: f64,
+        /// +1 or −1.
+        dir: f64,
+    },
+    /// The tool points at `isocentre` from a source moving on an arc of `sweep` rad about `axis`, starting
+    /// in the direction `start` (unit, ⟂ axis); the nominal distance is the tool length.
+    Arc {
+        /// The point of interest, m.
+        isocentre: Point,
+        /// Unit rotation axis of the arc.
+        axis: Vector3<f64>,
+        /// Unit direction from the isocentre to the first source position.
+        start: Vector3<f64>,
+        /// Swept angle, rad (positive about `axis`).
+        sweep: f64,
+    },
+}
+
+/// The neighbourhood of every `k`: tip offsets in a disk of the surface plane (Y_w, Z_w), angles in a
+/// window, optionally within a cone about the nominal approach, and a tool-length range.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Neighbourhood {
+    /// Radius of the tip-offset disk in the Y_w–Z_w plane, m.
+    pub radius: f64,
+    /// `[a_l, a_u]`, `[b_l, b_u]`, `[c_l, c_u]`, rad.
+    pub window: [[f64; 2]; 3],
+    /// The nominal angles (start of the search), rad.
+    pub nominal: [f64; 3],
+    /// If set: the approach direction must stay within this angle (rad) of the nominal one.
+    pub cone: Option<f64>,
+    /// Tool length range `[R_l, R_u]`, m (the nominal length is `nominal_length`).
+    pub length: [f64; 2],
+    /// Nominal tool length, m.
+    pub nominal_length: f64,
+}
+
+/// A via point inside its neighbourhood: `x = [dy, dz, a, b, c, R]` (m, rad, m).
+pub type ViaVars = [f64; 6];
+
+/// One via-neighbourhood: its parameter, nominal task point, frame `M_w` and neighbourhood.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Via {
+    /// Parameter `k` on the nominal path.
+    pub k: f64,
+    /// Nominal task point, m.
+    pub point: Point,
+    /// Frame `M_w`.
+    pub frame: Matrix3<f64>,
+    /// The neighbourhood (at a sharp corner of a contour the window of `c` spans both tangents).
+    pub hood: Neighbourhood,
+}
+
+impl Via {
+    /// The flange pose with variables `x`.
+    pub fn pose(&self, x: &ViaVars) -> Isometry3<f64> {
+        goal(&(self.point + self.frame * Vector3::new(0.0, x[0], x[1])), &self.frame, [x[2], x[3], x[4]], x[5])
+    }
+    /// The nominal variables.
+    pub fn nominal(&self) -> ViaVars {
+        let h = &self.hood;
+        [0.0, 0.0, h.nominal[0], h.nominal[1], h.nominal[2], h.nominal_length]
+    }
+    /// Half-ranges of the variables (0: not searched).
+    pub fn ranges(&self) -> ViaVars {
+        let h = &self.hood;
+        let w = |i: usize| 0.5 * (h.window[i][1] - h.window[i][0]);
+        [h.radius, h.radius, w(0), w(1), w(2), 0.5 * (h.length[1] - h.length[0])]
+    }
+    /// Whether `x` lies in the neighbourhood.
+    pub fn contains(&self, x: &ViaVars) -> bool {
+        self.hood.contains(x)
+    }
+}
+
+impl Neighbourhood {
+    /// Whether `x` lies in the neighbourhood.
+    pub fn contains(&self, x: &ViaVars) -> bool {
+        if x[0].hypot(x[1]) > self.radius * (1.0 + 1e-12) {
+            return false;
+        }
+        for i in 0..3 {
+            if x[2 + i] < self.window[i][0] || x[2 + i] > self.window[i][1] {
+                return false;
+            }
+        }
+        if let Some(cone) = self.cone {
+            let d = approach(x[2], x[3]).dot(&approach(self.nominal[0], self.nominal[1])).clamp(-1.0, 1.0).acos();
+            if d > cone {
+                return false;
+            }
+        }
+        x[5] >= self.length[0] && x[5] <= self.length[1]
+    }
+    /// The neighbourhood shrunk by `f` (< 1) about its nominal values (a safety margin).
+    pub fn shrunk(&self, f: f64) -> Neighbourhood {
+        let mut h = *self;
+        h.radius *= f;
+        for i in 0..3 {
+            let [lo, hi] = h.window[i];
+            h.window[i] = [h.nominal[i] - f * (h.nominal[i] - lo), h.nominal[i] + f * (hi - h.nominal[i])];
+        }
+        h.cone = h.cone.map(|c| c * f);
+        let [lo, hi] = h.length;
+        h.length = [h.nominal_length - f * (h.nominal_length - lo), h.nominal_length + f * (hi - h.nominal_length)];
+        h
+    }
+}
+
+/// A relaxed task for the Smoothed RBA.
+#[derive(Debug, Clone)]
+pub struct SmoothTask {
+    /// Name.
+    pub name: String,
+    /// Nominal path.
+    pub path: NominalPath,
+    /// Neighbourhood of every `k`.
+    pub hood: Neighbourhood,
+}
+
+const ROT_X_PI: Matrix3<f64> = Matrix3::new(1.0, 0.0, 0.0, 0.0, -1.0, 0.0, 0.0, 0.0, -1.0);
+
+/// Unit approach `(sin a cos b, sin a sin b, cos a)`.
+pub fn approach(a: f64, b: f64) -> Vector3<f64> {
+    let (sa, ca) = a.sin_cos();
+    let (sb, cb) = b.sin_cos();
+    Vector3::new(sa * cb, sa * sb, ca)
+}
+
+/// GetGoal (Equation 5.1): the flange (`tool0`) pose for task point `p`, frame `m_w`, angles, length `r`.
+pub fn goal(p: &Point, m_w: &Matrix3<f64>, angles: [f64; 3], r: f64) -> Isometry3<f64> {
+    let rz = |x: f64| *Rotation3::from_axis_angle(&Vector3::z_axis(), x).matrix();
+    let ry = |x: f64| *Rotation3::from_axis_angle(&Vector3::y_axis(), x).matrix();
+    let rot = m_w * rz(angles[1]) * ry(angles[0]) * rz(angles[2]) * ROT_X_PI;
+    let pos = p + m_w * (approach(angles[0], angles[1]) * r);
+    Isometry3::from_parts(Translation3::from(pos), UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_unchecked(rot)))
+}
+
+impl SmoothTask {
+    /// Checks the neighbourhood; messages name the field.
+    pub fn validate(&self) -> Result<()> {
+        let h = &self.hood;
+        if !(h.radius.is_finite() && h.radius >= 0.0) {
+            return Err(Error::invalid("tolerance.radius", None, h.radius, "must be a finite length >= 0 in m"));
+        }
+        for (i, name) in ["a", "b", "c"].iter().enumerate() {
+            let [lo, hi] = h.window[i];
+            if !(lo <= hi && lo <= h.nominal[i] && h.nominal[i] <= hi) {
+                return Err(Error::invalid(
+                    format!("window_deg.{name}"),
+                    None,
+                    format!("[{}, {}] with nominal {}", lo.to_degrees(), hi.to_degrees(), h.nominal[i].to_degrees()),
+                    "bounds must be ordered and contain the nominal angle",
+                ));
+            }
+        }
+        if !(h.length[0] <= h.nominal_length && h.nominal_length <= h.length[1] && h.length[0] >= 0.0) {
+            return Err(Error::invalid("tool_length", None, format!("{:?}", h.length), "range must contain the nominal length"));
+        }
+        if let NominalPath::Arc { sweep, axis, start, .. } = &self.path {
+            if !(sweep.is_finite() && *sweep != 0.0) || (axis.norm() - 1.0).abs() > 1e-9 || axis.dot(start).abs() > 1e-9 {
+                return Err(Error::invalid("arc", None, sweep, "needs a unit axis, a start direction ⟂ axis and a sweep ≠ 0"));
+            }
+        }
+        Ok(())
+    }
+
+    /// Whether the path is closed (the tool turns a full revolution).
+    pub fn is_closed(&self) -> bool {
+        matches!(self.path, NominalPath::Contour { .. })
+    }
+
+    /// Length of the nominal tool-tip (contour) or source (arc) path, m.
+    pub fn length(&self) -> f64 {
+        match &self.path {
+            NominalPath::Contour { contour, .. } => contour.length(),
+            NominalPath::Arc { sweep, .. } => sweep.abs() * self.hood.nominal_length,
+        }
+    }
+
+    /// Nominal task point and frame `M_w` at `k ∈ [0, 1]`.
+    pub fn frame(&self, k: f64) -> (Point, Matrix3<f64>) {
+        match &self.path {
+            NominalPath::Contour { contour, k0, dir } => {
+                let kk = (k0 + dir * k).rem_euclid(1.0);
+                let x = contour.frame.as_ref().map_or(Vector3::z(), |f| f.rotate(&Vector3::z()));
+                let z = contour.tangent_at(kk) * *dir;
+                let z = (z - x * x.dot(&z)).normalize();
+                (contour.point_at(kk), Matrix3::from_columns(&[x, z.cross(&x), z]))
+            }
+            NominalPath::Arc { isocentre, axis, start, sweep } => {
+                let r = Rotation3::from_axis_angle(&nalgebra::Unit::new_unchecked(*axis), sweep * k);
+                let x = r * start;
+                let z = axis.cross(&x) * sweep.signum();
+                (*isocentre, Matrix3::from_columns(&[x, z.cross(&x), z]))
+            }
+        }
+    }
+
+    /// The via-neighbourhoods at `k = j / m`, `j = 0..=m`. At a sharp corner of a contour (the tangent
+    /// turns by θ > 1°) the frame takes the bisecting tangent and the window of `c` grows by θ/2 on each
+    /// side: every tangent direction between the two sides is a tangent of the corner.
+    pub fn discretise(&self, m: usize) -> Vec<Via> {
+        (0..=m)
+            .map(|j| {
+                let k = j as f64 / m as f64;
+                let (point, frame) = self.frame(k);
+                let mut via = Via { k, point, frame, hood: self.hood };
+                if let NominalPath::Contour { contour, k0, dir } = &self.path {
+                    let eps = 1e-9;
+                    let kk = (k0 + dir * k).rem_euclid(1.0);
+                    let (t0, t1) = (contour.tangent_at(kk - eps) * *dir, contour.tangent_at(kk + eps) * *dir);
+                    let turn = t0.dot(&t1).clamp(-1.0, 1.0).acos();
+                    if turn > 1f64.to_radians() {
+                        let x = frame.column(0).into_owned();
+                        let z = (t0 + t1) - x * x.dot(&(t0 + t1));
+                        let z = z.normalize();
+                        via.frame = Matrix3::from_columns(&[x, z.cross(&x), z]);
+                        via.hood.window[2] = [self.hood.window[2][0] - 0.5 * turn, self.hood.window[2][1] + 0.5 * turn];
+                    }
+                }
+                via
+            })
+            .collect()
+    }
+
+    /// How far a flange pose (with the tool tip at `R` along its z axis for contours) is outside the
+    /// neighbourhood at its nearest `k`: `(position excess m, angle excess rad)`, both 0 when inside.
+    pub fn deviation(&self, flange: &Isometry3<f64>) -> (f64, f64) {
+        let h = &self.hood;
+        let z = flange.rotation * Vector3::z();
+        match &self.path {
+            NominalPath::Contour { contour, k0, dir } => {
+                let tip = flange.translation.vector + z * h.nominal_length;
+                let kk = contour.param_of(&tip);
+                let k = ((kk - k0) * dir).rem_euclid(1.0);
+                let (p, m) = self.frame(k);
+                let d = m.transpose() * (tip - p);
+                let pos = (d.norm() - h.radius).max(0.0);
+                let ap = m.transpose() * (-z);
+                let a = ap.z.clamp(-1.0, 1.0).acos();
+                let b = ap.y.atan2(ap.x);
+                let ex = |v: f64, [lo, hi]: [f64; 2]| (lo - v).max(v - hi).max(0.0);
+                (pos, ex(a, h.window[0]).max(ex(b, h.window[1])))
+            }
+            NominalPath::Arc { isocentre, axis, start, sweep } => {
+                let v = flange.translation.vector - isocentre;
+                let dist = v.norm();
+                let pos = (h.length[0] - dist).max(dist - h.length[1]).max(0.0);
+                // Angle of the source direction from the nominal arc (its plane and its ends).
+                let dir = v / dist;
+                let inplane = dir - axis * axis.dot(&dir);
+                let phi = axis.dot(&start.cross(&inplane)).atan2(start.dot(&inplane)) * sweep.signum();
+                let phi_c = phi.clamp(0.0, sweep.abs());
+                let (_, m) = self.frame(phi_c / sweep.abs());
+                let nominal_dir = m.column(0).into_owned();
+                let cone = h.cone.unwrap_or(0.0);
+                let dev_pos = dir.dot(&nominal_dir).clamp(-1.0, 1.0).acos();
+                let dev_axis = (-z).dot(&nominal_dir).clamp(-1.0, 1.0).acos();
+                (pos, (dev_pos.max(dev_axis) - cone).max(0.0))
+            }
+        }
+    }
+}

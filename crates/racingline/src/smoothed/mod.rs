@@ -272,30 +272,49 @@ pub fn smooth(
                     break;
                 }
                 active = true;
-                let mut cands: Vec<(ViaVars, Joints)> = Vec::with_capacity(12);
+                let mut cands: Vec<Move> = Vec::with_capacity(24);
                 for v in 0..6 {
                     if ranges[v] == 0.0 || h[v] < settings.min_step * ranges[v] {
                         continue;
                     }
                     for sgn in [-1.0, 1.0] {
-                        let mut x = xs[j];
-                        x[v] += sgn * h[v];
-                        if !vias[j].contains(&x) {
-                            continue;
-                        }
-                        if let Some(q) = ik_nearest(robot, &vias[j].pose(&x), &q_via[j], 0.5) {
-                            cands.push((x, q));
+                        // The via alone, and a block of 2·BLOCK + 1 vias around it with tapered weights.
+                        for block in [0, BLOCK] {
+                            let lo = j.saturating_sub(block).max(1);
+                            let hi = (j + block).min(last_free);
+                            let mut mv: Move = Vec::with_capacity(hi - lo + 1);
+                            for i in lo..=hi {
+                                let w = 1.0 - (i as f64 - j as f64).abs() / (block as f64 + 1.0);
+                                let mut x = xs[i];
+                                x[v] += sgn * w * h[v];
+                                if !vias[i].contains(&x) {
+                                    mv.clear();
+                                    break;
+                                }
+                                match ik_nearest(robot, &vias[i].pose(&x), &q_via[i], 0.5) {
+                                    Some(q) => mv.push((i, x, q)),
+                                    None => {
+                                        mv.clear();
+                                        break;
+                                    }
+                                }
+                            }
+                            if !mv.is_empty() {
+                                cands.push(mv);
+                            }
                         }
                     }
                 }
-                let best = poll(&mut workers, &q_via, j, &cands)?;
+                let best = poll(&mut workers, &q_via, &cands)?;
                 match best {
                     Some((c, i)) if better(c, cost) => {
                         cost = c;
-                        xs[j] = cands[i].0;
-                        q_via[j] = cands[i].1;
-                        for w in workers.iter_mut() {
-                            w.1[j] = q_via[j];
+                        for &(k, x, q) in &cands[i] {
+                            xs[k] = x;
+                            q_via[k] = q;
+                            for w in workers.iter_mut() {
+                                w.1[k] = q;
+                            }
                         }
                     }
                     _ => {
@@ -342,20 +361,21 @@ pub fn smooth(
     })
 }
 
+/// A candidate move: new variables and configuration of one or several vias.
+type Move = Vec<(usize, ViaVars, Joints)>;
+
+/// Half-width of the via blocks that the pattern search also moves together (tapered weights), so that
+/// neighbouring vias can lean or turn coherently (the "tuples of via points" suggested in Chapter 8).
+pub const BLOCK: usize = 3;
+
 /// Whether `(max, l8)` improves on `cur`: a lower maximum, or the same maximum and a lower L8 norm (the
 /// maximum is never allowed to grow).
 fn better(c: (f64, f64), cur: (f64, f64)) -> bool {
     c.0 < cur.0 * (1.0 - 1e-9) || (c.0 <= cur.0 && c.1 < cur.1 * (1.0 - 1e-6))
 }
 
-/// Evaluates the candidates for via `j` (each replacing `q_via[j]`) on the workers; the best
-/// `(cost, index)`.
-fn poll(
-    workers: &mut [(Evaluator, Vec<Joints>)],
-    q_via: &[Joints],
-    j: usize,
-    cands: &[(ViaVars, Joints)],
-) -> Result<Option<((f64, f64), usize)>> {
+/// Evaluates the candidate moves on the workers; the best `((max, l8), index)`.
+fn poll(workers: &mut [(Evaluator, Vec<Joints>)], q_via: &[Joints], cands: &[Move]) -> Result<Option<((f64, f64), usize)>> {
     if cands.is_empty() {
         return Ok(None);
     }
@@ -364,14 +384,18 @@ fn poll(
     let run = |w: &mut (Evaluator, Vec<Joints>), lo: usize| -> Result<Option<((f64, f64), usize)>> {
         let mut best: Option<((f64, f64), usize)> = None;
         for (i, c) in cands.iter().enumerate().skip(lo).take(chunk) {
-            w.1[j] = c.1;
+            for &(k, _, q) in c {
+                w.1[k] = q;
+            }
             let e = w.0.evaluate(&w.1)?;
+            for &(k, _, _) in c {
+                w.1[k] = q_via[k];
+            }
             let key = (e.cost(), if e.feasible() { e.l8 } else { f64::INFINITY });
             if e.feasible() && best.map_or(true, |(b, _)| better(key, b)) {
                 best = Some((key, i));
             }
         }
-        w.1[j] = q_via[j];
         Ok(best)
     };
     let results: Vec<Result<Option<((f64, f64), usize)>>> = if n == 1 {

@@ -1,0 +1,186 @@
+"""Summaries and figures from a study's ``results.csv`` (``racingline batch report DIR``).
+
+The summary groups the rows by algorithm and parameter combination: runs, failures, mean and median time,
+mean and maximum deviation from the reference. The figures are those of Figures 7.1 and 7.2 of the
+dissertation: per algorithm, mean time (left) and mean deviation (right) against the first grid parameter,
+one line per value of the second (ε and μ in the Section 7.1.5 study). matplotlib is imported only to draw
+(``pip install 'racingline[plot]'``); the object API only, no pyplot.
+"""
+
+from __future__ import annotations
+
+import csv
+import io
+import math
+import statistics
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any, Dict, List, Optional, Sequence, Tuple, Union
+
+from .results import RESULTS_FILE, param_columns, read_results, to_float
+
+__all__ = ["GroupSummary", "summarise", "markdown", "summary_csv", "figures", "load"]
+
+_FAILED = ("error", "infeasible")
+
+
+@dataclass
+class GroupSummary:
+    """The rows of one algorithm and parameter combination.
+
+    Attributes
+    ----------
+    mean_seconds, median_seconds : float or None
+        Over the runs that finished (status other than error / infeasible); seconds.
+    mean_deviation, max_deviation : float or None
+        Percent, over the finished runs with a reference.
+    """
+
+    algorithm: str
+    params: Tuple[Tuple[str, str], ...]
+    runs: int
+    failed: int
+    mean_seconds: Optional[float]
+    median_seconds: Optional[float]
+    mean_deviation: Optional[float]
+    max_deviation: Optional[float]
+
+
+def load(directory: Union[str, Path]) -> Tuple[List[str], List[Dict[str, str]]]:
+    """The header and rows of ``directory/results.csv`` (or of a CSV file given directly)."""
+    path = Path(directory)
+    if path.is_dir():
+        path = path / RESULTS_FILE
+    if not path.is_file():
+        raise FileNotFoundError(2, "no results table (run `racingline batch STUDY --out DIR` first)", str(path))
+    return read_results(path)
+
+
+def summarise(header: Sequence[str], rows: Sequence[Dict[str, str]],
+              by_params: bool = True) -> List[GroupSummary]:
+    """One summary per algorithm and (with ``by_params``) parameter combination, in order of appearance."""
+    params = param_columns(header) if by_params else []
+    groups: Dict[Tuple[str, Tuple[Tuple[str, str], ...]], List[Dict[str, str]]] = {}
+    for r in rows:
+        key = (r["algorithm"], tuple((p, r.get(p, "")) for p in params))
+        groups.setdefault(key, []).append(r)
+    out = []
+    for (alg, combo), members in groups.items():
+        ok = [r for r in members if r["status"] not in _FAILED]
+        secs = [float(r["seconds"]) for r in ok if r.get("seconds")]
+        devs = [d for d in (to_float(r.get("deviation_pct")) for r in ok) if d is not None]
+        out.append(GroupSummary(
+            algorithm=alg, params=combo, runs=len(members), failed=len(members) - len(ok),
+            mean_seconds=statistics.fmean(secs) if secs else None,
+            median_seconds=statistics.median(secs) if secs else None,
+            mean_deviation=statistics.fmean(devs) if devs else None,
+            max_deviation=max(devs) if devs else None))
+    return out
+
+
+def _f(x: Optional[float], fmt: str) -> str:
+    return "" if x is None else format(x, fmt)
+
+
+def markdown(summaries: Sequence[GroupSummary]) -> str:
+    """The summary as a Markdown table (times in ms, deviations in %)."""
+    names = [k for k, _ in summaries[0].params] if summaries else []
+    head = ["algorithm"] + names + ["runs", "failed", "mean ms", "median ms", "mean dev %", "max dev %"]
+    lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
+    for s in summaries:
+        ms = [None if v is None else v * 1e3 for v in (s.mean_seconds, s.median_seconds)]
+        cells = [s.algorithm] + [v or "default" for _, v in s.params] + [
+            str(s.runs), str(s.failed), _f(ms[0], ".3g"), _f(ms[1], ".3g"),
+            _f(s.mean_deviation, ".4f"), _f(s.max_deviation, ".4f")]
+        lines.append("| " + " | ".join(cells) + " |")
+    return "\n".join(lines) + "\n"
+
+
+def summary_csv(summaries: Sequence[GroupSummary]) -> str:
+    """The summary as CSV (seconds and percent, full precision)."""
+    names = [k for k, _ in summaries[0].params] if summaries else []
+    buf = io.StringIO()
+    w = csv.writer(buf, lineterminator="\n")
+    w.writerow(["algorithm"] + names + ["runs", "failed", "mean_seconds", "median_seconds", "mean_deviation_pct",
+                                        "max_deviation_pct"])
+    for s in summaries:
+        w.writerow([s.algorithm] + [v for _, v in s.params] + [
+            s.runs, s.failed] + ["" if v is None else repr(v) for v in
+                                 (s.mean_seconds, s.median_seconds, s.mean_deviation, s.max_deviation)])
+    return buf.getvalue()
+
+
+_SYMBOLS = {"eps": "ε", "mu": "μ"}
+
+
+def _numeric(values: Sequence[str]) -> bool:
+    try:
+        return all(v != "" and math.isfinite(float(v)) for v in values)
+    except ValueError:
+        return False
+
+
+def _plot_axes(summaries: Sequence[GroupSummary]) -> Optional[Tuple[str, Optional[str]]]:
+    """The x parameter (numeric, more than one value) and the series parameter of a figure."""
+    if not summaries:
+        return None
+    names = [k for k, _ in summaries[0].params]
+    values = {k: list(dict.fromkeys(dict(s.params)[k] for s in summaries)) for k in names}
+    xs = [k for k in names if len(values[k]) > 1 and _numeric(values[k])]
+    if not xs:
+        return None
+    x = xs[0]
+    series = next((k for k in names if k != x and len(values[k]) > 1), None)
+    return x, series
+
+
+def figures(summaries: Sequence[GroupSummary], directory: Union[str, Path], study: str = "") -> List[Path]:
+    """Draws one figure per algorithm (time and deviation against the grid parameters) as PNG files under
+    ``directory``; returns their paths (none when the grid has no numeric parameter with several values).
+
+    Raises
+    ------
+    ImportError
+        Without matplotlib; the message says what to install.
+    """
+    axes = _plot_axes(summaries)
+    if axes is None:
+        return []
+    try:
+        from matplotlib.figure import Figure
+    except ImportError:
+        raise ImportError("figures need matplotlib; install it with: pip install 'racingline[plot]'") from None
+    x, series = axes
+    directory = Path(directory)
+    directory.mkdir(parents=True, exist_ok=True)
+    out: List[Path] = []
+    for alg in dict.fromkeys(s.algorithm for s in summaries):
+        mine = [s for s in summaries if s.algorithm == alg]
+        fig = Figure(figsize=(10, 4), layout="constrained")
+        ax_t, ax_d = fig.subplots(1, 2)
+        keys = list(dict.fromkeys(dict(s.params)[series] for s in mine)) if series else [None]
+        xvals = sorted({float(dict(s.params)[x]) for s in mine})
+        for key in keys:
+            pts = {float(dict(s.params)[x]): s for s in mine if series is None or dict(s.params)[series] == key}
+            xs = [v for v in xvals if v in pts]
+            label = f"{_SYMBOLS.get(series, series)} = {key or 'default'}" if series else None
+            t = [pts[v].mean_seconds * 1e3 if pts[v].mean_seconds is not None else math.nan for v in xs]
+            d = [pts[v].mean_deviation if pts[v].mean_deviation is not None else math.nan for v in xs]
+            ax_t.plot(xs, t, marker="o", label=label)
+            ax_d.plot(xs, d, marker="o", label=label)
+        xlabel = _SYMBOLS.get(x, x)
+        for ax, ylabel in ((ax_t, "mean time (ms)"), (ax_d, "mean deviation from the reference (%)")):
+            if min(xvals) > 0 and max(xvals) / min(xvals) > 50:
+                ax.set_xscale("log")
+            ax.set_xticks(xvals, [format(v, "g") for v in xvals])
+            ax.set_xlabel(xlabel)
+            ax.set_ylabel(ylabel)
+            ax.grid(True, alpha=0.3)
+        if series:
+            ax_t.legend(fontsize="small")
+        fig.suptitle(f"{study + ': ' if study else ''}{alg}: time and deviation against {xlabel}"
+                     + (f" and {_SYMBOLS.get(series, series)}" if series else ""))
+        path = directory / f"{alg.replace('+', '_')}.png"
+        fig.savefig(path, dpi=110)
+        out.append(path)
+    return out

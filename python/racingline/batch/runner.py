@@ -311,7 +311,7 @@ def run_study(study: Study, out: Union[str, "os.PathLike[str]"], *, workers: int
     runs = study.runs()
     header = columns(study.param_names)
     done: Dict[str, int] = {}
-    if table.exists() and table.stat().st_size > 0:
+    if table.exists() and table.stat().st_size > 0 and (resume or read_results(table)[1]):
         if not resume:
             raise InvalidInputError(f"{table}: exists; pass --resume to continue that study, or choose another --out")
         _check_resume(out, study)

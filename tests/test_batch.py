@@ -138,8 +138,10 @@ def test_failing_run_records_its_error_and_the_study_goes_on(tmp_path, capsys):
     assert main(["batch", str(path), "--out", str(out), "--resume", "--no-progress"]) == 1
     assert len(read_results(out / "results.csv")[1]) == 4
     # without --resume an existing table is not overwritten
+    capsys.readouterr()
     assert main(["batch", str(path), "--out", str(out)]) == 2
-    assert "exists; pass --resume" in capsys.readouterr().err
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "results.csv: exists; pass --resume" in err[0], err
 
 
 def _rows_on_disk(path: Path) -> int:

@@ -277,7 +277,8 @@ def _check_resume(out: Path, study: Study) -> None:
 
 def run_study(study: Study, out: Union[str, "os.PathLike[str]"], *, workers: int = 1,
               scheduler: Optional[str] = None, resume: bool = False,
-              on_row: Optional[Callable[[Dict[str, Any]], None]] = None) -> StudyOutcome:
+              on_row: Optional[Callable[[Dict[str, Any]], None]] = None,
+              on_start: Optional[Callable[[int, int], None]] = None) -> StudyOutcome:
     """Runs a study into ``out/results.csv`` (schema: :mod:`racingline.batch.results`).
 
     Parameters
@@ -295,6 +296,12 @@ def run_study(study: Study, out: Union[str, "os.PathLike[str]"], *, workers: int
         non-empty table is an error.
     on_row : callable, optional
         Called with each row written (for a progress bar).
+    on_start : callable, optional
+        Called with ``(runs in the grid, runs already done)`` once the output directory is checked, before the
+        first run.
+
+    With ``workers > 1`` the pool's processes are spawned: a script that calls this needs the usual
+    ``if __name__ == "__main__":`` guard of :mod:`multiprocessing`.
 
     Raises
     ------
@@ -327,6 +334,8 @@ def run_study(study: Study, out: Union[str, "os.PathLike[str]"], *, workers: int
     todo = [r for r in runs if r.run_id not in done]
     skipped = len(runs) - len(todo)
     counts = {"finished": 0, "errors": 0}
+    if on_start is not None:
+        on_start(len(runs), skipped)
 
     with ResultsWriter(table, header) as writer:
         def emit(row: Dict[str, Any]) -> None:

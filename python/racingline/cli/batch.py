@@ -88,11 +88,16 @@ def run_study_cli(args: argparse.Namespace) -> int:
     out = Path(args.out)
     where = f"the Dask cluster at {args.scheduler}" if args.scheduler else f"{workers} worker" + \
         ("s" if workers > 1 else "")
-    print(f"{study.name}: {len(study)} runs ({len(study.instances)} instances x {len(study.algorithms)} "
-          f"algorithms x {grid_size(study.params)} parameter combinations x {len(study.seeds)} seeds) on {where} -> {out / 'results.csv'}",
-          file=sys.stderr)
-    bar = None
+    bar: Any = None
     failed = {"n": 0}
+
+    def on_start(total: int, done: int) -> None:
+        nonlocal bar
+        resumed = f", {done} already done" if done else ""
+        print(f"{study.name}: {total} runs ({len(study.instances)} instances x {len(study.algorithms)} algorithms "
+              f"x {grid_size(study.params)} parameter combinations x {len(study.seeds)} seeds{resumed}) on "
+              f"{where} -> {out / 'results.csv'}", file=sys.stderr)
+        bar = _progress(total, done, args.no_progress)
 
     def on_row(row: Dict[str, Any]) -> None:
         if row.get("status") in ("error", "infeasible"):
@@ -102,22 +107,13 @@ def run_study_cli(args: argparse.Namespace) -> int:
         if bar is not None:
             bar.update(1)
 
-    outcome = None
     try:
-        # the bar starts once the resume check is done, so its initial count is known
-        from ..batch.results import RESULTS_FILE, finished_ids
-
-        table = out / RESULTS_FILE
-        initial = 0
-        if args.resume and table.is_file():
-            ids = finished_ids(read_results(table)[1])
-            initial = sum(1 for r in study.runs() if r.run_id in ids)
-        bar = _progress(len(study), initial, args.no_progress)
         outcome = run_study(study, out, workers=workers, scheduler=args.scheduler, resume=args.resume,
-                            on_row=on_row)
+                            on_row=on_row, on_start=on_start)
     except KeyboardInterrupt:
         if bar is not None:
             bar.close()
+            bar = None
         print(f"racingline: interrupted: the finished runs are in {out / 'results.csv'}; "
               f"continue with: racingline batch {args.study} --out {args.out} --resume", file=sys.stderr)
         return EXIT_INTERRUPTED

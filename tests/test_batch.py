@@ -137,6 +137,12 @@ def test_failing_run_records_its_error_and_the_study_goes_on(tmp_path, capsys):
     # a finished error row counts as done: --resume has nothing left to run
     assert main(["batch", str(path), "--out", str(out), "--resume", "--no-progress"]) == 1
     assert len(read_results(out / "results.csv")[1]) == 4
+    # --retry-errors runs the failed runs again once the file is fixed; their rows are replaced
+    shutil.copy(GENTILINI / "tspn2DE5_2.dat", inst / "broken.dat")
+    assert main(["batch", str(path), "--out", str(out), "--resume", "--retry-errors", "--no-progress"]) == 0
+    _, rows = read_results(out / "results.csv")
+    assert [(r["instance"], r["status"]) for r in rows] == [("broken", "converged")] * 2 + \
+        [("tspn2DE5_1", "converged")] * 2
     # without --resume an existing table is not overwritten
     capsys.readouterr()
     assert main(["batch", str(path), "--out", str(out)]) == 2

@@ -154,8 +154,12 @@ def rewrite_in_order(path: PathLike, header: Sequence[str], order: Mapping[str, 
             seen.add(r["run_id"])
             unique.append(r)
     keyed = sorted(enumerate(unique), key=lambda t: (order.get(t[1]["run_id"], big), t[0]))
-    text = ",".join(header) + "\n" + "".join(_line(header, r) for _, r in keyed)
-    atomic_write(path, text)
+    write_rows(path, header, [r for _, r in keyed])
+
+
+def write_rows(path: PathLike, header: Sequence[str], rows: Iterable[Mapping[str, Any]]) -> None:
+    """Writes a whole table atomically (a reader sees the old file or the new one, never a mix)."""
+    atomic_write(path, ",".join(header) + "\n" + "".join(_line(header, r) for r in rows))
 
 
 def finished_ids(rows: Iterable[Mapping[str, str]]) -> Dict[str, int]:

@@ -26,7 +26,7 @@ from pathlib import Path
 from typing import Any, Callable, Dict, List, Optional, Sequence, Tuple, Union
 
 from .._core import InvalidInputError
-from .results import RESULTS_FILE, ResultsWriter, columns, finished_ids, read_results, rewrite_in_order
+from .results import RESULTS_FILE, ResultsWriter, columns, finished_ids, read_results, rewrite_in_order, write_rows
 from .study import Run, Study, format_value
 
 __all__ = ["run_study", "StudyOutcome", "run_one", "run_chunk", "chunks", "run_inline", "run_local", "run_dask",
@@ -276,7 +276,7 @@ def _check_resume(out: Path, study: Study) -> None:
 
 
 def run_study(study: Study, out: Union[str, "os.PathLike[str]"], *, workers: int = 1,
-              scheduler: Optional[str] = None, resume: bool = False,
+              scheduler: Optional[str] = None, resume: bool = False, retry_errors: bool = False,
               on_row: Optional[Callable[[Dict[str, Any]], None]] = None,
               on_start: Optional[Callable[[int, int], None]] = None) -> StudyOutcome:
     """Runs a study into ``out/results.csv`` (schema: :mod:`racingline.batch.results`).
@@ -294,6 +294,8 @@ def run_study(study: Study, out: Union[str, "os.PathLike[str]"], *, workers: int
     resume : bool
         Continue the table in ``out``: runs whose ``run_id`` it holds are skipped. Without it an existing
         non-empty table is an error.
+    retry_errors : bool
+        With ``resume``: rows with status ``error`` are dropped from the table and their runs run again.
     on_row : callable, optional
         Called with each row written (for a progress bar).
     on_start : callable, optional
@@ -326,6 +328,9 @@ def run_study(study: Study, out: Union[str, "os.PathLike[str]"], *, workers: int
         if existing and existing != header:
             raise InvalidInputError(f"--resume {out}: the table's columns ({','.join(existing)}) are not this "
                                     f"study's ({','.join(header)}); use another --out")
+        if retry_errors and any(r["status"] == "error" for r in rows):
+            rows = [r for r in rows if r["status"] != "error"]
+            write_rows(table, header, rows)
         done = finished_ids(rows)
     out.mkdir(parents=True, exist_ok=True)
     from ..cli._common import atomic_write

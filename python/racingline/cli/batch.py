@@ -43,6 +43,8 @@ def add_parser(subparsers: Any) -> None:
                    help="run on the Dask distributed cluster of this scheduler (tcp://host:8786); "
                         "the workers must see the instance files at the same paths")
     p.add_argument("--resume", action="store_true", help="continue the table in DIR: skip finished runs")
+    p.add_argument("--retry-errors", action="store_true",
+                   help="with --resume: run the runs whose row has status error again (their rows are replaced)")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
     p.add_argument("--no-plots", action="store_true", help="report: the tables only")
     p.set_defaults(func=run_batch)
@@ -60,6 +62,8 @@ def run_batch(args: argparse.Namespace) -> int:
         raise CliError(f"batch {args.study}: --out DIR is required (where results.csv goes)")
     if args.scheduler and args.workers:
         raise CliError("--workers and --scheduler exclude each other (the cluster has its own workers)")
+    if args.retry_errors and not args.resume:
+        raise CliError("--retry-errors continues a study: pass --resume as well")
     return run_study_cli(args)
 
 
@@ -109,7 +113,7 @@ def run_study_cli(args: argparse.Namespace) -> int:
 
     try:
         outcome = run_study(study, out, workers=workers, scheduler=args.scheduler, resume=args.resume,
-                            on_row=on_row, on_start=on_start)
+                            retry_errors=args.retry_errors, on_row=on_row, on_start=on_start)
     except KeyboardInterrupt:
         if bar is not None:
             bar.close()

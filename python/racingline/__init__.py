@@ -18,6 +18,7 @@ import logging as _logging
 from ._core import FEASIBILITY_RTOL, InfeasibleError, InvalidInputError, RacinglineError
 from ._core import __version__ as __version__
 from .robot import Robot
+from .smooth import SmoothResult, smooth
 from .geometry import Box, Contour, Disk, Ellipse, Ellipsoid, Planar, Point, Polygon, Region, Sphere
 from .tspn import (
     ALGORITHM_NAMES,
@@ -53,6 +54,8 @@ __all__ = [
     "InvalidInputError",
     "InfeasibleError",
     "read_instance",
+    "smooth",
+    "SmoothResult",
     "solve",
     "verify_tour",
 ]

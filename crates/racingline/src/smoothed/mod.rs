@@ -27,7 +27,7 @@ use crate::kinematics::{Joints, Robot};
 use crate::motion::{CspaceTrajectory, MotionLaw};
 use crate::{Error, Result};
 pub use law_opt::{optimise_law, LawOptResult};
-pub use scenario::{law_named, SmoothScenario, SMOOTH_SCENARIOS};
+pub use scenario::{law_named, run_scenario, LawChoice, ScenarioRun, SmoothScenario, SMOOTH_SCENARIOS};
 pub use task::{Neighbourhood, NominalPath, SmoothTask, Via, ViaVars};
 pub use trajectory::{ik_nearest, Evaluation, Evaluator};
 

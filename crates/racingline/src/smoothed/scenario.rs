@@ -191,3 +191,66 @@ impl SmoothScenario {
         Ok(SmoothScenario { name: raw.name, robot, task, law, vias: raw.vias, frequency: raw.frequency })
     }
 }
+
+/// The motion law a run uses.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum LawChoice {
+    /// The scenario's trapezoidal law (case "A"; the unoptimised law).
+    Trapezoidal,
+    /// The minimum-jerk quintic over the same duration.
+    MinJerk,
+    /// The scenario's law optimised for the initial path (case "B").
+    Optimised,
+}
+
+impl LawChoice {
+    /// `trapezoidal`, `min-jerk` or `optimised`.
+    pub fn parse(text: &str) -> Result<Self> {
+        match text {
+            "trapezoidal" => Ok(LawChoice::Trapezoidal),
+            "min-jerk" | "min_jerk" => Ok(LawChoice::MinJerk),
+            "optimised" | "optimized" => Ok(LawChoice::Optimised),
+            _ => Err(Error::invalid("law", None, text, "must be trapezoidal, min-jerk or optimised")),
+        }
+    }
+}
+
+/// A scenario run: the law used, its optimisation if any, and the Smoothed RBA result.
+#[derive(Debug, Clone)]
+pub struct ScenarioRun {
+    /// The law the Smoothed RBA used.
+    pub law: MotionLaw,
+    /// The max jerk of the initial path under the scenario's (unoptimised) law, rad/s³.
+    pub unoptimised_initial_max_jerk: f64,
+    /// The law optimisation (case "B"), if asked for.
+    pub law_opt: Option<super::LawOptResult>,
+    /// The Smoothed RBA's result.
+    pub result: super::SmoothResult,
+}
+
+/// Runs the Smoothed RBA on a scenario with the chosen law; for [`LawChoice::Optimised`] the law is first
+/// optimised for the initial path (at most a fifth of the time budget).
+pub fn run_scenario(
+    sc: &SmoothScenario,
+    choice: LawChoice,
+    settings: &super::SmoothSettings,
+    progress: impl FnMut(usize, f64),
+) -> Result<ScenarioRun> {
+    use super::{nominal_start, optimise_law, smooth, tip_offset, Evaluator, GUARD_MARGIN};
+    let base = sc.law.clone();
+    let mut ev = Evaluator::new(&sc.robot, tip_offset(&sc.task), &base, settings.frequency)?;
+    ev.set_guard(&sc.task, GUARD_MARGIN);
+    let (q_via, e0) = nominal_start(&sc.robot, &sc.task, &mut ev, settings.vias, None, None)?;
+    let (law, law_opt) = match choice {
+        LawChoice::Trapezoidal => (base, None),
+        LawChoice::MinJerk => (MotionLaw::min_jerk(base.duration())?, None),
+        LawChoice::Optimised => {
+            let r = optimise_law(&mut ev, &q_via, 12, 60, 0.2 * settings.time_limit)?;
+            (r.law.clone(), Some(r))
+        }
+    };
+    let spent = law_opt.as_ref().map_or(0.0, |r| r.seconds);
+    let s = super::SmoothSettings { time_limit: (settings.time_limit - spent).max(0.0), ..*settings };
+    let result = smooth(&sc.robot, &sc.task, &law, None, None, &s, progress)?;
+    Ok(ScenarioRun { law, unoptimised_initial_max_jerk: e0.max_jerk, law_opt, result })
+}

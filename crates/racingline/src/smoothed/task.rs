@@ -11,7 +11,7 @@
 
 use nalgebra::{Isometry3, Matrix3, Rotation3, Translation3, UnitQuaternion, Vector3};
 
-use crate::geometry::{Contour, Point};
+use crate::geometry::{Contour, Point, Region};
 use crate::{Error, Result};
 
 /// The nominal path of a task.
@@ -180,6 +180,12 @@ impl SmoothTask {
         }
         if !(h.length[0] <= h.nominal_length && h.nominal_length <= h.length[1] && h.length[0] >= 0.0) {
             return Err(Error::invalid("tool_length", None, format!("{:?}", h.length), "range must contain the nominal length"));
+        }
+        if let NominalPath::Contour { contour, .. } = &self.path {
+            contour.validate()?;
+            if !(contour.length() > 0.0) {
+                return Err(Error::invalid("curve", None, contour.length(), "the task is empty: its path has no length"));
+            }
         }
         if let NominalPath::Arc { sweep, axis, start, .. } = &self.path {
             if !(sweep.is_finite() && *sweep != 0.0) || (axis.norm() - 1.0).abs() > 1e-9 || axis.dot(start).abs() > 1e-9 {

@@ -1,0 +1,99 @@
+//! Component3: GetTrajectory's derivatives against finite differences, frequency independence of the
+//! cost, the arc-length re-parameterisation, the Smoothed RBA's guarantees and bad input.
+//!
+//! Tolerances: finite-difference checks 1e-3 relative to the largest value of the derivative (plus the
+//! jump of the next derivative inside the difference window); tool speed within 1 % of the law's speed
+//! times the path length; cost change < 5 % when the frequency doubles.
+
+use racingline::kinematics::Joints;
+use racingline::smoothed::{nominal_start, smooth, tip_offset, Evaluator, SmoothScenario, SmoothSettings, GUARD_MARGIN};
+
+fn nominal(name: &str, frequency: f64) -> (SmoothScenario, racingline::motion::CspaceTrajectory, Vec<Joints>) {
+    let sc = SmoothScenario::load(name).unwrap();
+    let mut ev = Evaluator::new(&sc.robot, tip_offset(&sc.task), &sc.law, frequency).unwrap();
+    ev.set_guard(&sc.task, GUARD_MARGIN);
+    let (q, _) = nominal_start(&sc.robot, &sc.task, &mut ev, sc.vias, None, None).unwrap();
+    let tr = ev.trajectory(&q).unwrap();
+    (sc, tr, q)
+}
+
+/// Central differences of `x` lie within the range of `dx` over the window, up to `tol`.
+fn check_fd(x: &[Joints], dx: &[Joints], dt: f64, what: &str) {
+    let scale = dx.iter().flatten().fold(0.0f64, |m, v| m.max(v.abs())).max(1e-9);
+    for i in 1..x.len() - 1 {
+        for k in 0..6 {
+            let fd = (x[i + 1][k] - x[i - 1][k]) / (2.0 * dt);
+            let lo = dx[i - 1][k].min(dx[i][k]).min(dx[i + 1][k]);
+            let hi = dx[i - 1][k].max(dx[i][k]).max(dx[i + 1][k]);
+            let tol = 1e-3 * scale;
+            assert!(fd >= lo - tol && fd <= hi + tol, "{what}: sample {i} joint {k}: difference {fd}, analytic {lo}..{hi}");
+        }
+    }
+}
+
+#[test]
+fn derivatives_agree_with_finite_differences() {
+    for name in ["c-arm", "plastic-cover/circle"] {
+        let (_, tr, _) = nominal(name, 1000.0);
+        check_fd(&tr.q, &tr.qd, tr.dt, "velocity");
+        check_fd(&tr.qd, &tr.qdd, tr.dt, "acceleration");
+        check_fd(&tr.qdd, &tr.qddd, tr.dt, "jerk");
+        assert!(tr.check_limits(&SmoothScenario::load(name).unwrap().robot).is_none());
+    }
+}
+
+#[test]
+fn max_jerk_does_not_grow_with_the_frequency() {
+    for name in ["c-arm", "plastic-cover/circle", "plastic-cover/rectangle"] {
+        let a = nominal(name, 500.0).1.max_jerk();
+        let b = nominal(name, 1000.0).1.max_jerk();
+        assert!((b - a).abs() < 0.05 * a, "{name}: {a} at 500 Hz, {b} at 1000 Hz");
+    }
+}
+
+#[test]
+fn tool_speed_follows_the_motion_law() {
+    let (sc, tr, _) = nominal("plastic-cover/circle", 200.0);
+    let tip = tip_offset(&sc.task);
+    let pts: Vec<_> = tr.q.iter().map(|q| (sc.robot.fk(q) * nalgebra::Point3::from(tip)).coords).collect();
+    let length: f64 = pts.windows(2).map(|w| (w[1] - w[0]).norm()).sum();
+    let cruise = sc.law.eval(0.5 * sc.law.duration()).v * length;
+    for i in 1..pts.len() - 1 {
+        let speed = (pts[i + 1] - pts[i - 1]).norm() / (2.0 * tr.dt);
+        let want = sc.law.eval(i as f64 * tr.dt).v * length;
+        assert!((speed - want).abs() < 0.01 * cruise, "sample {i}: tool speed {speed} m/s, law {want} m/s");
+    }
+}
+
+#[test]
+fn smoothed_rba_never_worsens_and_stays_inside() {
+    let sc = SmoothScenario::load("c-arm").unwrap();
+    let st = SmoothSettings { vias: sc.vias, frequency: 100.0, iterations: 1, ..Default::default() };
+    let r = smooth(&sc.robot, &sc.task, &sc.law, None, None, &st, |_, _| {}).unwrap();
+    assert!(r.final_max_jerk <= r.initial_max_jerk * (1.0 + 1e-12));
+    assert!(r.history.windows(2).all(|w| w[1] <= w[0]));
+    assert!(r.trajectory.check_limits(&sc.robot).is_none());
+    for q in &r.trajectory.q {
+        let (dp, da) = sc.task.deviation(&sc.robot.fk(q));
+        assert!(dp == 0.0 && da == 0.0, "outside the relaxation by {dp} m, {da} rad");
+    }
+    assert_eq!(r.max_deviation, (0.0, 0.0));
+}
+
+#[test]
+fn bad_input_is_reported() {
+    let text = include_str!("../data/smooth/circle.yaml").replace("duration: 12.0", "duration: 1.0");
+    let sc = SmoothScenario::parse(&text, "short.yaml").unwrap();
+    let st = SmoothSettings { vias: sc.vias, frequency: 100.0, iterations: 1, ..Default::default() };
+    let e = smooth(&sc.robot, &sc.task, &sc.law, None, None, &st, |_, _| {}).unwrap_err().to_string();
+    assert!(e.starts_with("duration: 1 s: too short for the joint limits along the nominal path (joint"), "{e}");
+    assert!(e.contains("try a duration of at least"), "{e}");
+    let st = SmoothSettings { vias: 0, ..st };
+    let e = smooth(&sc.robot, &sc.task, &sc.law, None, None, &st, |_, _| {}).unwrap_err().to_string();
+    assert_eq!(e, "vias: 0: at least 3 via intervals are needed");
+    let e = SmoothScenario::load("plastic-cover/hexagon").unwrap_err().to_string();
+    assert!(e.starts_with("scenario: plastic-cover/hexagon: no such built-in scenario or file; built-in: plastic-cover/rectangle"), "{e}");
+    let text = include_str!("../data/smooth/circle.yaml").replace("radius: 0.06", "radius: 0.0");
+    let e = SmoothScenario::parse(&text, "empty.yaml").unwrap_err().to_string();
+    assert!(e.starts_with("empty.yaml:0: task = : "), "{e}");
+}

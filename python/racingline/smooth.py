@@ -1,0 +1,139 @@
+"""Component3: the Smoothed RBA (Algorithm 6.1 of the dissertation) — the jerk-optimal tool path inside a
+relaxed effective task under a motion law — and motion-law optimisation (case "B" of Section 7.3).
+
+The computation is in Rust (``racingline::smoothed``); this module converts the result to numpy arrays.
+Units: m, rad, s; jerk in rad/s³.
+
+>>> import racingline
+>>> r = racingline.smooth("c-arm", iterations=1)            # doctest: +SKIP
+>>> r.q.shape[1], r.final_max_jerk <= r.initial_max_jerk    # doctest: +SKIP
+(6, True)
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Optional
+
+import numpy as np
+
+from . import _core
+
+__all__ = ["SCENARIOS", "LAWS", "SmoothResult", "smooth"]
+
+#: Built-in Component3 scenarios.
+SCENARIOS = tuple(_core.SMOOTH_SCENARIOS)
+#: Motion laws ``smooth`` accepts.
+LAWS = ("trapezoidal", "min-jerk", "optimised")
+
+
+@dataclass(frozen=True)
+class SmoothResult:
+    """What :func:`smooth` returns.
+
+    Attributes
+    ----------
+    q, qd, qdd, qddd : np.ndarray, shape (n, 6)
+        The returned trajectory sampled every ``dt`` s: joint angles (rad), velocities (rad/s),
+        accelerations (rad/s²), jerks (rad/s³).
+    initial_q, initial_qd, initial_qdd, initial_qddd : np.ndarray, shape (n, 6)
+        The same for the nominal (initial) path under the same law.
+    dt : float
+        Sampling period, s.
+    initial_max_jerk, final_max_jerk : float
+        Equation 7.1 (max over joints and samples of |jerk|) before and after, rad/s³.
+    unoptimised_initial_max_jerk : float
+        The initial path under the scenario's unoptimised trapezoidal law, rad/s³.
+    history : np.ndarray, shape (iterations + 1,)
+        Cost after each iteration (Figure 7.10).
+    via_points, via_nominal_points : np.ndarray, shape (m + 1, 3)
+        Optimised and nominal task points of the via points (m); ``via_angles`` (rad), shape (m + 1, 3);
+        ``via_tool_length`` (m), shape (m + 1,).
+    tool_path, initial_tool_path : np.ndarray, shape (n, 3)
+        Tool tip (knife) or source (C-arm) positions from FK of the returned and initial q.
+    max_deviation_m, max_deviation_rad : float
+        Largest excess of the sampled tool path over the relaxation (0: inside everywhere).
+    """
+
+    scenario: str
+    law: str
+    q: np.ndarray
+    qd: np.ndarray
+    qdd: np.ndarray
+    qddd: np.ndarray
+    initial_q: np.ndarray
+    initial_qd: np.ndarray
+    initial_qdd: np.ndarray
+    initial_qddd: np.ndarray
+    dt: float
+    initial_max_jerk: float
+    final_max_jerk: float
+    unoptimised_initial_max_jerk: float
+    law_optimisation_seconds: Optional[float]
+    history: np.ndarray
+    iterations: int
+    evaluations: int
+    seconds: float
+    status: str
+    feasible: bool
+    via_points: np.ndarray
+    via_nominal_points: np.ndarray
+    via_angles: np.ndarray
+    via_tool_length: np.ndarray
+    tool_path: np.ndarray
+    initial_tool_path: np.ndarray
+    max_deviation_m: float
+    max_deviation_rad: float
+
+    @property
+    def t(self) -> np.ndarray:
+        """Sample times, s, shape (n,)."""
+        return np.arange(len(self.q)) * self.dt
+
+    @property
+    def reduction(self) -> float:
+        """Max-jerk reduction against the initial path under the unoptimised law, in percent."""
+        return 100.0 * (1.0 - self.final_max_jerk / self.unoptimised_initial_max_jerk)
+
+
+def smooth(task: str, robot: Optional[str] = None, law: str = "trapezoidal", *, iterations: int = 25,
+           time_limit: float = 100.0, frequency: Optional[float] = None, vias: Optional[int] = None,
+           threads: int = 2) -> SmoothResult:
+    """Runs the Smoothed RBA on a relaxed task.
+
+    Parameters
+    ----------
+    task : str
+        A built-in scenario (:data:`SCENARIOS`: ``plastic-cover/rectangle``, ``plastic-cover/circle``,
+        ``c-arm``) or a scenario file (YAML, see ``crates/racingline/data/smooth/``).
+    robot : str, optional
+        The robot preset; must be the scenario's (the scenario file names its robot).
+    law : str
+        ``trapezoidal`` (the scenario's unoptimised law, case "A"), ``min-jerk``, or ``optimised`` (the
+        scenario's law optimised for the initial path first, case "B").
+    iterations, time_limit : int, float
+        Stopping rule: sweeps over the via points, wall-clock seconds.
+    frequency : float, optional
+        Output frequency in Hz (default: the scenario's).
+    vias : int, optional
+        Via intervals m (default: the scenario's).
+    threads : int
+        Threads evaluating the polls of one via point.
+
+    Raises
+    ------
+    InvalidInputError
+        Bad parameters, an unknown scenario, or a duration too short for the joint limits.
+    InfeasibleError
+        No IK branch follows the nominal path within the limits.
+    """
+    if law not in LAWS:
+        raise _core.InvalidInputError(f"law: {law}: must be one of {', '.join(LAWS)}")
+    d = _core.smooth_scenario(task, law, iterations, time_limit, frequency, vias, threads)
+    scenario_robot = d.pop("robot")
+    if robot is not None:
+        from .robot import Robot
+
+        if Robot.preset(robot).name != scenario_robot:
+            raise _core.InvalidInputError(f"robot: {robot}: the scenario {task} uses the {scenario_robot}")
+    return SmoothResult(**d)

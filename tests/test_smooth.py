@@ -1,0 +1,41 @@
+"""Component3 from Python: racingline.smooth and ``racingline smooth`` (short runs at a low frequency)."""
+
+import json
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+import racingline
+from racingline.smooth import SCENARIOS
+
+
+def test_smooth_returns_arrays_and_never_worsens():
+    r = racingline.smooth("c-arm", iterations=1, frequency=100.0)
+    n = len(r.q)
+    assert r.q.shape == (n, 6) and r.qddd.shape == (n, 6) and r.tool_path.shape == (n, 3)
+    assert r.final_max_jerk <= r.initial_max_jerk
+    assert r.final_max_jerk == pytest.approx(np.abs(r.qddd).max())
+    assert r.max_deviation_m == 0.0 and r.feasible
+    assert r.history[0] == pytest.approx(r.initial_max_jerk)
+    robot = racingline.Robot.preset("kr30l16")
+    vmax = np.asarray(robot.max_velocity)
+    assert np.all(np.abs(r.qd) <= vmax + 1e-12)
+
+
+def test_scenarios_and_bad_input():
+    assert set(SCENARIOS) == {"plastic-cover/rectangle", "plastic-cover/circle", "c-arm"}
+    with pytest.raises(racingline.InvalidInputError, match="no such built-in scenario"):
+        racingline.smooth("nope")
+    with pytest.raises(racingline.InvalidInputError, match="must be one of"):
+        racingline.smooth("c-arm", law="bang-bang")
+
+
+def test_cli_json():
+    out = subprocess.run([sys.executable, "-m", "racingline", "smooth", "c-arm", "--iterations", "0",
+                          "--frequency", "50", "--json"], capture_output=True, text=True, check=True).stdout
+    d = json.loads(out)
+    assert d["feasible"] and len(d["q"][0]) == 6 and d["iterations"] == 0
+    assert d["final_max_jerk"] == d["initial_max_jerk"]
+    assert len(d["via_points"]) == 17 and len(d["via_points"][0]["angles_deg"]) == 3

@@ -15,7 +15,6 @@ import pytest
 
 from racingline import InvalidInputError
 from racingline.batch import columns, load_study, parse_study, read_results, run_study
-from racingline.batch.results import strip_wall_clock
 from racingline.cli import main
 
 from conftest import GENTILINI

@@ -170,12 +170,6 @@ def finished_ids(rows: Iterable[Mapping[str, str]]) -> Dict[str, int]:
     return out
 
 
-def strip_wall_clock(rows: Iterable[Mapping[str, str]]) -> List[Dict[str, str]]:
-    """The rows without the wall-clock columns, sorted by run id (to compare runs of one study)."""
-    out = [{k: v for k, v in r.items() if k not in WALL_CLOCK_COLUMNS} for r in rows]
-    return sorted(out, key=lambda r: r["run_id"])
-
-
 def to_float(text: Optional[str]) -> Optional[float]:
     """A table cell as a float (``None`` when empty)."""
     if text is None or text == "":

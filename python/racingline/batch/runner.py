@@ -16,16 +16,17 @@ import json
 import logging
 import math
 import multiprocessing
+import os
 import signal
 import statistics
-from collections import OrderedDict
-import os
 import time
+from collections import OrderedDict
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Callable, Dict, List, Optional, Sequence, Tuple, Union
 
 from .._core import InvalidInputError
+from ..cli._common import atomic_write
 from .results import RESULTS_FILE, ResultsWriter, columns, finished_ids, read_results, rewrite_in_order, write_rows
 from .study import Run, Study, format_value
 
@@ -333,8 +334,6 @@ def run_study(study: Study, out: Union[str, "os.PathLike[str]"], *, workers: int
             write_rows(table, header, rows)
         done = finished_ids(rows)
     out.mkdir(parents=True, exist_ok=True)
-    from ..cli._common import atomic_write
-
     atomic_write(out / SETTINGS_FILE, _settings_text(study))
     todo = [r for r in runs if r.run_id not in done]
     skipped = len(runs) - len(todo)

@@ -13,7 +13,7 @@ import argparse
 import os
 import sys
 from pathlib import Path
-from typing import Any, Dict, Optional
+from typing import Any, Dict
 
 from ._common import EXIT_FAILED, EXIT_INTERRUPTED, EXIT_OK, CliError, atomic_write, fmt_seconds, non_negative_int
 

@@ -44,6 +44,8 @@ class SmoothResult:
         Equation 7.1 (max over joints and samples of |jerk|) before and after, rad/s³.
     unoptimised_initial_max_jerk : float
         The initial path under the scenario's unoptimised trapezoidal law, rad/s³.
+    final_max_jerk_double_frequency : float
+        The returned path resampled at twice the frequency, rad/s³ (no hidden impulses).
     history : np.ndarray, shape (iterations + 1,)
         Cost after each iteration (Figure 7.10).
     via_points, via_nominal_points : np.ndarray, shape (m + 1, 3)
@@ -69,6 +71,7 @@ class SmoothResult:
     initial_max_jerk: float
     final_max_jerk: float
     unoptimised_initial_max_jerk: float
+    final_max_jerk_double_frequency: float
     law_optimisation_seconds: Optional[float]
     history: np.ndarray
     iterations: int

@@ -55,6 +55,7 @@ fn smooth_scenario<'py>(
         d.set_item("law_optimisation_seconds", run.law_opt.as_ref().map(|l| l.seconds))?;
         d.set_item("initial_max_jerk", r.initial_max_jerk)?;
         d.set_item("final_max_jerk", r.final_max_jerk)?;
+        d.set_item("final_max_jerk_double_frequency", r.final_max_jerk_double_frequency)?;
         d.set_item("iterations", r.iterations)?;
         d.set_item("evaluations", r.evaluations)?;
         d.set_item("seconds", r.seconds)?;

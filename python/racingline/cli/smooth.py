@@ -46,6 +46,8 @@ def _payload(r: Any) -> dict:
         "initial_max_jerk": r.initial_max_jerk,
         "final_max_jerk": r.final_max_jerk,
         "unoptimised_initial_max_jerk": r.unoptimised_initial_max_jerk,
+        "final_max_jerk_double_frequency": r.final_max_jerk_double_frequency,
+        "reduction_pct": r.reduction,
         "iterations": r.iterations,
         "seconds": r.seconds,
         "feasible": r.feasible,
@@ -82,6 +84,7 @@ def run(args: argparse.Namespace) -> int:
         print(f"  initial path:   max jerk {r.initial_max_jerk:.4g} rad/s^3")
         print(f"  Smoothed RBA:   max jerk {r.final_max_jerk:.4g} rad/s^3 "
               f"({r.reduction:.1f} % below the initial path with the unoptimised law)")
+        print(f"  resampled at {2.0 / r.dt:.4g} Hz: max jerk {r.final_max_jerk_double_frequency:.4g} rad/s^3")
         print(f"  {r.iterations} iterations, {r.evaluations} trajectory evaluations, {r.seconds:.1f} s ({r.status})")
         print(f"  within joint position/velocity/acceleration limits; tool path outside the relaxation by at most "
               f"{r.max_deviation_m:.2g} m, {np.degrees(r.max_deviation_rad):.2g} deg")

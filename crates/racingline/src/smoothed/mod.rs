@@ -9,8 +9,9 @@
 //! one by one. At each via a pattern search polls `±h` on every free variable (tip offset in the disk,
 //! angles a, b, c, tool length), the polls of one via evaluated on two threads; the best improving poll is
 //! taken (up to [`SmoothSettings::moves_per_visit`] moves per visit), otherwise that via's step halves.
-//! Steps persist across iterations as in the RBA. The entry via is fixed (the entry configuration comes
-//! from Component2), and for a closed contour so is the exit via (same pose, A6 one turn further).
+//! Steps persist across iterations as in the RBA. Given an entry configuration (from Component2) the entry
+//! via is fixed, and for a closed contour so is the exit via (same pose, A6 one turn further); when the
+//! task runs alone (no entry given) the entry via is searched as well, moved together with the exit via.
 //! Stopping rule: iterations, time budget, or every step below [`SmoothSettings::min_step`] × its range.
 //! The result is never worse than the start; the cost after every iteration is reported (Figure 7.10).
 
@@ -122,6 +123,9 @@ pub struct SmoothResult {
     pub status: SmoothStatus,
     /// Largest excess of the sampled tool path over the relaxation: (position m, angle rad); 0 = inside.
     pub max_deviation: (f64, f64),
+    /// The returned path's max jerk resampled at twice the frequency, rad/s³ (no hidden impulses: close
+    /// to `final_max_jerk`).
+    pub final_max_jerk_double_frequency: f64,
 }
 
 /// IK of every via on one branch, from `entry` (each the nearest continuation of its predecessor).
@@ -254,13 +258,17 @@ pub fn smooth(
     let mut history = vec![cost.0];
     progress(0, cost.0);
     let last_free = if task.is_closed() { m - 1 } else { m };
+    // Without a given entry the task runs alone and its entry via is searched too (for a closed contour
+    // together with the exit via, which has the same pose).
+    let first_free = if entry.is_none() { 0 } else { 1 };
     let mut status = SmoothStatus::IterationLimit;
+    let mut restart_cost = cost.0;
     let mut iterations = 0;
     let threads = settings.threads.max(1);
     let mut workers: Vec<(Evaluator, Vec<Joints>)> = (0..threads).map(|_| (ev.clone(), q_via.clone())).collect();
     'outer: for it in 1..=settings.iterations {
         let mut active = false;
-        for j in 1..=last_free {
+        for j in first_free..=last_free {
             if clock.elapsed().as_secs_f64() > settings.time_limit {
                 status = SmoothStatus::TimeLimit;
                 break 'outer;
@@ -280,7 +288,7 @@ pub fn smooth(
                     for sgn in [-1.0, 1.0] {
                         // The via alone, and a block of 2·BLOCK + 1 vias around it with tapered weights.
                         for block in [0, BLOCK] {
-                            let lo = j.saturating_sub(block).max(1);
+                            let lo = j.saturating_sub(block).max(first_free);
                             let hi = (j + block).min(last_free);
                             let mut mv: Move = Vec::with_capacity(hi - lo + 1);
                             for i in lo..=hi {
@@ -296,6 +304,15 @@ pub fn smooth(
                                     None => {
                                         mv.clear();
                                         break;
+                                    }
+                                }
+                                if i == 0 && task.is_closed() {
+                                    match ik_nearest(robot, &vias[m].pose(&x), &q_via[m], 0.5) {
+                                        Some(q) => mv.push((m, x, q)),
+                                        None => {
+                                            mv.clear();
+                                            break;
+                                        }
                                     }
                                 }
                             }
@@ -328,6 +345,13 @@ pub fn smooth(
         history.push(cost.0);
         progress(it, cost.0);
         if !active {
+            // Every step is below the minimum: restart the steps (at a quarter of the ranges) as long as the
+            // previous restart improved the cost.
+            if cost.0 < restart_cost * (1.0 - 1e-6) {
+                restart_cost = cost.0;
+                steps = vias.iter().map(|v| v.ranges().map(|r| 0.25 * r)).collect();
+                continue;
+            }
             status = SmoothStatus::Converged;
             break;
         }
@@ -339,6 +363,8 @@ pub fn smooth(
     if let Some(v) = check {
         return Err(Error::Infeasible(format!("internal: the returned trajectory violates a limit ({v})")));
     }
+    let mut ev2 = Evaluator::new(robot, tip_offset(task), law, 2.0 * settings.frequency)?;
+    let double = ev2.trajectory(&q_via)?.max_jerk();
     let mut dev = (0.0f64, 0.0f64);
     for q in &trajectory.q {
         let d = task.deviation(&robot.fk(q));
@@ -358,6 +384,7 @@ pub fn smooth(
         seconds: clock.elapsed().as_secs_f64(),
         status,
         max_deviation: dev,
+        final_max_jerk_double_frequency: double,
     })
 }
 

@@ -85,7 +85,10 @@ fn smooth_scenario<'py>(
         d.set_item("via_points", rows3(py, &points))?;
         d.set_item("via_nominal_points", rows3(py, &nominal))?;
         d.set_item("via_angles", rows3(py, &angles))?;
-        d.set_item("via_tool_length", Array1::from(r.via_vars.iter().map(|x| x[5]).collect::<Vec<_>>()).into_pyarray(py))?;
+        d.set_item(
+            "via_tool_length",
+            Array1::from(r.via_vars.iter().map(|x| x[5]).collect::<Vec<_>>()).into_pyarray(py),
+        )?;
         let tip = |tr: &racingline::motion::CspaceTrajectory| -> Vec<[f64; 3]> {
             let off = racingline::smoothed::tip_offset(&sc.task);
             tr.q.iter()

@@ -6,7 +6,9 @@
 //! times the path length; cost change < 5 % when the frequency doubles.
 
 use racingline::kinematics::Joints;
-use racingline::smoothed::{nominal_start, smooth, tip_offset, Evaluator, SmoothScenario, SmoothSettings, GUARD_MARGIN};
+use racingline::smoothed::{
+    nominal_start, smooth, tip_offset, Evaluator, SmoothScenario, SmoothSettings, GUARD_MARGIN,
+};
 
 fn nominal(name: &str, frequency: f64) -> (SmoothScenario, racingline::motion::CspaceTrajectory, Vec<Joints>) {
     let sc = SmoothScenario::load(name).unwrap();
@@ -26,7 +28,10 @@ fn check_fd(x: &[Joints], dx: &[Joints], dt: f64, what: &str) {
             let lo = dx[i - 1][k].min(dx[i][k]).min(dx[i + 1][k]);
             let hi = dx[i - 1][k].max(dx[i][k]).max(dx[i + 1][k]);
             let tol = 1e-3 * scale;
-            assert!(fd >= lo - tol && fd <= hi + tol, "{what}: sample {i} joint {k}: difference {fd}, analytic {lo}..{hi}");
+            assert!(
+                fd >= lo - tol && fd <= hi + tol,
+                "{what}: sample {i} joint {k}: difference {fd}, analytic {lo}..{hi}"
+            );
         }
     }
 }
@@ -92,7 +97,12 @@ fn bad_input_is_reported() {
     let e = smooth(&sc.robot, &sc.task, &sc.law, None, None, &st, |_, _| {}).unwrap_err().to_string();
     assert_eq!(e, "vias: 0: at least 3 via intervals are needed");
     let e = SmoothScenario::load("plastic-cover/hexagon").unwrap_err().to_string();
-    assert!(e.starts_with("scenario: plastic-cover/hexagon: no such built-in scenario or file; built-in: plastic-cover/rectangle"), "{e}");
+    assert!(
+        e.starts_with(
+            "scenario: plastic-cover/hexagon: no such built-in scenario or file; built-in: plastic-cover/rectangle"
+        ),
+        "{e}"
+    );
     let text = include_str!("../data/smooth/circle.yaml").replace("radius: 0.06", "radius: 0.0");
     let e = SmoothScenario::parse(&text, "empty.yaml").unwrap_err().to_string();
     assert!(e.starts_with("empty.yaml:0: task = : "), "{e}");

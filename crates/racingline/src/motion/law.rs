@@ -65,7 +65,12 @@ impl MotionLaw {
         check_duration(duration)?;
         for (field, v) in [("accel", accel), ("decel", decel)] {
             if !(v.is_finite() && v > 0.0 && v <= 1.0) {
-                return Err(Error::invalid(format!("law.{field}"), None, v, "must be a fraction of the duration in (0, 1]"));
+                return Err(Error::invalid(
+                    format!("law.{field}"),
+                    None,
+                    v,
+                    "must be a fraction of the duration in (0, 1]",
+                ));
             }
         }
         if accel + decel > 1.0 + 1e-12 {
@@ -88,23 +93,33 @@ impl MotionLaw {
     /// spline is not-a-knot. Fails when the interpolant is not monotone.
     pub fn sampled(t: &[f64], s: &[f64], rest: bool) -> Result<Self> {
         if t.len() != s.len() {
-            return Err(Error::invalid("law.samples", None, format!("{} times, {} values", t.len(), s.len()), "need one value per time"));
+            return Err(Error::invalid(
+                "law.samples",
+                None,
+                format!("{} times, {} values", t.len(), s.len()),
+                "need one value per time",
+            ));
         }
         if t.len() < 4 {
             return Err(Error::invalid("law.samples", None, t.len(), "at least 4 samples are needed"));
         }
         if t[0] != 0.0 || s[0] != 0.0 {
-            return Err(Error::invalid("law.samples", Some(0), format!("({}, {})", t[0], s[0]), "a law starts at t = 0 with s = 0"));
+            return Err(Error::invalid(
+                "law.samples",
+                Some(0),
+                format!("({}, {})", t[0], s[0]),
+                "a law starts at t = 0 with s = 0",
+            ));
         }
         let n = t.len();
         if (s[n - 1] - 1.0).abs() > 1e-12 {
             return Err(Error::invalid("law.samples", Some(n - 1), s[n - 1], "a law ends with s = 1"));
         }
         for i in 1..n {
-            if !(t[i] > t[i - 1]) || !t[i].is_finite() {
+            if t[i].is_nan() || t[i] <= t[i - 1] || !t[i].is_finite() {
                 return Err(Error::invalid("law.t", Some(i), t[i], "sample times must increase strictly"));
             }
-            if !(s[i] > s[i - 1]) || !s[i].is_finite() {
+            if s[i].is_nan() || s[i] <= s[i - 1] || !s[i].is_finite() {
                 return Err(Error::invalid(
                     "law.s",
                     Some(i),
@@ -267,7 +282,11 @@ mod tests {
                 assert!(((p.s - m.s) / (2.0 * h) - c.v).abs() < 1e-6, "{} v at {t}", law.name());
                 assert!(((p.v - m.v) / (2.0 * h) - c.a).abs() < 1e-5, "{} a at {t}", law.name());
                 if !matches!(law, MotionLaw::Sampled { .. }) {
-                    assert!(((p.a - m.a) / (2.0 * h) - c.j).abs() < 1e-3 * (1.0 + c.j.abs()), "{} j at {t}", law.name());
+                    assert!(
+                        ((p.a - m.a) / (2.0 * h) - c.j).abs() < 1e-3 * (1.0 + c.j.abs()),
+                        "{} j at {t}",
+                        law.name()
+                    );
                 }
                 // C²: no jumps of the acceleration across a tiny step.
                 assert!((p.a - m.a).abs() < 1e-2 * (1.0 + c.a.abs()), "{} a jumps at {t}", law.name());
@@ -294,8 +313,14 @@ mod tests {
     #[test]
     fn bad_laws_are_reported() {
         let e = |r: Result<MotionLaw>| r.unwrap_err().to_string();
-        assert_eq!(e(MotionLaw::trapezoidal(0.0, 0.2, 0.2, 1.0)), "law.duration: 0: must be a positive number of seconds");
-        assert_eq!(e(MotionLaw::trapezoidal(1.0, 0.7, 0.6, 1.0)), "law.accel + law.decel: 1.2999999999999998: must not exceed 1");
+        assert_eq!(
+            e(MotionLaw::trapezoidal(0.0, 0.2, 0.2, 1.0)),
+            "law.duration: 0: must be a positive number of seconds"
+        );
+        assert_eq!(
+            e(MotionLaw::trapezoidal(1.0, 0.7, 0.6, 1.0)),
+            "law.accel + law.decel: 1.2999999999999998: must not exceed 1"
+        );
         assert_eq!(e(MotionLaw::trapezoidal(1.0, 0.2, 0.2, 0.0)), "law.blend: 0: must be in (0, 1]");
         assert_eq!(
             e(MotionLaw::sampled(&[0.0, 1.0, 2.0, 3.0], &[0.0, 0.6, 0.5, 1.0], true)),

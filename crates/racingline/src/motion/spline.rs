@@ -73,7 +73,12 @@ impl<const D: usize> CubicSpline<D> {
         }
         for i in 0..n {
             if !x[i].is_finite() || (i > 0 && x[i] <= x[i - 1]) {
-                return Err(Error::invalid("spline knots", Some(i), x[i], "knots must be finite and strictly increasing"));
+                return Err(Error::invalid(
+                    "spline knots",
+                    Some(i),
+                    x[i],
+                    "knots must be finite and strictly increasing",
+                ));
             }
         }
         let h0 = x[1] - x[0];
@@ -95,6 +100,8 @@ impl<const D: usize> CubicSpline<D> {
     }
 
     /// Second derivatives at the knots: a tridiagonal system per component (shared matrix).
+    // Index arithmetic over several arrays at once (i ± 1, per component k): ranges read clearer here.
+    #[allow(clippy::needless_range_loop)]
     fn solve(&mut self, y: &[[f64; D]], boundary: Boundary<D>) {
         let x = &self.x;
         let n = x.len();

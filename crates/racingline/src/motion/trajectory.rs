@@ -105,7 +105,15 @@ impl LimitCheck {
     /// A checker for the limits of `robot`.
     pub fn new(robot: &Robot) -> Self {
         let s = robot.spec();
-        LimitCheck { min: s.min, max: s.max, vmax: s.max_velocity, amax: s.max_acceleration, max_jerk: 0.0, sum8: 0.0, violation: None }
+        LimitCheck {
+            min: s.min,
+            max: s.max,
+            vmax: s.max_velocity,
+            amax: s.max_acceleration,
+            max_jerk: 0.0,
+            sum8: 0.0,
+            violation: None,
+        }
     }
     /// Clears the running values.
     pub fn reset(&mut self) {
@@ -126,15 +134,36 @@ impl LimitCheck {
             }
             if q[i] < self.min[i] - LIMIT_TOLERANCE || q[i] > self.max[i] + LIMIT_TOLERANCE || q[i].is_nan() {
                 let limit = if q[i] < self.min[i] { self.min[i] } else { self.max[i] };
-                self.note(Violation { kind: LimitKind::Position, joint: i, time: t, value: q[i], limit, ratio: f64::INFINITY });
+                self.note(Violation {
+                    kind: LimitKind::Position,
+                    joint: i,
+                    time: t,
+                    value: q[i],
+                    limit,
+                    ratio: f64::INFINITY,
+                });
             }
             let rv = qd[i].abs() / self.vmax[i];
             if rv > 1.0 || rv.is_nan() {
-                self.note(Violation { kind: LimitKind::Velocity, joint: i, time: t, value: qd[i], limit: self.vmax[i], ratio: rv });
+                self.note(Violation {
+                    kind: LimitKind::Velocity,
+                    joint: i,
+                    time: t,
+                    value: qd[i],
+                    limit: self.vmax[i],
+                    ratio: rv,
+                });
             }
             let ra = qdd[i].abs() / self.amax[i];
             if ra > 1.0 || ra.is_nan() {
-                self.note(Violation { kind: LimitKind::Acceleration, joint: i, time: t, value: qdd[i], limit: self.amax[i], ratio: ra });
+                self.note(Violation {
+                    kind: LimitKind::Acceleration,
+                    joint: i,
+                    time: t,
+                    value: qdd[i],
+                    limit: self.amax[i],
+                    ratio: ra,
+                });
             }
         }
     }

@@ -27,7 +27,13 @@ pub struct LawOptResult {
 
 /// Optimises the law of `ev` for the via configurations `q_via` with `nodes` intervals, for at most
 /// `sweeps` sweeps or `time_limit` s. `ev` is left with the returned law.
-pub fn optimise_law(ev: &mut Evaluator, q_via: &[Joints], nodes: usize, sweeps: usize, time_limit: f64) -> Result<LawOptResult> {
+pub fn optimise_law(
+    ev: &mut Evaluator,
+    q_via: &[Joints],
+    nodes: usize,
+    sweeps: usize,
+    time_limit: f64,
+) -> Result<LawOptResult> {
     let clock = Instant::now();
     let base = ev.law().clone();
     let initial = ev.evaluate(q_via)?.cost();
@@ -74,5 +80,11 @@ pub fn optimise_law(ev: &mut Evaluator, q_via: &[Joints], nodes: usize, sweeps: 
     }
     let (law, final_cost) = if cost < initial { (MotionLaw::sampled(&t, &s, true)?, cost) } else { (base, initial) };
     ev.set_law(&law);
-    Ok(LawOptResult { law, initial_max_jerk: initial, final_max_jerk: final_cost, history, seconds: clock.elapsed().as_secs_f64() })
+    Ok(LawOptResult {
+        law,
+        initial_max_jerk: initial,
+        final_max_jerk: final_cost,
+        history,
+        seconds: clock.elapsed().as_secs_f64(),
+    })
 }

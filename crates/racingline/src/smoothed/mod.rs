@@ -28,7 +28,7 @@ use crate::kinematics::{Joints, Robot};
 use crate::motion::{CspaceTrajectory, MotionLaw};
 use crate::{Error, Result};
 pub use law_opt::{optimise_law, LawOptResult};
-pub use scenario::{law_named, run_scenario, LawChoice, ScenarioRun, SmoothScenario, SMOOTH_SCENARIOS};
+pub use scenario::{run_scenario, LawChoice, ScenarioRun, SmoothScenario, SMOOTH_SCENARIOS};
 pub use task::{Neighbourhood, NominalPath, SmoothTask, Via, ViaVars};
 pub use trajectory::{ik_nearest, Evaluation, Evaluator};
 
@@ -221,7 +221,9 @@ pub fn nominal_start(
                 ),
             ))
         }
-        (None, Some(v)) => Err(Error::Infeasible(format!("task {}: the nominal path leaves the joint limits ({v})", task.name))),
+        (None, Some(v)) => {
+            Err(Error::Infeasible(format!("task {}: the nominal path leaves the joint limits ({v})", task.name)))
+        }
         (None, None) if outside => Err(Error::Infeasible(format!(
             "task {}: the nominal path through {} via points leaves the relaxation between them; use more via points",
             task.name,
@@ -388,6 +390,9 @@ pub fn smooth(
     })
 }
 
+/// The best poll: `((max jerk, L8), candidate index)`.
+type PollBest = Option<((f64, f64), usize)>;
+
 /// A candidate move: new variables and configuration of one or several vias.
 type Move = Vec<(usize, ViaVars, Joints)>;
 
@@ -402,14 +407,14 @@ fn better(c: (f64, f64), cur: (f64, f64)) -> bool {
 }
 
 /// Evaluates the candidate moves on the workers; the best `((max, l8), index)`.
-fn poll(workers: &mut [(Evaluator, Vec<Joints>)], q_via: &[Joints], cands: &[Move]) -> Result<Option<((f64, f64), usize)>> {
+fn poll(workers: &mut [(Evaluator, Vec<Joints>)], q_via: &[Joints], cands: &[Move]) -> Result<PollBest> {
     if cands.is_empty() {
         return Ok(None);
     }
     let n = workers.len().min(cands.len());
     let chunk = cands.len().div_ceil(n);
-    let run = |w: &mut (Evaluator, Vec<Joints>), lo: usize| -> Result<Option<((f64, f64), usize)>> {
-        let mut best: Option<((f64, f64), usize)> = None;
+    let run = |w: &mut (Evaluator, Vec<Joints>), lo: usize| -> Result<PollBest> {
+        let mut best: PollBest = None;
         for (i, c) in cands.iter().enumerate().skip(lo).take(chunk) {
             for &(k, _, q) in c {
                 w.1[k] = q;
@@ -425,7 +430,7 @@ fn poll(workers: &mut [(Evaluator, Vec<Joints>)], q_via: &[Joints], cands: &[Mov
         }
         Ok(best)
     };
-    let results: Vec<Result<Option<((f64, f64), usize)>>> = if n == 1 {
+    let results: Vec<Result<PollBest>> = if n == 1 {
         vec![run(&mut workers[0], 0)]
     } else {
         std::thread::scope(|s| {
@@ -440,7 +445,7 @@ fn poll(workers: &mut [(Evaluator, Vec<Joints>)], q_via: &[Joints], cands: &[Mov
             handles.into_iter().map(|h| h.join().expect("worker panicked")).collect()
         })
     };
-    let mut best: Option<((f64, f64), usize)> = None;
+    let mut best: PollBest = None;
     for r in results {
         if let Some((c, i)) = r? {
             if best.map_or(true, |(b, _)| better(c, b)) {

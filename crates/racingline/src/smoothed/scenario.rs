@@ -102,19 +102,6 @@ enum RawTask {
     },
 }
 
-/// The law `kind` (`trapezoidal`, `min-jerk`) of duration `duration` with the scenario's trapezoid
-/// parameters.
-pub fn law_named(kind: &str, duration: f64, scenario_law: &MotionLaw) -> Result<MotionLaw> {
-    match kind {
-        "trapezoidal" => match scenario_law {
-            MotionLaw::Trapezoidal { accel, decel, blend, .. } => MotionLaw::trapezoidal(duration, *accel, *decel, *blend),
-            _ => MotionLaw::trapezoidal(duration, 0.1, 0.1, 0.5),
-        },
-        "min-jerk" | "min_jerk" => MotionLaw::min_jerk(duration),
-        _ => Err(Error::invalid("law", None, kind, "must be trapezoidal, min-jerk or optimised")),
-    }
-}
-
 impl SmoothScenario {
     /// A built-in scenario by name, or a file.
     pub fn load(name_or_path: &str) -> Result<Self> {
@@ -149,7 +136,17 @@ impl SmoothScenario {
         };
         let d = f64::to_radians;
         let task = match raw.task {
-            RawTask::Contour { origin: o, rpy_deg, curve, k0, direction, tool_length, tolerance, window_deg: w, nominal_deg } => {
+            RawTask::Contour {
+                origin: o,
+                rpy_deg,
+                curve,
+                k0,
+                direction,
+                tool_length,
+                tolerance,
+                window_deg: w,
+                nominal_deg,
+            } => {
                 let frame = Frame::new(o, Rotation::rpy(d(rpy_deg[0]), d(rpy_deg[1]), d(rpy_deg[2])));
                 let dir = match direction.as_str() {
                     "ccw" => 1.0,

@@ -157,7 +157,10 @@ pub fn goal(p: &Point, m_w: &Matrix3<f64>, angles: [f64; 3], r: f64) -> Isometry
     let ry = |x: f64| *Rotation3::from_axis_angle(&Vector3::y_axis(), x).matrix();
     let rot = m_w * rz(angles[1]) * ry(angles[0]) * rz(angles[2]) * ROT_X_PI;
     let pos = p + m_w * (approach(angles[0], angles[1]) * r);
-    Isometry3::from_parts(Translation3::from(pos), UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_unchecked(rot)))
+    Isometry3::from_parts(
+        Translation3::from(pos),
+        UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_unchecked(rot)),
+    )
 }
 
 impl SmoothTask {
@@ -179,17 +182,34 @@ impl SmoothTask {
             }
         }
         if !(h.length[0] <= h.nominal_length && h.nominal_length <= h.length[1] && h.length[0] >= 0.0) {
-            return Err(Error::invalid("tool_length", None, format!("{:?}", h.length), "range must contain the nominal length"));
+            return Err(Error::invalid(
+                "tool_length",
+                None,
+                format!("{:?}", h.length),
+                "range must contain the nominal length",
+            ));
         }
         if let NominalPath::Contour { contour, .. } = &self.path {
             contour.validate()?;
-            if !(contour.length() > 0.0) {
-                return Err(Error::invalid("curve", None, contour.length(), "the task is empty: its path has no length"));
+            let len = contour.length();
+            if len.is_nan() || len <= 0.0 {
+                return Err(Error::invalid(
+                    "curve",
+                    None,
+                    contour.length(),
+                    "the task is empty: its path has no length",
+                ));
             }
         }
         if let NominalPath::Arc { sweep, axis, start, .. } = &self.path {
-            if !(sweep.is_finite() && *sweep != 0.0) || (axis.norm() - 1.0).abs() > 1e-9 || axis.dot(start).abs() > 1e-9 {
-                return Err(Error::invalid("arc", None, sweep, "needs a unit axis, a start direction ⟂ axis and a sweep ≠ 0"));
+            if !(sweep.is_finite() && *sweep != 0.0) || (axis.norm() - 1.0).abs() > 1e-9 || axis.dot(start).abs() > 1e-9
+            {
+                return Err(Error::invalid(
+                    "arc",
+                    None,
+                    sweep,
+                    "needs a unit axis, a start direction ⟂ axis and a sweep ≠ 0",
+                ));
             }
         }
         Ok(())

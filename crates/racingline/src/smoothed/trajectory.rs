@@ -28,9 +28,9 @@
 
 use nalgebra::{Isometry3, Point3, Vector3};
 
+use super::task::SmoothTask;
 use crate::kinematics::{Joints, Robot};
 use crate::motion::{Boundary, CspaceTrajectory, CubicSpline, LimitCheck, MotionLaw, Violation};
-use super::task::SmoothTask;
 use crate::{Error, Result};
 
 /// Samples per via interval for the arc-length function.
@@ -188,7 +188,7 @@ impl Evaluator {
             }
             let p = (pose * Point3::from(self.tip)).coords;
             let d = (p - prev).norm();
-            if !(d > 1e-12) {
+            if d.is_nan() || d <= 1e-12 {
                 return Ok(false);
             }
             total += d;
@@ -229,8 +229,7 @@ impl Evaluator {
             let q = p.y;
             let qd: Joints = std::array::from_fn(|k| p.d1[k] * g1);
             let qdd: Joints = std::array::from_fn(|k| p.d2[k] * g1 * g1 + p.d1[k] * g2);
-            let qddd: Joints =
-                std::array::from_fn(|k| p.d3[k] * g1 * g1 * g1 + 3.0 * p.d2[k] * g1 * g2 + p.d1[k] * g3);
+            let qddd: Joints = std::array::from_fn(|k| p.d3[k] * g1 * g1 * g1 + 3.0 * p.d2[k] * g1 * g2 + p.d1[k] * g3);
             sink(t, &q, &qd, &qdd, &qddd);
         }
         true
@@ -254,7 +253,9 @@ impl Evaluator {
     /// The sampled trajectory through `q_via`.
     pub fn trajectory(&mut self, q_via: &[Joints]) -> Result<CspaceTrajectory> {
         if !self.build(q_via)? {
-            return Err(Error::Infeasible("the tool tip does not advance along the via points, or leaves the relaxation".into()));
+            return Err(Error::Infeasible(
+                "the tool tip does not advance along the via points, or leaves the relaxation".into(),
+            ));
         }
         let mut tr = CspaceTrajectory { dt: self.dt(), ..Default::default() };
         let ok = self.sweep(|_, q, qd, qdd, qddd| {

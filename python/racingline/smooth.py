@@ -13,7 +13,7 @@ Units: m, rad, s; jerk in rad/s³.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Optional
+from typing import Callable, Optional
 
 import numpy as np
 
@@ -101,7 +101,7 @@ class SmoothResult:
 
 def smooth(task: str, robot: Optional[str] = None, law: str = "trapezoidal", *, iterations: int = 25,
            time_limit: float = 100.0, frequency: Optional[float] = None, vias: Optional[int] = None,
-           threads: int = 2) -> SmoothResult:
+           threads: int = 2, progress: Optional[Callable[[int, float], None]] = None) -> SmoothResult:
     """Runs the Smoothed RBA on a relaxed task.
 
     Parameters
@@ -122,6 +122,8 @@ def smooth(task: str, robot: Optional[str] = None, law: str = "trapezoidal", *, 
         Via intervals m (default: the scenario's).
     threads : int
         Threads evaluating the polls of one via point.
+    progress : callable, optional
+        Called as ``progress(iteration, max_jerk)`` after the start (iteration 0) and every iteration.
 
     Raises
     ------
@@ -132,7 +134,7 @@ def smooth(task: str, robot: Optional[str] = None, law: str = "trapezoidal", *, 
     """
     if law not in LAWS:
         raise _core.InvalidInputError(f"law: {law}: must be one of {', '.join(LAWS)}")
-    d = _core.smooth_scenario(task, law, iterations, time_limit, frequency, vias, threads)
+    d = _core.smooth_scenario(task, law, iterations, time_limit, frequency, vias, threads, progress)
     scenario_robot = d.pop("robot")
     if robot is not None:
         from .robot import Robot

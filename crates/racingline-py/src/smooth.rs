@@ -22,7 +22,7 @@ fn rows3<'py>(py: Python<'py>, r: &[[f64; 3]]) -> Bound<'py, PyArray2<f64>> {
 
 /// Runs the Smoothed RBA; returns a dict of numbers and numpy arrays (see `racingline.smooth`).
 #[pyfunction]
-#[pyo3(signature = (scenario, law="trapezoidal", iterations=25, time_limit=100.0, frequency=None, vias=None, threads=2))]
+#[pyo3(signature = (scenario, law="trapezoidal", iterations=25, time_limit=100.0, frequency=None, vias=None, threads=2, progress=None))]
 #[allow(clippy::too_many_arguments)]
 fn smooth_scenario<'py>(
     py: Python<'py>,
@@ -33,6 +33,7 @@ fn smooth_scenario<'py>(
     frequency: Option<f64>,
     vias: Option<usize>,
     threads: usize,
+    progress: Option<Py<PyAny>>,
 ) -> PyResult<Bound<'py, PyDict>> {
     guard(|| {
         let sc = SmoothScenario::load(scenario).map_err(CoreError::from)?;
@@ -45,7 +46,15 @@ fn smooth_scenario<'py>(
             threads,
             ..Default::default()
         };
-        let run = py.detach(|| run_scenario(&sc, choice, &settings, |_, _| {})).map_err(CoreError::from)?;
+        // The progress callback (iteration, max jerk) runs with the GIL re-acquired; its errors are ignored.
+        let report = |it: usize, cost: f64| {
+            if let Some(cb) = &progress {
+                Python::attach(|py| {
+                    let _ = cb.call1(py, (it, cost));
+                });
+            }
+        };
+        let run = py.detach(|| run_scenario(&sc, choice, &settings, report)).map_err(CoreError::from)?;
         let r = &run.result;
         let d = PyDict::new(py);
         d.set_item("scenario", &sc.name)?;

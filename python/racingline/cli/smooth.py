@@ -60,6 +60,17 @@ def _payload(r: Any) -> dict:
     }
 
 
+def _bar(total: int, disable: bool) -> Any:
+    """A tqdm progress bar on stderr (iterations), or None without tqdm or with --json."""
+    if disable:
+        return None
+    try:
+        from tqdm import tqdm
+    except ImportError:
+        return None
+    return tqdm(total=total, unit="it", file=sys.stderr, disable=None, dynamic_ncols=True)
+
+
 def run(args: argparse.Namespace) -> int:
     if args.plot is not None:
         try:
@@ -73,8 +84,19 @@ def run(args: argparse.Namespace) -> int:
     if not args.json:
         print(f"smoothing {args.scenario} ({args.law} law, up to {args.iterations} iterations, "
               f"{args.time_limit:g} s) ...", file=sys.stderr)
-    r = smooth(args.scenario, law=args.law, iterations=args.iterations, time_limit=args.time_limit,
-               frequency=args.frequency, vias=args.vias)
+    bar = _bar(args.iterations, disable=args.json)
+
+    def progress(it: int, cost: float) -> None:
+        if bar is not None:
+            bar.n = it
+            bar.set_postfix_str(f"max jerk {cost:.4g} rad/s^3", refresh=True)
+
+    try:
+        r = smooth(args.scenario, law=args.law, iterations=args.iterations, time_limit=args.time_limit,
+                   frequency=args.frequency, vias=args.vias, progress=progress)
+    finally:
+        if bar is not None:
+            bar.close()
     if args.json:
         print(json.dumps(_payload(r)))
     else:

@@ -39,3 +39,10 @@ def test_cli_json():
     assert d["feasible"] and len(d["q"][0]) == 6 and d["iterations"] == 0
     assert d["final_max_jerk"] == d["initial_max_jerk"]
     assert len(d["via_points"]) == 17 and len(d["via_points"][0]["angles_deg"]) == 3
+
+
+def test_progress_reports_every_iteration():
+    calls = []
+    r = racingline.smooth("c-arm", iterations=2, frequency=100.0, progress=lambda i, c: calls.append((i, c)))
+    assert [i for i, _ in calls] == list(range(r.iterations + 1))
+    assert [c for _, c in calls] == pytest.approx(list(r.history))

@@ -164,7 +164,10 @@ pub fn c3opt<C: Constrict>(
                         } else {
                             cand.len + step.cost(&last, first)
                         };
-                        if closed < lgth - s.rba.eps {
+                        // Line 9 of Algorithm 4.4: any shorter candidate is taken; the margin only
+                        // guards against rounding (a margin of ε rejected every move at coarse ε, and with
+                        // it rand+c3opt ended 0.015 % instead of 0.0002 % above the optima on average).
+                        if closed < lgth - 1e-10 * lgth {
                             // Assemble the full candidate tour and polish it.
                             let mut order = Vec::with_capacity(n);
                             let mut places = Vec::with_capacity(n);

@@ -4,7 +4,7 @@ use racingline::smoothed::{smooth, SmoothScenario, SmoothSettings};
 fn main() -> racingline::Result<()> {
     let args: Vec<String> = std::env::args().collect();
     let sc = SmoothScenario::load(args.get(1).map_or("plastic-cover/rectangle", |s| s.as_str()))?;
-    let mut st = SmoothSettings { vias: sc.vias, frequency: sc.frequency, ..Default::default() };
+    let mut st = SmoothSettings { vias: sc.vias, frequency: sc.frequency, time_limit: 100.0, ..Default::default() };
     if let Some(n) = args.get(2) {
         st.iterations = n.parse().unwrap();
     }

@@ -56,6 +56,12 @@ pub struct SmoothSettings {
     pub moves_per_visit: usize,
     /// Worker threads for the polls of one via (1 = serial).
     pub threads: usize,
+    /// The search samples the trajectory at `min(frequency, search_frequency)` Hz; the returned trajectory
+    /// and its reported cost are at `frequency`, and a result that is not better there than the start is
+    /// not returned. Default: search at the output frequency (measured: searching the rectangle at 250 Hz
+    /// for a 500 Hz output ran 200 iterations in 83 s but ended at 174.9 rad/s³ against 143.7 after 30
+    /// iterations at 500 Hz — the corner peaks are under-sampled).
+    pub search_frequency: f64,
 }
 
 impl Default for SmoothSettings {
@@ -68,6 +74,7 @@ impl Default for SmoothSettings {
             min_step: 1e-3,
             moves_per_visit: 3,
             threads: 2,
+            search_frequency: f64::INFINITY,
         }
     }
 }
@@ -111,7 +118,7 @@ pub struct SmoothResult {
     pub via_vars: Vec<ViaVars>,
     /// Final via configurations, rad.
     pub via_q: Vec<Joints>,
-    /// Cost after iteration 0 (the start), 1, 2, …
+    /// Cost after iteration 0 (the start), 1, 2, … (sampled at the search frequency)
     pub history: Vec<f64>,
     /// Iterations done.
     pub iterations: usize,
@@ -249,9 +256,11 @@ pub fn smooth(
 ) -> Result<SmoothResult> {
     let clock = Instant::now();
     let m = settings.vias;
-    let mut ev = Evaluator::new(robot, tip_offset(task), law, settings.frequency)?;
+    let mut ev = Evaluator::new(robot, tip_offset(task), law, settings.frequency.min(settings.search_frequency))?;
     ev.set_guard(task, GUARD_MARGIN);
     let (mut q_via, start) = nominal_start(robot, task, &mut ev, m, entry, exit)?;
+    let q_start = q_via.clone();
+    let mut out = Evaluator::new(robot, tip_offset(task), law, settings.frequency)?;
     let vias = task.discretise(m);
     let ks = via_params(m);
     let mut xs: Vec<ViaVars> = vias.iter().map(|v| v.nominal()).collect();
@@ -359,21 +368,34 @@ pub fn smooth(
         }
     }
     let evaluations = ev.evaluations + workers.iter().map(|w| w.0.evaluations).sum::<usize>();
-    let initial_trajectory = ev.trajectory(&nominal_start(robot, task, &mut ev.clone(), m, entry, exit)?.0)?;
-    let trajectory = ev.trajectory(&q_via)?;
-    let check = trajectory.check_limits(robot);
-    if let Some(v) = check {
-        return Err(Error::Infeasible(format!("internal: the returned trajectory violates a limit ({v})")));
+    let initial_trajectory = out.trajectory(&q_start)?;
+    let deviation = |tr: &CspaceTrajectory| {
+        tr.q.iter().fold((0.0f64, 0.0f64), |d, q| {
+            let e = task.deviation(&robot.fk(q));
+            (d.0.max(e.0), d.1.max(e.1))
+        })
+    };
+    let mut trajectory = out.trajectory(&q_via)?;
+    let worse = trajectory.max_jerk() > initial_trajectory.max_jerk()
+        || trajectory.check_limits(robot).is_some()
+        || deviation(&trajectory) != (0.0, 0.0);
+    if worse {
+        // Not better at the output frequency than the start: return the start.
+        q_via = q_start;
+        xs = vias.iter().map(|v| v.nominal()).collect();
+        trajectory = initial_trajectory.clone();
+    }
+    if let Some(v) = trajectory.check_limits(robot) {
+        return Err(Error::Infeasible(format!(
+            "the nominal path violates a joint limit at {} Hz ({v})",
+            settings.frequency
+        )));
     }
     let mut ev2 = Evaluator::new(robot, tip_offset(task), law, 2.0 * settings.frequency)?;
     let double = ev2.trajectory(&q_via)?.max_jerk();
-    let mut dev = (0.0f64, 0.0f64);
-    for q in &trajectory.q {
-        let d = task.deviation(&robot.fk(q));
-        dev = (dev.0.max(d.0), dev.1.max(d.1));
-    }
+    let dev = deviation(&trajectory);
     Ok(SmoothResult {
-        initial_max_jerk: start.max_jerk,
+        initial_max_jerk: initial_trajectory.max_jerk(),
         final_max_jerk: trajectory.max_jerk(),
         trajectory,
         initial_trajectory,

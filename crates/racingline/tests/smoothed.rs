@@ -107,3 +107,13 @@ fn bad_input_is_reported() {
     let e = SmoothScenario::parse(&text, "empty.yaml").unwrap_err().to_string();
     assert!(e.starts_with("empty.yaml:0: task = : "), "{e}");
 }
+
+#[test]
+fn closed_contours_exit_one_turn_further() {
+    for name in ["plastic-cover/circle", "plastic-cover/rectangle"] {
+        let (_, _, q) = nominal(name, 100.0);
+        let w = racingline::smoothed::winding(&q[0], &q[q.len() - 1]).expect("whole turns");
+        assert_eq!(w.iter().map(|x| x.abs()).sum::<i32>(), 1, "{name}: winding {w:?}");
+        assert_eq!(w[5].abs(), 1, "{name}: A6 turns once: {w:?}");
+    }
+}

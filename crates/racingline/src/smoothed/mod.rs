@@ -147,6 +147,20 @@ pub fn chain_ik(robot: &Robot, poses: &[Isometry3<f64>], entry: &Joints) -> Opti
     Some(out)
 }
 
+/// `(q1 − q0) / 2π` per joint if every difference is a whole number of turns (to 1e-6 rad): for a closed
+/// contour the exit configuration is the entry one with A6 (mostly) one turn further.
+pub fn winding(q0: &Joints, q1: &Joints) -> Option<[i32; 6]> {
+    let mut w = [0i32; 6];
+    for i in 0..6 {
+        let turns = (q1[i] - q0[i]) / std::f64::consts::TAU;
+        if (turns - turns.round()).abs() * std::f64::consts::TAU > 1e-6 {
+            return None;
+        }
+        w[i] = turns.round() as i32;
+    }
+    Some(w)
+}
+
 /// The tool tip in the TCP (`tool0`) frame: R along z for a contour task, the TCP itself for an arc.
 pub fn tip_offset(task: &SmoothTask) -> Vector3<f64> {
     if task.is_closed() {
@@ -193,6 +207,10 @@ pub fn nominal_start(
     let mut outside = false;
     for q0 in entries {
         let Some(q_via) = chain_ik(robot, &poses, &q0) else { continue };
+        if task.is_closed() && winding(&q_via[0], &q_via[m]).is_none() {
+            // The exit pose equals the entry pose: the configurations must differ by whole turns.
+            continue;
+        }
         if let Some(qe) = exit {
             let d = (0..6).map(|i| (q_via[m][i] - qe[i]).abs()).fold(0.0, f64::max);
             if d > 1e-6 {

@@ -20,6 +20,9 @@ pub mod error;
 pub mod geometry;
 pub mod io;
 pub mod kinematics;
+pub mod nested;
+pub mod strategy;
+pub mod task;
 pub mod tpp;
 pub mod tspn;
 

@@ -1,0 +1,51 @@
+//! Table 7.4 of the dissertation for the built-in scenarios: `c1`, `c1-c2`, `c1+c2` with both metrics.
+//!
+//! `cargo run --release --example sequence_table [-- SCENARIO [STRATEGY...]]`
+use racingline::strategy::{parse_metric, sequence, verify_sequence, SequenceSettings, Strategy};
+use racingline::task::Scenario;
+
+fn main() -> racingline::Result<()> {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let scenarios: Vec<String> =
+        if args.is_empty() { vec!["plastic-cover".into(), "dashboard-casing".into()] } else { vec![args[0].clone()] };
+    let strategies: Vec<Strategy> = if args.len() > 1 {
+        args[1..].iter().map(|s| s.parse()).collect::<racingline::Result<_>>()?
+    } else {
+        vec![Strategy::C1, Strategy::C1C2, Strategy::C1PlusC2]
+    };
+    for name in &scenarios {
+        let sc = Scenario::builtin(name)?;
+        for metric in ["cspace", "time"] {
+            println!("{name}, minimising {metric}:");
+            println!("  {:<7} {:>10} {:>9} {:>11} {:>9} {:>6} {:>6} {}", "strategy", "cart. m", "time s", "cspace rad", "calc s", "iters", "rej.", "check");
+            for &st in &strategies {
+                let settings = SequenceSettings::new(st, parse_metric(metric)?);
+                let r = sequence(&sc, &settings, None)?;
+                let ok = match verify_sequence(&sc, &r) {
+                    Ok(()) => "ok".to_string(),
+                    Err(e) => e,
+                };
+                println!(
+                    "  {:<7} {:>10.3} {:>9.3} {:>11.3} {:>9.2} {:>6} {:>6} {}",
+                    st.name(),
+                    r.costs.cartesian_m,
+                    r.costs.time_s,
+                    r.costs.cspace_rad,
+                    r.seconds,
+                    r.history.len().saturating_sub(1),
+                    r.counts.rejected,
+                    ok
+                );
+                if std::env::var("RL_DEBUG").is_ok() {
+                    let h: Vec<String> = r.history.iter().map(|c| format!("{c:.4}")).collect();
+                    println!("    history {}", h.join(" "));
+                    println!("    counts {:?}", r.counts);
+                }
+                if let (Strategy::C1, Some(l)) = (st, r.c1_layered) {
+                    println!("  {:<7} {:>10.3} {:>9.3} {:>11.3}   (c1 entries, layered-graph configurations)", "c1+lg", l.cartesian_m, l.time_s, l.cspace_rad);
+                }
+            }
+        }
+    }
+    Ok(())
+}

@@ -1,0 +1,336 @@
+//! Component2: the Nested RBA (Chapter 5 of the dissertation) — entry poses and robot configurations for
+//! a fixed task sequence, minimising a robot metric of the supporting motions.
+//!
+//! - [`layered`]: the initial configurations: every IK solution of every entry point (both directions of
+//!   processing where the task allows it) as a layered graph, and the cheapest closed walk that picks one
+//!   configuration per entry, by dynamic programming over the cycle (Section 5.3.2; run once).
+//! - [`stages`]: Stage 3 OptimizeConfiguration (Algorithm 5.4), Stage 2 OptimizePose (Algorithm 5.3:
+//!   pattern search over the free position offsets and a, b, c inside their bounds, steps halved when no
+//!   move improves), Stage 1 OptimizeNeighborhood (Algorithm 5.2: steps on k with halving, first
+//!   improvement returned, rollback otherwise).
+//! - [`nested_rba`]: the main loop (Algorithm 5.1) with a stopping rule by iterations, time budget or a
+//!   sweep without improvement; [`NestedResult`] carries the cost per iteration and evaluation counts.
+//!
+//! Costs ([`Problem`]): every supporting motion from one entry's `q_exit` to the next entry's `q`, with a
+//! [`Metric`] (C-space distance or PTP time); an unreachable entry costs ∞ and is never returned. The tour
+//! cost never increases: a stage keeps a candidate only when it is strictly cheaper.
+//!
+//! # Exit configurations in the inner loop (measured decision)
+//! Tracking a contour costs 100–400 IK calls (0.4–1.5 ms); Stage 3 runs hundreds of thousands of times.
+//! The inner loop therefore uses the *winding* of the task: `q_exit = q + 2π·w`, where `w` (whole turns
+//! per joint, mostly `±1` on A6) is found once per task, direction and configuration branch by full
+//! tracking ([`crate::task::winding`]) and checked against the joint limits for each candidate. Every
+//! entry a stage accepts is verified by full tracking from its `q`; a candidate whose tracked exit differs
+//! from `q + 2π·w` or leaves the limits is rejected (counted in [`NestedCounts::rejected`]). So every
+//! returned `q_exit` is a tracked one.
+
+pub mod layered;
+pub mod stages;
+
+use crate::kinematics::{Joints, Metric};
+use crate::task::{apply_winding, track_exit, winding, Cell, Dir, EntryPoint, Task, TaskKind, TrackSettings};
+use std::collections::HashMap;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::time::{Duration, Instant};
+
+/// Settings of the Nested RBA.
+#[derive(Debug, Clone, PartialEq)]
+pub struct NestedSettings {
+    /// The cost of a supporting motion.
+    pub metric: Metric,
+    /// Main-loop iterations (one iteration optimises every entry once); `None`: until converged.
+    pub iterations: Option<usize>,
+    /// Wall-clock budget, s.
+    pub time_limit: Option<f64>,
+    /// Accuracy: stop when an iteration lowers the tour cost by less than `accuracy × cost` (relative;
+    /// 0 disables the rule).
+    pub accuracy: f64,
+    /// First step on `k` of Stage 1 (fraction of the contour).
+    pub k_step: f64,
+    /// Smallest step on `k`, as an arc length, m.
+    pub k_accuracy: f64,
+    /// Smallest angle step of Stage 2, rad.
+    pub angle_accuracy: f64,
+    /// Smallest position step of Stage 2, m.
+    pub position_accuracy: f64,
+    /// Tracking of exit configurations.
+    pub track: TrackSettings,
+}
+
+impl NestedSettings {
+    /// Defaults for `metric`: at most 100 iterations, stop below a relative gain of 1e-3 per iteration,
+    /// first k step 1/4, accuracies 0.1 mm on k, 1e-4 rad, 10 µm.
+    pub fn new(metric: Metric) -> Self {
+        NestedSettings {
+            metric,
+            iterations: Some(100),
+            time_limit: None,
+            accuracy: 1e-3,
+            k_step: 0.25,
+            k_accuracy: 1e-4,
+            angle_accuracy: 1e-4,
+            position_accuracy: 1e-5,
+            track: TrackSettings::default(),
+        }
+    }
+}
+
+/// Why the Nested RBA stopped.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[non_exhaustive]
+pub enum NestedStatus {
+    /// A whole iteration improved no entry, or improved the cost by less than the accuracy.
+    Converged,
+    /// The iteration limit was reached.
+    Iterations,
+    /// The time budget ran out or a stop was requested.
+    TimeLimit,
+    /// Some entry has no reachable configuration.
+    Infeasible,
+}
+
+impl NestedStatus {
+    /// `"converged"`, `"iterations"`, `"time_limit"`, `"infeasible"`.
+    pub fn name(self) -> &'static str {
+        match self {
+            NestedStatus::Converged => "converged",
+            NestedStatus::Iterations => "iterations",
+            NestedStatus::TimeLimit => "time_limit",
+            NestedStatus::Infeasible => "infeasible",
+        }
+    }
+}
+
+/// Work counters.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct NestedCounts {
+    /// Stage 3 evaluations (one GetGoal + IK each).
+    pub configurations: usize,
+    /// Stage 2 runs.
+    pub poses: usize,
+    /// Stage 1 runs.
+    pub neighbourhoods: usize,
+    /// Full trackings of exit configurations.
+    pub trackings: usize,
+    /// Accepted-looking candidates rejected by full tracking.
+    pub rejected: usize,
+}
+
+impl NestedCounts {
+    /// Adds `o` into `self`.
+    pub fn add(&mut self, o: &NestedCounts) {
+        self.configurations += o.configurations;
+        self.poses += o.poses;
+        self.neighbourhoods += o.neighbourhoods;
+        self.trackings += o.trackings;
+        self.rejected += o.rejected;
+    }
+}
+
+/// The result of [`nested_rba`].
+#[derive(Debug, Clone)]
+pub struct NestedResult {
+    /// The entries, in sequence order, every one reachable (unless `status` is `Infeasible`).
+    pub entries: Vec<EntryPoint>,
+    /// Closed-tour cost of the input.
+    pub input_cost: f64,
+    /// Cost after the layered-graph configurations.
+    pub layered_cost: f64,
+    /// The entries with the layered-graph configurations (`None` if the graph had an empty layer).
+    pub layered_entries: Option<Vec<EntryPoint>>,
+    /// Final cost.
+    pub cost: f64,
+    /// Cost after the layered graph (index 0) and after every iteration.
+    pub history: Vec<f64>,
+    /// Main-loop iterations run.
+    pub iterations: usize,
+    /// Wall-clock seconds.
+    pub seconds: f64,
+    /// Why it stopped.
+    pub status: NestedStatus,
+    /// Work counters.
+    pub counts: NestedCounts,
+}
+
+/// A wall-clock budget and a stop flag.
+#[derive(Debug, Clone, Copy)]
+pub struct Deadline<'a> {
+    start: Instant,
+    limit: Option<Duration>,
+    stop: Option<&'a AtomicBool>,
+}
+
+impl<'a> Deadline<'a> {
+    /// `limit` seconds from now (`None`: unlimited), interruptible by `stop`.
+    pub fn new(limit: Option<f64>, stop: Option<&'a AtomicBool>) -> Self {
+        Deadline { start: Instant::now(), limit: limit.map(Duration::from_secs_f64), stop }
+    }
+    /// Whether the time is up or a stop was requested.
+    pub fn expired(&self) -> bool {
+        self.stop.is_some_and(|s| s.load(Ordering::Relaxed)) || self.limit.is_some_and(|l| self.start.elapsed() >= l)
+    }
+    /// Seconds since the start.
+    pub fn elapsed(&self) -> f64 {
+        self.start.elapsed().as_secs_f64()
+    }
+}
+
+/// The optimisation problem: the cell, the tasks, the metric and the cached windings.
+#[derive(Debug, Clone)]
+pub struct Problem<'a> {
+    /// Robot and tool.
+    pub cell: &'a Cell,
+    /// Tasks, indexed by [`EntryPoint::task`].
+    pub tasks: &'a [Task],
+    /// Settings.
+    pub settings: NestedSettings,
+    windings: HashMap<(usize, Dir, usize), [i8; 6]>,
+}
+
+impl<'a> Problem<'a> {
+    /// The problem for `tasks`; finds the winding of every contour, direction and branch by tracking from
+    /// entries at k = 0, 1/4, 1/2, 3/4 in the middle of the window.
+    pub fn new(cell: &'a Cell, tasks: &'a [Task], settings: NestedSettings) -> Self {
+        let mut windings = HashMap::new();
+        for (t, task) in tasks.iter().enumerate() {
+            if !matches!(task.kind, TaskKind::Contour(_)) {
+                continue;
+            }
+            for &dir in task.direction.allowed() {
+                for k in [0.0, 0.25, 0.5, 0.75] {
+                    let ep = EntryPoint::new(t, k, [0.0; 3], task.window.middle(), dir);
+                    for sol in cell.ik(&ep.goal(task, cell.tool_length)) {
+                        let key = (t, dir, sol.branch.index());
+                        if windings.contains_key(&key) {
+                            continue;
+                        }
+                        if let Some(w) = winding(cell, task, &ep, &sol.q, &settings.track) {
+                            windings.insert(key, w);
+                        }
+                    }
+                }
+            }
+        }
+        Problem { cell, tasks, settings, windings }
+    }
+    /// The metric between two configurations.
+    #[inline]
+    pub fn cost(&self, from: &Joints, to: &Joints) -> f64 {
+        self.cell.robot().metric(&self.settings.metric, from, to)
+    }
+    /// Cost of the supporting motion from `a` to `b` (∞ if either is unreachable).
+    pub fn edge(&self, a: &EntryPoint, b: &EntryPoint) -> f64 {
+        match (a.q_exit, b.q) {
+            (Some(x), Some(q)) => self.cost(&x, &q),
+            _ => f64::INFINITY,
+        }
+    }
+    /// Closed-tour cost of a sequence (∞ if any entry is unreachable).
+    pub fn tour_cost(&self, eps: &[EntryPoint]) -> f64 {
+        let n = eps.len();
+        (0..n).map(|i| self.edge(&eps[i], &eps[(i + 1) % n])).sum()
+    }
+    /// The inner-loop exit configuration of `ep` entered in `q`: `q + 2π·w` for contours (within the
+    /// limits), `q` for points, tracked for segments.
+    pub fn exit_of(&self, ep: &EntryPoint, q: &Joints, counts: &mut NestedCounts) -> Option<Joints> {
+        let task = &self.tasks[ep.task];
+        match task.kind {
+            TaskKind::Point { .. } => Some(*q),
+            TaskKind::Segment { .. } => {
+                counts.trackings += 1;
+                track_exit(self.cell, task, ep, q, &self.settings.track).map(|t| t.q_exit)
+            }
+            TaskKind::Contour(_) => {
+                let b = self.cell.robot().branch(q).index();
+                let w = self.windings.get(&(ep.task, ep.dir, b))?;
+                let x = apply_winding(q, w);
+                self.cell.robot().within_limits(&x).then_some(x)
+            }
+        }
+    }
+    /// Full tracking of `ep` from its `q`: whether the tracked exit is its `q_exit` (to 1e-6 rad).
+    pub fn verify(&self, ep: &EntryPoint, counts: &mut NestedCounts) -> bool {
+        let (Some(q), Some(x)) = (ep.q, ep.q_exit) else { return false };
+        let task = &self.tasks[ep.task];
+        if matches!(task.kind, TaskKind::Point { .. }) {
+            return q == x;
+        }
+        counts.trackings += 1;
+        match track_exit(self.cell, task, ep, &q, &self.settings.track) {
+            Some(t) => (0..6).all(|i| (t.q_exit[i] - x[i]).abs() <= 1e-6),
+            None => false,
+        }
+    }
+}
+
+/// Algorithm 5.1: Nested RBA on the sequence `input` (entries in visiting order).
+///
+/// Starts from the layered-graph configurations (never worse than `input`), then sweeps Stage 1 over
+/// every entry until the iteration limit, the time budget, or a sweep that gains less than the accuracy.
+/// The Nested RBA's cost often creeps on by small amounts for many iterations (the dissertation's Figure
+/// 7.6; here: k and the offset along the tangent are nearly the same freedom, so the coordinate-wise search
+/// zig-zags); on the plastic cover the cost after the iteration the 1e-3 rule stops at is within 2 % of the
+/// cost after 100 iterations, at an eighth of the time.
+pub fn nested_rba(problem: &Problem<'_>, input: &[EntryPoint], stop: Option<&AtomicBool>) -> NestedResult {
+    let deadline = Deadline::new(problem.settings.time_limit, stop);
+    let mut counts = NestedCounts::default();
+    let input_cost = problem.tour_cost(input);
+    let layered = layered::layered_configurations(problem, input, &mut counts);
+    let (mut eps, layered_cost) = match &layered {
+        Some((eps, c)) if *c <= input_cost => (eps.clone(), *c),
+        _ => (input.to_vec(), input_cost),
+    };
+    let mut history = vec![layered_cost];
+    let mut cost = layered_cost;
+    let n = eps.len();
+    let mut status = if cost.is_finite() { NestedStatus::Iterations } else { NestedStatus::Infeasible };
+    let mut iterations = 0;
+    if n >= 2 && cost.is_finite() {
+        loop {
+            if problem.settings.iterations.is_some_and(|m| iterations >= m) {
+                status = NestedStatus::Iterations;
+                break;
+            }
+            if deadline.expired() {
+                status = NestedStatus::TimeLimit;
+                break;
+            }
+            iterations += 1;
+            let mut improved = false;
+            for i in 0..n {
+                if deadline.expired() {
+                    break;
+                }
+                let prev = eps[(i + n - 1) % n].q_exit.expect("reachable");
+                let next = eps[(i + 1) % n].q.expect("reachable");
+                if let Some((ep, _)) = stages::optimize_neighborhood(problem, &eps[i], &prev, &next, &deadline, &mut counts) {
+                    eps[i] = ep;
+                    improved = true;
+                }
+            }
+            let now = problem.tour_cost(&eps);
+            debug_assert!(now <= cost + 1e-9 * (1.0 + cost));
+            let gain = cost - now;
+            cost = now;
+            history.push(cost);
+            if !improved || gain < problem.settings.accuracy * cost {
+                status = NestedStatus::Converged;
+                break;
+            }
+        }
+    } else if n < 2 && cost.is_finite() {
+        status = NestedStatus::Converged;
+    }
+    NestedResult {
+        entries: eps,
+        input_cost,
+        layered_cost,
+        layered_entries: layered.map(|(l, _)| l),
+        cost,
+        history,
+        iterations,
+        seconds: deadline.elapsed(),
+        status,
+        counts,
+    }
+}

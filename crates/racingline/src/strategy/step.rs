@@ -1,0 +1,89 @@
+//! Component2's optimisation of one entry as the constricting step of CIH (the `c1+c2` strategy).
+
+use crate::geometry::Point;
+use crate::kinematics::metrics::cspace_distance;
+use crate::nested::stages::{local_cost, optimize_neighborhood, optimize_pose};
+use crate::nested::{Deadline, NestedCounts, Problem};
+use crate::task::{EntryPoint, Scenario};
+use crate::tpp::Constrict;
+use crate::{Error, Result};
+use std::sync::atomic::AtomicBool;
+use std::sync::Mutex;
+
+/// A [`Constrict`] whose placements are entry points (with configurations) and whose edge cost is the
+/// robot metric from one entry's exit configuration to the next entry's configuration. `constrict` runs
+/// Stage 2 at the current `k` and then Stage 1 between the two neighbours, keeping the entry unless the
+/// result is cheaper and verified by full tracking.
+#[derive(Debug)]
+pub struct NestedStep<'a> {
+    problem: &'a Problem<'a>,
+    starts: Vec<EntryPoint>,
+    deadline: Deadline<'a>,
+    counts: Mutex<NestedCounts>,
+}
+
+impl<'a> NestedStep<'a> {
+    /// The step for `problem`; start placements are reachable entries of every task.
+    pub fn new(s: &Scenario, problem: &'a Problem<'a>, stop: Option<&'a AtomicBool>) -> Result<Self> {
+        let starts = (0..s.tasks.len())
+            .map(|i| {
+                s.reachable_entry(i)
+                    .ok_or_else(|| Error::Infeasible(format!("task {i} ({}) is unreachable", s.tasks[i].name)))
+            })
+            .collect::<Result<Vec<_>>>()?;
+        Ok(NestedStep {
+            problem,
+            starts,
+            deadline: Deadline::new(problem.settings.time_limit, stop),
+            counts: Mutex::new(NestedCounts::default()),
+        })
+    }
+    /// The work done so far.
+    pub fn counts(&self) -> NestedCounts {
+        *self.counts.lock().expect("counts")
+    }
+}
+
+impl Constrict for NestedStep<'_> {
+    type Place = EntryPoint;
+    fn len(&self) -> usize {
+        self.starts.len()
+    }
+    fn start(&self, region: usize) -> EntryPoint {
+        self.starts[region].clone()
+    }
+    fn position(&self, place: &EntryPoint) -> Point {
+        place.point(&self.problem.tasks[place.task])
+    }
+    fn cost(&self, a: &EntryPoint, b: &EntryPoint) -> f64 {
+        self.problem.edge(a, b)
+    }
+    fn constrict(&self, _region: usize, prev: &EntryPoint, next: &EntryPoint, current: &EntryPoint, _mu: f64) -> EntryPoint {
+        let (Some(pe), Some(nq)) = (prev.q_exit, next.q) else { return current.clone() };
+        if self.deadline.expired() {
+            return current.clone();
+        }
+        let p = self.problem;
+        let mut c = NestedCounts::default();
+        let mut best = current.clone();
+        let mut cost = local_cost(p, current, &pe, &nq);
+        let (e, ce) = optimize_pose(p, current, &pe, &nq, &mut c);
+        if ce < cost && p.verify(&e, &mut c) {
+            best = e;
+            cost = ce;
+        }
+        if let Some((e, ce)) = optimize_neighborhood(p, &best, &pe, &nq, &self.deadline, &mut c) {
+            if ce < cost {
+                best = e;
+            }
+        }
+        self.counts.lock().expect("counts").add(&c);
+        best
+    }
+    fn moved(&self, a: &EntryPoint, b: &EntryPoint) -> f64 {
+        match (a.q, b.q) {
+            (Some(x), Some(y)) => cspace_distance(&x, &y),
+            _ => f64::INFINITY,
+        }
+    }
+}

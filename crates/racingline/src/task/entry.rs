@@ -1,0 +1,93 @@
+//! The entry point container `EP = (task, k, x, y, z, a, b, c, conf_best)` of Section 5.3.1, extended by
+//! the direction of processing and the exit configuration, and the [`Cell`]: the robot with its tool.
+
+use super::model::{Dir, Task};
+use super::window::get_goal;
+use crate::geometry::Point;
+use crate::kinematics::{IkSolution, Joints, Robot};
+use crate::{Error, Result};
+use nalgebra::{Isometry3, Vector3};
+
+/// The robot and its tool: a straight tool of length `tool_length` m along the flange (`tool0`) z axis,
+/// as the knife of Section 7.2. IK is solved for the flange pose of [`super::get_goal`].
+#[derive(Debug, Clone)]
+pub struct Cell {
+    /// The robot with its TCP at `tool0` (z out of the flange, whatever the robot's flange convention).
+    robot: Robot,
+    /// Tool length R, m.
+    pub tool_length: f64,
+    /// The configuration the `c1` baseline starts from (rad).
+    pub home: Joints,
+}
+
+impl Cell {
+    /// The cell of `robot` (its own tool is replaced) with a tool of `tool_length` m and home `home` rad.
+    pub fn new(robot: &Robot, tool_length: f64, home: Joints) -> Result<Cell> {
+        if !(tool_length.is_finite() && tool_length >= 0.0) {
+            return Err(Error::invalid("tool_length", None, tool_length, "must be a finite length >= 0 in m"));
+        }
+        let robot = robot.with_tool(robot.spec().flange.in_tool0().inverse())?;
+        Ok(Cell { robot, tool_length, home })
+    }
+    /// The robot (TCP = `tool0`).
+    pub fn robot(&self) -> &Robot {
+        &self.robot
+    }
+    /// Every IK solution within the limits for a flange (`tool0`) pose.
+    pub fn ik(&self, flange: &Isometry3<f64>) -> Vec<IkSolution> {
+        self.robot.ik(flange)
+    }
+    /// The flange (`tool0`) pose of `q`.
+    pub fn flange(&self, q: &Joints) -> Isometry3<f64> {
+        self.robot.fk(q)
+    }
+    /// The tool tip of `q`: flange + R along the flange z axis.
+    pub fn tip(&self, q: &Joints) -> Point {
+        (self.flange(q) * nalgebra::Point3::new(0.0, 0.0, self.tool_length)).coords
+    }
+    /// The unit tool axis of `q` (flange z, pointing from the flange to the tip).
+    pub fn axis(&self, q: &Joints) -> Vector3<f64> {
+        self.flange(q).rotation * Vector3::z()
+    }
+}
+
+/// An entry point of one task: where and how the tool starts (and, for closed contours and points,
+/// ends) the task, and the robot configurations at entry and exit.
+#[derive(Debug, Clone, PartialEq)]
+pub struct EntryPoint {
+    /// Index of the task.
+    pub task: usize,
+    /// Parameter of the neighbourhood on the nominal path, `[0, 1)` for contours.
+    pub k: f64,
+    /// Tip offset from the nominal point in `M_w` coordinates (x along the normal), m.
+    pub offset: [f64; 3],
+    /// Orientation angles `(a, b, c)` in `M_w`, rad.
+    pub angles: [f64; 3],
+    /// Direction of processing.
+    pub dir: Dir,
+    /// `conf_best`: the entry configuration (rad); `None` when unreachable.
+    pub q: Option<Joints>,
+    /// The configuration in which the robot leaves the task (rad); `None` when unreachable.
+    pub q_exit: Option<Joints>,
+}
+
+impl EntryPoint {
+    /// An entry without configurations.
+    pub fn new(task: usize, k: f64, offset: [f64; 3], angles: [f64; 3], dir: Dir) -> Self {
+        EntryPoint { task, k, offset, angles, dir, q: None, q_exit: None }
+    }
+    /// The tool-tip target (world, m): nominal point + offset in `M_w`.
+    pub fn point(&self, task: &Task) -> Point {
+        let (p, m) = task.frame(self.k, self.dir);
+        p + m * Vector3::from(self.offset)
+    }
+    /// GetGoal(EP) (Equation 5.1): the flange pose.
+    pub fn goal(&self, task: &Task, tool_length: f64) -> Isometry3<f64> {
+        let (p, m) = task.frame(self.k, self.dir);
+        get_goal(&(p + m * Vector3::from(self.offset)), &m, &self.angles, tool_length)
+    }
+    /// Whether both configurations are known.
+    pub fn is_reachable(&self) -> bool {
+        self.q.is_some() && self.q_exit.is_some()
+    }
+}

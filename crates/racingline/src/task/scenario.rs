@@ -1,0 +1,330 @@
+//! Scenario files (YAML): a robot, a tool, a workpiece frame and the tasks, in the same format for the
+//! built-in scenarios (`crates/racingline/data/scenarios/*.yaml`, loaded by name) and for users' files.
+//!
+//! ```yaml
+//! name: plastic-cover
+//! robot: kr30l16                    # a preset name (kinematics::PRESET_NAMES)
+//! tool_length: 0.25                 # m, along the flange z axis
+//! home_deg: [0, -90, 90, 0, 0, 0]   # optional; where the c1 baseline starts
+//! workpiece:                        # optional frame of the task coordinates in the robot base frame
+//!   origin: [1.9, 0.0, 0.5]         # m
+//!   rpy_deg: [0, 0, 0]              # degrees, R = Rz(yaw)·Ry(pitch)·Rx(roll)
+//! defaults:                         # optional; any task field below except name and geometry
+//!   window_deg: {a: [30, 150], b: [-15, 15], c: [-5, 5]}
+//!   tolerance: {type: disk, radius: 0.002}   # none | disk | sphere {radius} | box {extent: [x, y, z]}
+//!   direction: either                        # ccw | cw | either
+//! tasks:
+//!   - name: border
+//!     kind: contour                 # contour {curve} | segment {from, to, normal} | point {at, normal, reference}
+//!     curve: {type: rounded_rectangle, center: [0, 0], width: 0.9, height: 0.5, corner_radius: 0.06}
+//!     tolerance: {type: disk, radius: 0.003}
+//! ```
+//!
+//! Coordinates of tasks are workpiece coordinates in m (contours in its x-y plane, normal = its +z axis;
+//! segment and point normals default to +z). Every error names the file, the line of the task, the task
+//! and the field: `scenario.yaml:14: tasks[2] (hole-2).window_deg.a = [150, 30]: lower bound must not
+//! exceed upper bound`.
+
+use super::entry::{Cell, EntryPoint};
+use super::model::{Direction, Relaxation, Task, TaskKind};
+use super::track::{track_exit, TrackSettings};
+use super::window::{Window, WindowDeg};
+use crate::geometry::{Contour, Curve, Frame, Rotation};
+use crate::kinematics::{preset, Joints};
+use crate::{Error, Result};
+use nalgebra::Vector3;
+use serde::Deserialize;
+use serde_norway::Value;
+use std::path::Path;
+
+/// The built-in scenarios, by name.
+pub const BUILTIN_SCENARIOS: [(&str, &str); 2] = [
+    ("plastic-cover", include_str!("../../data/scenarios/plastic-cover.yaml")),
+    ("dashboard-casing", include_str!("../../data/scenarios/dashboard-casing.yaml")),
+];
+
+/// A cell and its tasks.
+#[derive(Debug, Clone)]
+pub struct Scenario {
+    /// Name.
+    pub name: String,
+    /// The robot's preset name as written.
+    pub robot_name: String,
+    /// Robot and tool.
+    pub cell: Cell,
+    /// The tasks, in file order.
+    pub tasks: Vec<Task>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawScenario {
+    name: String,
+    robot: String,
+    tool_length: f64,
+    #[serde(default)]
+    home_deg: Option<[f64; 6]>,
+    #[serde(default)]
+    workpiece: Option<RawFrame>,
+    #[serde(default)]
+    defaults: Option<Defaults>,
+    tasks: Vec<Value>,
+}
+
+/// The workpiece frame as written: origin in m, roll-pitch-yaw in degrees (`R = Rz(yaw)·Ry(pitch)·Rx(roll)`).
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawFrame {
+    origin: [f64; 3],
+    #[serde(default)]
+    rpy_deg: [f64; 3],
+}
+
+#[derive(Deserialize, Default, Clone)]
+#[serde(deny_unknown_fields)]
+struct Defaults {
+    #[serde(default)]
+    window_deg: Option<WindowDeg>,
+    #[serde(default)]
+    tolerance: Option<Relaxation>,
+    #[serde(default)]
+    direction: Option<Direction>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawTask {
+    #[serde(default)]
+    name: Option<String>,
+    kind: String,
+    #[serde(default)]
+    curve: Option<Curve>,
+    #[serde(default)]
+    from: Option<[f64; 3]>,
+    #[serde(default)]
+    to: Option<[f64; 3]>,
+    #[serde(default)]
+    at: Option<[f64; 3]>,
+    #[serde(default)]
+    normal: Option<[f64; 3]>,
+    #[serde(default)]
+    reference: Option<[f64; 3]>,
+    #[serde(default)]
+    window_deg: Option<WindowDeg>,
+    #[serde(default)]
+    tolerance: Option<Relaxation>,
+    #[serde(default)]
+    direction: Option<Direction>,
+}
+
+/// The 1-based line of every top-level item of the `tasks:` block sequence (empty for flow style).
+fn task_lines(text: &str) -> Vec<usize> {
+    let lines: Vec<&str> = text.lines().collect();
+    let Some(start) = lines.iter().position(|l| l.trim_end() == "tasks:") else { return vec![] };
+    let mut indent = None;
+    let mut out = vec![];
+    for (i, l) in lines.iter().enumerate().skip(start + 1) {
+        let t = l.trim_start();
+        if t.is_empty() || t.starts_with('#') {
+            continue;
+        }
+        let ind = l.len() - t.len();
+        if ind == 0 && !t.starts_with('-') {
+            break;
+        }
+        if t.starts_with("- ") || t == "-" {
+            match indent {
+                None => {
+                    indent = Some(ind);
+                    out.push(i + 1);
+                }
+                Some(j) if j == ind => out.push(i + 1),
+                _ => {}
+            }
+        }
+    }
+    out
+}
+
+fn v3(a: [f64; 3]) -> Vector3<f64> {
+    Vector3::new(a[0], a[1], a[2])
+}
+
+impl Scenario {
+    /// A built-in scenario by name (see [`BUILTIN_SCENARIOS`]).
+    pub fn builtin(name: &str) -> Result<Scenario> {
+        match BUILTIN_SCENARIOS.iter().find(|(n, _)| *n == name) {
+            Some((n, text)) => Scenario::from_yaml(text, &format!("{n}.yaml")),
+            None => Err(Error::invalid(
+                "scenario",
+                None,
+                name,
+                format!(
+                    "unknown built-in scenario; known: {}, or give a scenario file (.yaml)",
+                    BUILTIN_SCENARIOS.map(|(n, _)| n).join(", ")
+                ),
+            )),
+        }
+    }
+    /// A built-in name or a file path.
+    pub fn load(name_or_path: &str) -> Result<Scenario> {
+        let p = Path::new(name_or_path);
+        if p.exists() || name_or_path.ends_with(".yaml") || name_or_path.ends_with(".yml") {
+            Scenario::from_file(p)
+        } else {
+            Scenario::builtin(name_or_path)
+        }
+    }
+    /// Reads a scenario file.
+    pub fn from_file(path: &Path) -> Result<Scenario> {
+        let text = std::fs::read_to_string(path)
+            .map_err(|source| Error::Io { path: path.display().to_string(), source })?;
+        Scenario::from_yaml(&text, &path.display().to_string())
+    }
+    /// Parses scenario YAML; `path` names the source in messages.
+    pub fn from_yaml(text: &str, path: &str) -> Result<Scenario> {
+        let raw: RawScenario = serde_norway::from_str(text).map_err(|e| {
+            let line = e.location().map_or(0, |l| l.line());
+            let msg = e.to_string();
+            let msg = msg.split(" at line ").next().unwrap_or(&msg).to_string();
+            Error::parse(path, line, "scenario", "", msg)
+        })?;
+        let lines = task_lines(text);
+        let line_of = |i: usize| lines.get(i).copied().unwrap_or(0);
+        let robot = preset(&raw.robot).map_err(|e| Error::parse(path, 0, "robot", &raw.robot, reason(&e)))?;
+        let home = raw.home_deg.unwrap_or([0.0, -90.0, 90.0, 0.0, 0.0, 0.0]).map(f64::to_radians);
+        if !robot.within_limits(&home) {
+            return Err(Error::parse(path, 0, "home_deg", format!("{:?}", raw.home_deg), "must be within the joint limits"));
+        }
+        let cell = Cell::new(&robot, raw.tool_length, home).map_err(|e| Error::parse(path, 0, "tool_length", raw.tool_length, reason(&e)))?;
+        let frame = raw.workpiece.map_or_else(
+            || Frame::new([0.0; 3], Default::default()),
+            |w| {
+                let [r, p, y] = w.rpy_deg.map(f64::to_radians);
+                Frame::new(w.origin, Rotation::rpy(r, p, y))
+            },
+        );
+        frame.validate("workpiece").map_err(|e| Error::parse(path, 0, "workpiece", "", e.to_string()))?;
+        let defaults = raw.defaults.unwrap_or_default();
+        if raw.tasks.is_empty() {
+            return Err(Error::parse(path, 0, "tasks", "[]", "a scenario needs at least one task"));
+        }
+        let mut tasks = Vec::with_capacity(raw.tasks.len());
+        for (i, v) in raw.tasks.into_iter().enumerate() {
+            let label = |name: &str| format!("tasks[{i}] ({name})");
+            let hint = v.get("name").and_then(|n| n.as_str()).unwrap_or("unnamed").to_string();
+            let rt: RawTask = serde_norway::from_value(v)
+                .map_err(|e| Error::parse(path, line_of(i), label(&hint), "", e.to_string()))?;
+            let name = rt.name.clone().unwrap_or_else(|| format!("task{i}"));
+            let task = build_task(rt, &name, &frame, &defaults)
+                .and_then(|t| t.validate().map(|_| t))
+                .map_err(|e| match e {
+                    Error::InvalidInput { field, value, reason, .. } => {
+                        Error::parse(path, line_of(i), format!("{}.{field}", label(&name)), value, reason)
+                    }
+                    other => Error::parse(path, line_of(i), label(&name), "", other.to_string()),
+                })?;
+            tasks.push(task);
+        }
+        let sc = Scenario { name: raw.name, robot_name: raw.robot, cell, tasks };
+        for (i, t) in sc.tasks.iter().enumerate() {
+            if sc.reachable_entry(i).is_none() {
+                return Err(Error::parse(
+                    path,
+                    line_of(i),
+                    format!("tasks[{i}] ({})", t.name),
+                    t.kind_name(),
+                    "the robot cannot reach this task anywhere inside its window and joint limits",
+                ));
+            }
+        }
+        Ok(sc)
+    }
+
+    /// A reachable entry of task `i` (middle of the window, several `k`), with its configurations; `None`
+    /// when none is found.
+    pub fn reachable_entry(&self, i: usize) -> Option<EntryPoint> {
+        let t = &self.tasks[i];
+        let ks: Vec<f64> = if t.k_is_free() { (0..8).map(|j| j as f64 / 8.0).collect() } else { vec![0.0] };
+        let angles = t.window.middle();
+        let s = TrackSettings::default();
+        for &k in &ks {
+            for &dir in t.direction.allowed() {
+                let mut ep = EntryPoint::new(i, k, [0.0; 3], angles, dir);
+                let mut sols = self.cell.ik(&ep.goal(t, self.cell.tool_length));
+                let home = self.cell.home;
+                sols.sort_by(|a, b| {
+                    let (da, db) = (crate::kinematics::metrics::cspace_distance(&a.q, &home), crate::kinematics::metrics::cspace_distance(&b.q, &home));
+                    da.total_cmp(&db)
+                });
+                for sol in sols {
+                    if let Some(tr) = track_exit(&self.cell, t, &ep, &sol.q, &s) {
+                        ep.q = Some(sol.q);
+                        ep.q_exit = Some(tr.q_exit);
+                        return Some(ep);
+                    }
+                }
+            }
+        }
+        None
+    }
+}
+
+fn reason(e: &Error) -> String {
+    match e {
+        Error::InvalidInput { reason, .. } => reason.clone(),
+        other => other.to_string(),
+    }
+}
+
+fn build_task(rt: RawTask, name: &str, frame: &Frame, d: &Defaults) -> Result<Task> {
+    let window: Window = rt.window_deg.or(d.window_deg).unwrap_or(WindowDeg { a: [90.0, 90.0], b: [0.0, 0.0], c: [0.0, 0.0] }).into();
+    let tolerance = rt.tolerance.or(d.tolerance).unwrap_or_default();
+    let direction = rt.direction.or(d.direction).unwrap_or_default();
+    let need = |field: &str, v: Option<[f64; 3]>| v.ok_or_else(|| Error::invalid(field, None, "missing", format!("a {} task needs `{field}`", rt.kind)));
+    let normal = frame.rotate(&v3(rt.normal.unwrap_or([0.0, 0.0, 1.0])));
+    let only = |allowed: &[&str]| -> Result<()> {
+        let given = [("curve", rt.curve.is_some()), ("from", rt.from.is_some()), ("to", rt.to.is_some()), ("at", rt.at.is_some()), ("normal", rt.normal.is_some()), ("reference", rt.reference.is_some())];
+        for (f, g) in given {
+            if g && !allowed.contains(&f) {
+                return Err(Error::invalid(f, None, "given", format!("a {} task has no `{f}`", rt.kind)));
+            }
+        }
+        Ok(())
+    };
+    let kind = match rt.kind.as_str() {
+        "contour" => {
+            only(&["curve"])?;
+            let curve = rt.curve.clone().ok_or_else(|| Error::invalid("curve", None, "missing", "a contour task needs `curve`"))?;
+            TaskKind::Contour(Contour::placed(curve, frame.clone()))
+        }
+        "segment" => {
+            only(&["from", "to", "normal"])?;
+            let (from, to) = (need("from", rt.from)?, need("to", rt.to)?);
+            TaskKind::Segment { from: frame.to_global(&v3(from)), to: frame.to_global(&v3(to)), normal }
+        }
+        "point" => {
+            only(&["at", "normal", "reference"])?;
+            let at = need("at", rt.at)?;
+            TaskKind::Point { at: frame.to_global(&v3(at)), normal, reference: frame.rotate(&v3(rt.reference.unwrap_or([1.0, 0.0, 0.0]))) }
+        }
+        other => return Err(Error::invalid("kind", None, other, "unknown kind; use contour, segment or point")),
+    };
+    Ok(Task { name: name.to_string(), kind, tolerance, window, direction })
+}
+
+impl Task {
+    /// `"contour"`, `"segment"` or `"point"`.
+    pub fn kind_name(&self) -> &'static str {
+        match self.kind {
+            TaskKind::Contour(_) => "contour",
+            TaskKind::Segment { .. } => "segment",
+            TaskKind::Point { .. } => "point",
+        }
+    }
+}
+
+/// The home configuration of the issue, rad: (0°, −90°, 90°, 0°, 0°, 0°).
+pub fn default_home() -> Joints {
+    [0.0, -90.0, 90.0, 0.0, 0.0, 0.0].map(f64::to_radians)
+}

@@ -22,7 +22,13 @@
 //! tracking ([`crate::task::winding`]) and checked against the joint limits for each candidate. Every
 //! entry a stage accepts is verified by full tracking from its `q`; a candidate whose tracked exit differs
 //! from `q + 2π·w` or leaves the limits is rejected (counted in [`NestedCounts::rejected`]). So every
-//! returned `q_exit` is a tracked one.
+//! returned `q_exit` is a tracked one. The winding alone is not enough for a strongly tilted tool: turning
+//! it about the normal sweeps the tool axis round a cone, which can pass through the forearm axis (a wrist
+//! flip) or drive A4 past its limit. Measured on the plastic cover with `c1+c2`, whose start entries are far
+//! apart, every candidate the winding rule accepted with a lean of 30–50° failed full tracking, so Stage 2
+//! checks its result by a coarse tracking ([`Problem::plausible`], about 20–40 IK calls) and, when that
+//! fails, searches again with the check on each move (taking the next-best move when the best fails).
+//! Checking every move always cost 60 coarse trackings per Stage 2 and made `c1-c2` 10 times slower.
 
 pub mod layered;
 pub mod stages;
@@ -70,7 +76,7 @@ impl NestedSettings {
             k_accuracy: 1e-4,
             angle_accuracy: 1e-4,
             position_accuracy: 1e-5,
-            track: TrackSettings::default(),
+            track: TrackSettings::solver(),
         }
     }
 }
@@ -112,6 +118,8 @@ pub struct NestedCounts {
     pub neighbourhoods: usize,
     /// Full trackings of exit configurations.
     pub trackings: usize,
+    /// Coarse trackings (the pattern search's filter).
+    pub coarse_trackings: usize,
     /// Accepted-looking candidates rejected by full tracking.
     pub rejected: usize,
 }
@@ -123,6 +131,7 @@ impl NestedCounts {
         self.poses += o.poses;
         self.neighbourhoods += o.neighbourhoods;
         self.trackings += o.trackings;
+        self.coarse_trackings += o.coarse_trackings;
         self.rejected += o.rejected;
     }
 }
@@ -246,6 +255,21 @@ impl<'a> Problem<'a> {
                 let x = apply_winding(q, w);
                 self.cell.robot().within_limits(&x).then_some(x)
             }
+        }
+    }
+    /// Coarse tracking of `ep` ([`TrackSettings::coarse`]): a cheap filter
+    /// against entries whose processing crosses a wrist singularity or leaves the limits (a strongly tilted
+    /// tool turning about the normal), run on each move of the pattern search. Full tracking still decides.
+    pub fn plausible(&self, ep: &EntryPoint, counts: &mut NestedCounts) -> bool {
+        let (Some(q), Some(x)) = (ep.q, ep.q_exit) else { return false };
+        let task = &self.tasks[ep.task];
+        if !matches!(task.kind, TaskKind::Contour(_)) {
+            return true;
+        }
+        counts.coarse_trackings += 1;
+        match track_exit(self.cell, task, ep, &q, &TrackSettings::coarse()) {
+            Some(t) => (0..6).all(|i| (t.q_exit[i] - x[i]).abs() <= 1e-6),
+            None => false,
         }
     }
     /// Full tracking of `ep` from its `q`: whether the tracked exit is its `q_exit` (to 1e-6 rad).

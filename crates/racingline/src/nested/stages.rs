@@ -55,7 +55,9 @@ pub fn local_cost(p: &Problem<'_>, ep: &EntryPoint, prev_exit: &Joints, next: &J
 /// entry's current values (clamped into the window), first steps half the window per angle and half the
 /// tolerance radius per offset; in every round each variable is tried at ± its step (a value outside its
 /// bounds halves that step, line 14), the best improving move is taken, and all steps are halved when none
-/// improves (line 19); stops when every step is below its accuracy.
+/// improves (line 19); stops when every step is below its accuracy. When the result fails the coarse
+/// tracking ([`Problem::plausible`]), the search is repeated with every move filtered by it, so the result
+/// is either plausible or the start entry's pose.
 pub fn optimize_pose(
     p: &Problem<'_>,
     start: &EntryPoint,
@@ -64,6 +66,22 @@ pub fn optimize_pose(
     counts: &mut NestedCounts,
 ) -> (EntryPoint, f64) {
     counts.poses += 1;
+    // Unfiltered first; only when the result fails the coarse tracking, again with every move filtered.
+    let (ep, c) = pattern_search(p, start, prev_exit, next, false, counts);
+    if !c.is_finite() || p.plausible(&ep, counts) {
+        return (ep, c);
+    }
+    pattern_search(p, start, prev_exit, next, true, counts)
+}
+
+fn pattern_search(
+    p: &Problem<'_>,
+    start: &EntryPoint,
+    prev_exit: &Joints,
+    next: &Joints,
+    filter: bool,
+    counts: &mut NestedCounts,
+) -> (EntryPoint, f64) {
     let task = &p.tasks[start.task];
     let w = task.window;
     let mut ep = start.clone();
@@ -89,9 +107,10 @@ pub fn optimize_pose(
         }
     }
     let mut guard = 0;
+    let mut round: Vec<(EntryPoint, f64)> = Vec::with_capacity(12);
     while vars.iter().any(|v| v.1 >= v.2) && guard < 10_000 {
         guard += 1;
-        let mut best: Option<(EntryPoint, f64)> = None;
+        round.clear();
         for vi in 0..vars.len() {
             let (var, step, acc) = vars[vi];
             if step < acc {
@@ -112,11 +131,14 @@ pub fn optimize_pose(
                     continue;
                 }
                 let c = optimize_configuration(p, &mut cand, prev_exit, next, counts);
-                if better(c, best.as_ref().map_or(cost, |b| b.1)) {
-                    best = Some((cand, c));
+                if better(c, cost) {
+                    round.push((cand, c));
                 }
             }
         }
+        // The best move whose processing passes the coarse tracking.
+        round.sort_by(|a, b| a.1.total_cmp(&b.1));
+        let best = round.drain(..).find(|(e, _)| !filter || p.plausible(e, counts));
         match best {
             Some((e, c)) => {
                 ep = e;
@@ -154,6 +176,12 @@ pub fn optimize_neighborhood(
                 return Some((e, c));
             }
             counts.rejected += 1;
+            if std::env::var("RL_DEBUG_REJ").is_ok() {
+                let tr = crate::task::track_exit(p.cell, task, &e, &e.q.unwrap(), &p.settings.track);
+                eprintln!("reject task {} k {} dir {:?} ang {:?} off {:?}\n q {:?}\n x {:?}\n t {:?}", e.task, e.k, e.dir,
+                    e.angles.map(f64::to_degrees), e.offset, e.q.unwrap().map(|x| x.to_degrees().round()),
+                    e.q_exit.unwrap().map(|x| x.to_degrees().round()), tr.map(|t| t.q_exit.map(|x| x.to_degrees().round())));
+            }
         }
         None
     };

@@ -32,7 +32,7 @@ pub fn component1(s: &Scenario) -> Result<Vec<(usize, Point3<f64>)>> {
 pub fn c1_entries(s: &Scenario, order: &[(usize, Point3<f64>)]) -> Result<Vec<EntryPoint>> {
     let mut prev = s.cell.home;
     let mut out = Vec::with_capacity(order.len());
-    let track = TrackSettings::default();
+    let track = TrackSettings::solver();
     for &(t, p) in order {
         let task = &s.tasks[t];
         let k = task.param_of(&p.coords);

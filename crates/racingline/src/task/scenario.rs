@@ -247,7 +247,7 @@ impl Scenario {
         let t = &self.tasks[i];
         let ks: Vec<f64> = if t.k_is_free() { (0..8).map(|j| j as f64 / 8.0).collect() } else { vec![0.0] };
         let angles = t.window.middle();
-        let s = TrackSettings::default();
+        let s = TrackSettings::solver();
         for &k in &ks {
             for &dir in t.direction.allowed() {
                 let mut ep = EntryPoint::new(i, k, [0.0; 3], angles, dir);

@@ -3,8 +3,10 @@
 //! From the entry configuration `q`, the tool follows the nominal path with the entry's offset and angles
 //! held in the moving frame `M_w` (for a closed contour `k → k ± 1`, one full revolution of the frame).
 //! Each sample is solved by IK and continued by the nearest solution on the same branch; consecutive
-//! samples are at most [`TrackSettings::max_rotation`] and [`TrackSettings::max_step`] apart (bisection,
-//! and interpolation of the pose across the tangent jump at a sharp corner). Tracking fails — the entry is
+//! samples are at most [`TrackSettings::max_rotation`] and [`TrackSettings::max_step`] apart: the path
+//! starts with one sample per `max_rotation` of a revolution, intervals too long are bisected, and
+//! intervals short enough but turned too far (a tight arc; the tangent jump at a sharp corner) are
+//! interpolated in pose. Tracking fails — the entry is
 //! unreachable — when a sample has no solution on the branch within the limits, or the nearest one is more
 //! than [`TrackSettings::max_joint_step`] away (a wrist singularity on the way).
 
@@ -27,9 +29,22 @@ pub struct TrackSettings {
 }
 
 impl Default for TrackSettings {
-    /// 5° and 1 cm between samples, at most 0.25 rad per joint.
+    /// 5° and 1 cm between samples, at most 0.25 rad per joint: the independent check's settings.
     fn default() -> Self {
         TrackSettings { max_rotation: 5f64.to_radians(), max_step: 0.01, max_joint_step: 0.25 }
+    }
+}
+
+impl TrackSettings {
+    /// What the solvers use: the default with at most 0.2 rad per joint, a margin so that an entry the
+    /// solver accepts never fails the check's 0.25 rad by roundoff near a singularity (measured: with the
+    /// same threshold on both sides, one entry in about a hundred accepted flipped).
+    pub fn solver() -> Self {
+        TrackSettings { max_joint_step: 0.2, ..TrackSettings::default() }
+    }
+    /// The coarse filter of the Nested RBA's Stage 2: 20° and 10 cm between samples, 0.8 rad per joint.
+    pub fn coarse() -> Self {
+        TrackSettings { max_rotation: 20f64.to_radians(), max_step: 0.1, max_joint_step: 0.8 }
     }
 }
 
@@ -76,8 +91,9 @@ impl Tracker<'_> {
         if rot <= self.s.max_rotation && dist <= self.s.max_step {
             return self.nearest(g1, &q);
         }
-        if t1 - t0 < 1e-9 {
-            // A jump of the frame (the tangent at a sharp corner): turn in place through interpolated poses.
+        if dist <= self.s.max_step || t1 - t0 < 1e-9 {
+            // Close enough in position but turned further (a tight arc, or the tangent jump at a sharp
+            // corner): interpolate the pose, a few mm off the path at most, instead of bisecting.
             let m = (rot / self.s.max_rotation).max(dist / self.s.max_step).ceil().min(1e4) as usize;
             let mut q = q;
             for j in 1..=m {
@@ -101,7 +117,8 @@ pub fn track_exit(cell: &Cell, task: &Task, ep: &EntryPoint, q: &Joints, s: &Tra
         return Some(Tracked { q_exit: *q, ik_calls: 0 });
     }
     let mut tr = Tracker { cell, task, ep, s: *s, ik_calls: 0 };
-    let n = 16;
+    // One sample per max_rotation of a full revolution, at least 8.
+    let n = ((std::f64::consts::TAU / s.max_rotation).ceil() as usize).max(8);
     let mut g0 = tr.goal(0.0);
     let mut cur = *q;
     for j in 1..=n {

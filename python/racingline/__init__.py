@@ -28,6 +28,8 @@ from .tspn import (
     verify_tour,
 )
 
+from .sequence import SCENARIO_NAMES, STRATEGY_NAMES, Scenario, SequenceResult, Task, sequence, verify_sequence
+
 _logging.getLogger("racingline").addHandler(_logging.NullHandler())
 
 __all__ = [
@@ -53,4 +55,11 @@ __all__ = [
     "read_instance",
     "solve",
     "verify_tour",
+    "SCENARIO_NAMES",
+    "STRATEGY_NAMES",
+    "Scenario",
+    "SequenceResult",
+    "Task",
+    "sequence",
+    "verify_sequence",
 ]

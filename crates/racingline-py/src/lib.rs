@@ -6,6 +6,7 @@ mod conversions;
 mod errors;
 mod io;
 mod robot;
+mod sequence;
 mod tspn;
 
 /// The compiled core of the `racingline` Python package.
@@ -16,5 +17,6 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     tspn::register(m)?;
     io::register(m)?;
     robot::register(m)?;
+    sequence::register(m)?;
     Ok(())
 }

@@ -1,5 +1,5 @@
-"""The ``racingline`` command line: ``racingline tspn solve|bench``, ``racingline demo`` (and ``racingline robot``
-when the robot bindings are installed).
+"""The ``racingline`` command line: ``racingline tspn solve|bench``, ``racingline demo`` (and ``racingline robot``,
+``racingline sequence`` when their bindings are installed).
 
 Bad input gives one line on stderr, ``racingline: error: <file>:<line>: <field> = <value>: <reason>``, and exit
 code 2; Ctrl-C during a solve prints the best tour so far and exits with 130. Never a traceback.
@@ -22,7 +22,7 @@ log = logging.getLogger("racingline")
 
 #: Sub-command modules, each with ``add_parser(subparsers)``; optional ones are skipped when absent.
 COMMANDS = ("tspn", "demo")
-OPTIONAL_COMMANDS = ("robot",)
+OPTIONAL_COMMANDS = ("robot", "sequence")
 
 
 def _version() -> str:

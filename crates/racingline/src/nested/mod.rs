@@ -26,9 +26,10 @@
 //! it about the normal sweeps the tool axis round a cone, which can pass through the forearm axis (a wrist
 //! flip) or drive A4 past its limit. Measured on the plastic cover with `c1+c2`, whose start entries are far
 //! apart, every candidate the winding rule accepted with a lean of 30–50° failed full tracking, so Stage 2
-//! checks its result by a coarse tracking ([`Problem::plausible`], about 20–40 IK calls) and, when that
-//! fails, searches again with the check on each move (taking the next-best move when the best fails).
-//! Checking every move always cost 60 coarse trackings per Stage 2 and made `c1-c2` 10 times slower.
+//! checks its result by a coarse tracking ([`Problem::plausible`], 20° steps, 26–80 IK calls) and keeps its
+//! start pose when that fails. Measured on the dashboard casing: searching again with the check on every
+//! move gave the same C-space result (6.614 rad) at 30 coarse trackings per Stage 2 instead of one, four
+//! times the run time, so the cheaper rule stays.
 
 pub mod layered;
 pub mod stages;

@@ -56,8 +56,7 @@ pub fn local_cost(p: &Problem<'_>, ep: &EntryPoint, prev_exit: &Joints, next: &J
 /// tolerance radius per offset; in every round each variable is tried at ± its step (a value outside its
 /// bounds halves that step, line 14), the best improving move is taken, and all steps are halved when none
 /// improves (line 19); stops when every step is below its accuracy. When the result fails the coarse
-/// tracking ([`Problem::plausible`]), the search is repeated with every move filtered by it, so the result
-/// is either plausible or the start entry's pose.
+/// tracking ([`Problem::plausible`]), the start pose is returned with its best configuration.
 pub fn optimize_pose(
     p: &Problem<'_>,
     start: &EntryPoint,
@@ -66,12 +65,14 @@ pub fn optimize_pose(
     counts: &mut NestedCounts,
 ) -> (EntryPoint, f64) {
     counts.poses += 1;
-    // Unfiltered first; only when the result fails the coarse tracking, again with every move filtered.
-    let (ep, c) = pattern_search(p, start, prev_exit, next, false, counts);
+    let (ep, c) = pattern_search(p, start, prev_exit, next, counts);
     if !c.is_finite() || p.plausible(&ep, counts) {
         return (ep, c);
     }
-    pattern_search(p, start, prev_exit, next, true, counts)
+    // The searched pose fails the coarse tracking: keep the start pose, with its best configuration.
+    let mut e = start.clone();
+    let c = optimize_configuration(p, &mut e, prev_exit, next, counts);
+    (e, c)
 }
 
 fn pattern_search(
@@ -79,7 +80,6 @@ fn pattern_search(
     start: &EntryPoint,
     prev_exit: &Joints,
     next: &Joints,
-    filter: bool,
     counts: &mut NestedCounts,
 ) -> (EntryPoint, f64) {
     let task = &p.tasks[start.task];
@@ -136,9 +136,8 @@ fn pattern_search(
                 }
             }
         }
-        // The best move whose processing passes the coarse tracking.
         round.sort_by(|a, b| a.1.total_cmp(&b.1));
-        let best = round.drain(..).find(|(e, _)| !filter || p.plausible(e, counts));
+        let best = round.drain(..).next();
         match best {
             Some((e, c)) => {
                 ep = e;
@@ -176,12 +175,6 @@ pub fn optimize_neighborhood(
                 return Some((e, c));
             }
             counts.rejected += 1;
-            if std::env::var("RL_DEBUG_REJ").is_ok() {
-                let tr = crate::task::track_exit(p.cell, task, &e, &e.q.unwrap(), &p.settings.track);
-                eprintln!("reject task {} k {} dir {:?} ang {:?} off {:?}\n q {:?}\n x {:?}\n t {:?}", e.task, e.k, e.dir,
-                    e.angles.map(f64::to_degrees), e.offset, e.q.unwrap().map(|x| x.to_degrees().round()),
-                    e.q_exit.unwrap().map(|x| x.to_degrees().round()), tr.map(|t| t.q_exit.map(|x| x.to_degrees().round())));
-            }
         }
         None
     };

@@ -328,3 +328,91 @@ impl Task {
 pub fn default_home() -> Joints {
     [0.0, -90.0, 90.0, 0.0, 0.0, 0.0].map(f64::to_radians)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const HEAD: &str = "name: t\nrobot: kr30l16\ntool_length: 0.25\nworkpiece: {origin: [1.9, 0, 0.5]}\n\
+                        defaults:\n  window_deg: {a: [30, 150], b: [-15, 15], c: [-5, 5]}\ntasks:\n";
+
+    fn err(tasks: &str) -> String {
+        Scenario::from_yaml(&format!("{HEAD}{tasks}"), "s.yaml").unwrap_err().to_string()
+    }
+
+    #[test]
+    fn builtins_load_with_the_issue_layout() {
+        let p = Scenario::builtin("plastic-cover").unwrap();
+        assert_eq!(p.tasks.len(), 6);
+        assert!((p.cell.tool_length - 0.25).abs() < 1e-15);
+        assert_eq!(p.tasks[0].tolerance, Relaxation::Disk { radius: 0.003 });
+        assert_eq!(p.tasks[1].tolerance, Relaxation::Disk { radius: 0.002 });
+        assert_eq!(p.tasks[0].window, Window::knife());
+        let d = Scenario::builtin("dashboard-casing").unwrap();
+        assert_eq!(d.tasks.len(), 15);
+        // The panel normal leans 20 deg towards the robot.
+        let (_, m) = d.tasks[3].frame(0.0, super::super::Dir::Ccw);
+        assert!((m[(0, 0)] + 20f64.to_radians().sin()).abs() < 1e-12 && (m[(2, 0)] - 20f64.to_radians().cos()).abs() < 1e-12);
+        assert_eq!(
+            Scenario::builtin("nope").unwrap_err().to_string(),
+            "scenario: nope: unknown built-in scenario; known: plastic-cover, dashboard-casing, or give a scenario file (.yaml)"
+        );
+    }
+
+    #[test]
+    fn every_bad_field_names_file_line_task_and_field() {
+        assert_eq!(
+            err("  - name: h\n    kind: contour\n    curve: {type: circle, center: [0, 0], radius: 0.05}\n    window_deg: {a: [150, 30], b: [-15, 15], c: [-5, 5]}\n"),
+            "s.yaml:8: tasks[0] (h).window_deg.a = [150, 30]: lower bound must not exceed upper bound"
+        );
+        assert_eq!(
+            err("  - name: ok\n    kind: contour\n    curve: {type: circle, center: [0, 0], radius: 0.05}\n  - name: far\n    kind: contour\n    curve: {type: circle, center: [5, 0], radius: 0.05}\n"),
+            "s.yaml:11: tasks[1] (far) = contour: the robot cannot reach this task anywhere inside its window and joint limits"
+        );
+        assert_eq!(
+            err("  - name: z\n    kind: contour\n    curve: {type: polyline, vertices: [[0, 0], [0.1, 0.1], [0.1, 0], [0, 0.1]]}\n"),
+            "s.yaml:8: tasks[0] (z).curve.vertices[2] = [0.1, 0]: the edge from here crosses the edge from curve.vertices[0] (self-intersecting)"
+        );
+        assert_eq!(
+            err("  - name: b\n    kind: blob\n"),
+            "s.yaml:8: tasks[0] (b).kind = blob: unknown kind; use contour, segment or point"
+        );
+        assert_eq!(
+            err("  - name: m\n    kind: contour\n"),
+            "s.yaml:8: tasks[0] (m).curve = missing: a contour task needs `curve`"
+        );
+        assert_eq!(
+            err("  - name: s\n    kind: segment\n    from: [0, 0, 0]\n"),
+            "s.yaml:8: tasks[0] (s).to = missing: a segment task needs `to`"
+        );
+        assert_eq!(
+            err("  - name: c\n    kind: contour\n    at: [0, 0, 0]\n    curve: {type: circle, center: [0, 0], radius: 0.05}\n"),
+            "s.yaml:8: tasks[0] (c).at = given: a contour task has no `at`"
+        );
+        assert_eq!(
+            err("  - name: r\n    kind: contour\n    curve: {type: circle, center: [0, 0], radius: -0.05}\n"),
+            "s.yaml:8: tasks[0] (r).curve.radius = -0.05: must be positive"
+        );
+        assert_eq!(
+            err("  - name: t\n    kind: contour\n    curve: {type: circle, center: [0, 0], radius: 0.05}\n    tolerance: {type: disk, radius: -1}\n"),
+            "s.yaml:8: tasks[0] (t).tolerance.radius = -1: must be a finite length >= 0 in m"
+        );
+        let e = err("  - name: u\n    kind: contour\n    radus: 3\n");
+        assert!(e.starts_with("s.yaml:8: tasks[0] (u) = : unknown field `radus`"), "{e}");
+        let e = err("  - name: d\n    kind: contour\n    curve: {type: circle, center: [0, 0], radius: 0.05}\n    direction: up\n");
+        assert!(e.starts_with("s.yaml:8: tasks[0] (d) = : unknown variant `up`"), "{e}");
+        let e = Scenario::from_yaml("name: t\nrobot: kr99\ntool_length: 0.25\ntasks: []\n", "s.yaml").unwrap_err().to_string();
+        assert!(e.starts_with("s.yaml:0: robot = kr99: unknown preset"), "{e}");
+        let e = Scenario::from_yaml("name: t\nrobot: kr30l16\ntool_length: 0.25\ntasks: []\n", "s.yaml").unwrap_err().to_string();
+        assert_eq!(e, "s.yaml:0: tasks = []: a scenario needs at least one task");
+        let e = Scenario::from_yaml("name: t\nrobot: kr30l16\ntool_lenght: 0.25\ntasks: []\n", "s.yaml").unwrap_err().to_string();
+        assert!(e.starts_with("s.yaml:3: scenario = : unknown field `tool_lenght`"), "{e}");
+    }
+
+    #[test]
+    fn task_lines_follow_the_block_sequence() {
+        let text = "a: 1\ntasks:\n  # c\n  - name: x\n    kind: contour\n  - name: y\n    sub:\n      - 1\nz: 2\n";
+        assert_eq!(task_lines(text), vec![4, 6]);
+        assert!(task_lines("tasks: [{name: a}]\n").is_empty());
+    }
+}

@@ -205,8 +205,8 @@ mod tests {
             "window_deg.a of item 3: [150, 30]: lower bound must not exceed upper bound"
         );
         assert_eq!(
-            bad([30.0, 190.0], [-15.0, 15.0], [-5.0, 5.0]),
-            "window_deg.a of item 3: [30, 190]: span must not exceed 180 deg"
+            bad([0.0, 200.0], [-15.0, 15.0], [-5.0, 5.0]),
+            "window_deg.a of item 3: [0, 200]: span must not exceed 180 deg"
         );
         assert_eq!(
             bad([-10.0, 100.0], [-15.0, 15.0], [-5.0, 5.0]),
@@ -223,6 +223,10 @@ mod tests {
         assert_eq!(
             bad([30.0, 150.0], [-200.0, 200.0], [-5.0, 5.0]),
             "window_deg.b of item 3: [-200, 200]: span must not exceed 360 deg"
+        );
+        assert_eq!(
+            bad([30.0, 190.0], [-15.0, 15.0], [-5.0, 5.0]),
+            "window_deg.a of item 3: [30, 190]: the polar angle must lie within [0, 180] deg"
         );
         assert!(Window::knife().validate("window_deg", None).is_ok());
     }

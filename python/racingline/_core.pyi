@@ -102,3 +102,20 @@ class Robot:
     def flange(self) -> str: ...
     @property
     def opw(self) -> Dict[str, float]: ...
+
+# Component2 (crates/racingline-py/src/sequence.rs); use the wrappers in racingline.sequence.
+SCENARIO_NAMES: List[str]
+STRATEGY_NAMES: List[str]
+
+def sequence(
+    scenario: str,
+    strategy: str = "c1-c2",
+    metric: str = "cspace",
+    iterations: Optional[int] = None,
+    time_limit: Optional[float] = None,
+    accuracy: Optional[float] = None,
+    seed: int = 0,
+    text: bool = False,
+) -> Dict[str, Any]: ...
+def verify_sequence(scenario: str, result: Dict[str, Any], text: bool = False) -> Optional[str]: ...
+def scenario_info(scenario: str, text: bool = False) -> Dict[str, Any]: ...

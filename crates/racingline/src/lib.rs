@@ -15,6 +15,9 @@
 //!   convex hull), improvements (C3-Opt, 2-/3-Opt, 2-/3-Impr.) and the [`tspn::solve`] driver.
 //! - [`io`]: one reader per instance format (Gentilini `.dat`, Mennell `.cetsp`, racingline JSON/YAML).
 //! - [`kinematics`]: robot models, analytic inverse kinematics, robot-space metrics.
+//! - [`task`]: relaxed effective tasks, neighbourhoods, orientation windows, entry points, GetGoal, scenarios.
+//! - [`nested`]: Component2, the Nested RBA (Algorithms 5.1–5.4) — `kinematics` ← `task` ← `nested`.
+//! - [`strategy`]: the strategies `c1`, `c1-c2`, `c1+c2` of Table 7.4, composing `tspn` and `nested`.
 
 pub mod error;
 pub mod geometry;

@@ -33,6 +33,11 @@
 //! - the tracked difference `q_exit − q` is a whole number of turns per joint ([`track::winding`]); the
 //!   Nested RBA caches it per task, direction and configuration branch and uses `q + 2π·w` in its inner
 //!   loop, verifying every accepted entry by full tracking (see [`crate::nested`]).
+//!
+//! Measured on the built-in scenarios (KR 30 L16, knife of 0.25 m): every tracked exit differs from its
+//! entry by exactly one turn of A6 and nothing else — +2π for `ccw` about the normal, −2π for `cw`. With
+//! `direction: either` the optimised sequences alternate the direction from task to task, so A6 swings
+//! between about −200° and +160° instead of running into its ±350° limit (`tests/test_sequence.py`).
 
 pub mod entry;
 pub mod model;

@@ -6,6 +6,11 @@ use super::{Deadline, NestedCounts, Problem};
 use crate::kinematics::Joints;
 use crate::task::{Dir, EntryPoint};
 
+/// Moves Stage 2 takes at one step size before it halves the steps anyway: along the valley where `k` and
+/// the offset along the tangent trade against each other the cost falls by tiny amounts for thousands of
+/// moves at the finest step (measured: minutes of CPU for `c1+c2` on the dashboard casing).
+const MOVES_PER_LEVEL: usize = 10;
+
 /// Relative margin a candidate must beat the current cost by to count as an improvement.
 const IMPROVE_RTOL: f64 = 1e-12;
 
@@ -55,7 +60,7 @@ pub fn local_cost(p: &Problem<'_>, ep: &EntryPoint, prev_exit: &Joints, next: &J
 /// entry's current values (clamped into the window), first steps half the window per angle and half the
 /// tolerance radius per offset; in every round each variable is tried at ± its step (a value outside its
 /// bounds halves that step, line 14), the best improving move is taken, and all steps are halved when none
-/// improves (line 19); stops when every step is below its accuracy. When the result fails the coarse
+/// improves (line 19) or after [`MOVES_PER_LEVEL`] moves at one step size; stops when every step is below its accuracy. When the result fails the coarse
 /// tracking ([`Problem::plausible`]), the start pose is returned with its best configuration.
 pub fn optimize_pose(
     p: &Problem<'_>,
@@ -108,6 +113,7 @@ fn pattern_search(
     }
     let mut guard = 0;
     let mut round: Vec<(EntryPoint, f64)> = Vec::with_capacity(12);
+    let mut moves = 0;
     while vars.iter().any(|v| v.1 >= v.2) && guard < 10_000 {
         guard += 1;
         round.clear();
@@ -139,11 +145,21 @@ fn pattern_search(
         round.sort_by(|a, b| a.1.total_cmp(&b.1));
         let best = round.drain(..).next();
         match best {
+            Some((e, c)) if moves < MOVES_PER_LEVEL => {
+                ep = e;
+                cost = c;
+                moves += 1;
+            }
             Some((e, c)) => {
                 ep = e;
                 cost = c;
+                moves = 0;
+                vars.iter_mut().for_each(|v| v.1 *= 0.5);
             }
-            None => vars.iter_mut().for_each(|v| v.1 *= 0.5),
+            None => {
+                moves = 0;
+                vars.iter_mut().for_each(|v| v.1 *= 0.5);
+            }
         }
     }
     (ep, cost)

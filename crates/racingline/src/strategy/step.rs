@@ -10,13 +10,22 @@ use crate::{Error, Result};
 use std::sync::atomic::AtomicBool;
 use std::sync::Mutex;
 
+/// Factor on the stage accuracies of a trial insertion (CIH's trial `mu` at or above [`TRIAL_MU`]).
+pub const TRIAL_COARSENING: f64 = 20.0;
+/// The placement accuracy CIH's trial insertions pass; below it `constrict` runs at full accuracy.
+pub const TRIAL_MU: f64 = 1e-2;
+
 /// A [`Constrict`] whose placements are entry points (with configurations) and whose edge cost is the
 /// robot metric from one entry's exit configuration to the next entry's configuration. `constrict` runs
 /// Stage 2 at the current `k` and then Stage 1 between the two neighbours, keeping the entry unless the
-/// result is cheaper and verified by full tracking.
+/// result is cheaper and verified by full tracking. A call with `mu >= TRIAL_MU` (CIH's trial insertions)
+/// runs the stages with accuracies [`TRIAL_COARSENING`] times coarser: measured on the dashboard casing,
+/// full-accuracy trials took over three CPU minutes for the C-space metric.
 #[derive(Debug)]
 pub struct NestedStep<'a> {
     problem: &'a Problem<'a>,
+    /// The same problem with 20 times coarser stage accuracies, for CIH's trial insertions.
+    trial: Problem<'a>,
     starts: Vec<EntryPoint>,
     deadline: Deadline<'a>,
     counts: Mutex<NestedCounts>,
@@ -31,8 +40,13 @@ impl<'a> NestedStep<'a> {
                     .ok_or_else(|| Error::Infeasible(format!("task {i} ({}) is unreachable", s.tasks[i].name)))
             })
             .collect::<Result<Vec<_>>>()?;
+        let mut trial = problem.clone();
+        trial.settings.k_accuracy *= TRIAL_COARSENING;
+        trial.settings.angle_accuracy *= TRIAL_COARSENING;
+        trial.settings.position_accuracy *= TRIAL_COARSENING;
         Ok(NestedStep {
             problem,
+            trial,
             starts,
             deadline: Deadline::new(problem.settings.time_limit, stop),
             counts: Mutex::new(NestedCounts::default()),
@@ -58,12 +72,12 @@ impl Constrict for NestedStep<'_> {
     fn cost(&self, a: &EntryPoint, b: &EntryPoint) -> f64 {
         self.problem.edge(a, b)
     }
-    fn constrict(&self, _region: usize, prev: &EntryPoint, next: &EntryPoint, current: &EntryPoint, _mu: f64) -> EntryPoint {
+    fn constrict(&self, _region: usize, prev: &EntryPoint, next: &EntryPoint, current: &EntryPoint, mu: f64) -> EntryPoint {
         let (Some(pe), Some(nq)) = (prev.q_exit, next.q) else { return current.clone() };
         if self.deadline.expired() {
             return current.clone();
         }
-        let p = self.problem;
+        let p = if mu >= TRIAL_MU { &self.trial } else { self.problem };
         let mut c = NestedCounts::default();
         let mut best = current.clone();
         let mut cost = local_cost(p, current, &pe, &nq);

@@ -62,6 +62,9 @@ pub struct NestedSettings {
     pub position_accuracy: f64,
     /// Tracking of exit configurations.
     pub track: TrackSettings,
+    /// Check accepted entries by the coarse tracking only ([`Problem::plausible`]): for trial work whose
+    /// result is thrown away (CIH's trial insertions in `c1+c2`), never for returned entries.
+    pub coarse_verify: bool,
 }
 
 impl NestedSettings {
@@ -78,6 +81,7 @@ impl NestedSettings {
             angle_accuracy: 1e-4,
             position_accuracy: 1e-5,
             track: TrackSettings::solver(),
+            coarse_verify: false,
         }
     }
 }
@@ -273,8 +277,12 @@ impl<'a> Problem<'a> {
             None => false,
         }
     }
-    /// Full tracking of `ep` from its `q`: whether the tracked exit is its `q_exit` (to 1e-6 rad).
+    /// Full tracking of `ep` from its `q`: whether the tracked exit is its `q_exit` (to 1e-6 rad); the
+    /// coarse check instead when [`NestedSettings::coarse_verify`] is set.
     pub fn verify(&self, ep: &EntryPoint, counts: &mut NestedCounts) -> bool {
+        if self.settings.coarse_verify {
+            return self.plausible(ep, counts);
+        }
         let (Some(q), Some(x)) = (ep.q, ep.q_exit) else { return false };
         let task = &self.tasks[ep.task];
         if matches!(task.kind, TaskKind::Point { .. }) {

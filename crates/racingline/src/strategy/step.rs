@@ -19,8 +19,10 @@ pub const TRIAL_MU: f64 = 1e-2;
 /// robot metric from one entry's exit configuration to the next entry's configuration. `constrict` runs
 /// Stage 2 at the current `k` and then Stage 1 between the two neighbours, keeping the entry unless the
 /// result is cheaper and verified by full tracking. A call with `mu >= TRIAL_MU` (CIH's trial insertions)
-/// runs the stages with accuracies [`TRIAL_COARSENING`] times coarser: measured on the dashboard casing,
-/// full-accuracy trials took over three CPU minutes for the C-space metric.
+/// runs the stages with accuracies [`TRIAL_COARSENING`] times coarser and checks improvements by coarse
+/// tracking only (their placements are reverted; the insertion kept is constricted again at full accuracy):
+/// measured on the dashboard casing, full-accuracy trials took over three CPU minutes for the C-space
+/// metric, and full tracking of every trial improvement 12 000 trackings (a quarter of the run).
 #[derive(Debug)]
 pub struct NestedStep<'a> {
     problem: &'a Problem<'a>,
@@ -44,6 +46,8 @@ impl<'a> NestedStep<'a> {
         trial.settings.k_accuracy *= TRIAL_COARSENING;
         trial.settings.angle_accuracy *= TRIAL_COARSENING;
         trial.settings.position_accuracy *= TRIAL_COARSENING;
+        // Trial placements are reverted; the insertion that is kept is constricted again at full accuracy.
+        trial.settings.coarse_verify = true;
         Ok(NestedStep {
             problem,
             trial,

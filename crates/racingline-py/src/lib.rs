@@ -7,6 +7,7 @@ mod errors;
 mod io;
 mod robot;
 mod sequence;
+mod smooth;
 mod tspn;
 
 /// The compiled core of the `racingline` Python package.
@@ -18,5 +19,6 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     io::register(m)?;
     robot::register(m)?;
     sequence::register(m)?;
+    smooth::register(m)?;
     Ok(())
 }

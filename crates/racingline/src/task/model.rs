@@ -207,6 +207,9 @@ impl Task {
     /// (what the tool follows while it processes the task).
     pub fn along(&self, k: f64, dir: Dir, s: f64) -> (Point, Matrix3<f64>) {
         match &self.kind {
+            // After a full revolution exactly the entry frame: at a sharp corner k + 1 may round onto the
+            // other edge and take its tangent (found by the property tests).
+            TaskKind::Contour(_) if s >= 1.0 => self.frame(k, dir),
             TaskKind::Contour(_) => self.frame(k + dir.sign() * s, dir),
             TaskKind::Segment { from, to, .. } => {
                 let (_, m) = self.frame(k, dir);

@@ -66,7 +66,8 @@ fn bad(msg: String) -> PyErr {
 }
 
 fn f64s<const N: usize>(v: &Value, what: &str) -> PyResult<[f64; N]> {
-    let a = v.as_array().filter(|a| a.len() == N).ok_or_else(|| bad(format!("{what}: must be a list of {N} numbers")))?;
+    let a =
+        v.as_array().filter(|a| a.len() == N).ok_or_else(|| bad(format!("{what}: must be a list of {N} numbers")))?;
     let mut out = [0.0; N];
     for (i, x) in a.iter().enumerate() {
         out[i] = x.as_f64().ok_or_else(|| bad(format!("{what}[{i}]: must be a number")))?;
@@ -77,7 +78,8 @@ fn f64s<const N: usize>(v: &Value, what: &str) -> PyResult<[f64; N]> {
 /// A result dict back into a [`SequenceResult`] (for the check).
 fn result_from_json(v: &Value) -> PyResult<SequenceResult> {
     let num = |k: &str| v.get(k).and_then(Value::as_f64).ok_or_else(|| bad(format!("result.{k}: must be a number")));
-    let entries = v.get("entries").and_then(Value::as_array).ok_or_else(|| bad("result.entries: must be a list".into()))?;
+    let entries =
+        v.get("entries").and_then(Value::as_array).ok_or_else(|| bad("result.entries: must be a list".into()))?;
     let mut out = Vec::with_capacity(entries.len());
     for (j, e) in entries.iter().enumerate() {
         let w = |k: &str| format!("result.entries[{j}].{k}");

@@ -17,7 +17,10 @@ fn main() -> racingline::Result<()> {
         let sc = Scenario::builtin(name)?;
         for metric in ["cspace", "time"] {
             println!("{name}, minimising {metric}:");
-            println!("  {:<7} {:>10} {:>9} {:>11} {:>9} {:>6} {:>6} {}", "strategy", "cart. m", "time s", "cspace rad", "calc s", "iters", "rej.", "check");
+            println!(
+                "  {:<7} {:>10} {:>9} {:>11} {:>9} {:>6} {:>6} check",
+                "strategy", "cart. m", "time s", "cspace rad", "calc s", "iters", "rej."
+            );
             for &st in &strategies {
                 let settings = SequenceSettings::new(st, parse_metric(metric)?);
                 let r = sequence(&sc, &settings, None)?;
@@ -42,7 +45,10 @@ fn main() -> racingline::Result<()> {
                     println!("    counts {:?}", r.counts);
                 }
                 if let (Strategy::C1, Some(l)) = (st, r.c1_layered) {
-                    println!("  {:<7} {:>10.3} {:>9.3} {:>11.3}   (c1 entries, layered-graph configurations)", "c1+lg", l.cartesian_m, l.time_s, l.cspace_rad);
+                    println!(
+                        "  {:<7} {:>10.3} {:>9.3} {:>11.3}   (c1 entries, layered-graph configurations)",
+                        "c1+lg", l.cartesian_m, l.time_s, l.cspace_rad
+                    );
                 }
             }
         }

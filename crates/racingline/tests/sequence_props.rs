@@ -15,7 +15,10 @@ fn scenario(holes: &[(f64, f64, f64, bool)]) -> Scenario {
     );
     for (i, (x, y, r, square)) in holes.iter().enumerate() {
         let curve = if *square {
-            format!("{{type: rounded_rectangle, center: [{x}, {y}], width: {}, height: {r}, corner_radius: 0}}", 1.5 * r)
+            format!(
+                "{{type: rounded_rectangle, center: [{x}, {y}], width: {}, height: {r}, corner_radius: 0}}",
+                1.5 * r
+            )
         } else {
             format!("{{type: circle, center: [{x}, {y}], radius: {r}}}")
         };

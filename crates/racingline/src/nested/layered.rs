@@ -77,11 +77,7 @@ pub fn layered_configurations(
 fn cheapest_cycle(p: &Problem<'_>, layers: &[Vec<EntryPoint>]) -> Option<(Vec<usize>, f64)> {
     let n = layers.len();
     if n == 1 {
-        let (j, c) = layers[0]
-            .iter()
-            .enumerate()
-            .map(|(j, e)| (j, p.edge(e, e)))
-            .min_by(|a, b| a.1.total_cmp(&b.1))?;
+        let (j, c) = layers[0].iter().enumerate().map(|(j, e)| (j, p.edge(e, e))).min_by(|a, b| a.1.total_cmp(&b.1))?;
         return Some((vec![j], c));
     }
     // Edge costs between consecutive layers, computed once.
@@ -117,11 +113,8 @@ fn cheapest_cycle(p: &Problem<'_>, layers: &[Vec<EntryPoint>]) -> Option<(Vec<us
             dist = nd;
         }
         // Close the cycle back to s.
-        let (end, total) = dist
-            .iter()
-            .enumerate()
-            .map(|(j, d)| (j, d + w[n - 1][j][s]))
-            .min_by(|a, b| a.1.total_cmp(&b.1))?;
+        let (end, total) =
+            dist.iter().enumerate().map(|(j, d)| (j, d + w[n - 1][j][s])).min_by(|a, b| a.1.total_cmp(&b.1))?;
         if total.is_finite() && best.as_ref().map_or(true, |b| total < b.1) {
             let mut picks = vec![0usize; n];
             picks[n - 1] = end;

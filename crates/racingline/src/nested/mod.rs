@@ -336,7 +336,9 @@ pub fn nested_rba(problem: &Problem<'_>, input: &[EntryPoint], stop: Option<&Ato
                 }
                 let prev = eps[(i + n - 1) % n].q_exit.expect("reachable");
                 let next = eps[(i + 1) % n].q.expect("reachable");
-                if let Some((ep, _)) = stages::optimize_neighborhood(problem, &eps[i], &prev, &next, &deadline, &mut counts) {
+                if let Some((ep, _)) =
+                    stages::optimize_neighborhood(problem, &eps[i], &prev, &next, &deadline, &mut counts)
+                {
                     eps[i] = ep;
                     improved = true;
                 }

@@ -117,8 +117,8 @@ fn pattern_search(
     while vars.iter().any(|v| v.1 >= v.2) && guard < 10_000 {
         guard += 1;
         round.clear();
-        for vi in 0..vars.len() {
-            let (var, step, acc) = vars[vi];
+        for v in vars.iter_mut() {
+            let (var, step, acc) = *v;
             if step < acc {
                 continue;
             }
@@ -133,7 +133,7 @@ fn pattern_search(
                     task.tolerance.contains(&cand.offset, 1e-12)
                 };
                 if !inside {
-                    vars[vi].1 *= 0.5;
+                    v.1 *= 0.5;
                     continue;
                 }
                 let c = optimize_configuration(p, &mut cand, prev_exit, next, counts);

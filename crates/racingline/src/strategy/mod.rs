@@ -20,7 +20,7 @@ mod c1;
 mod step;
 mod verify;
 
-pub use c1::{component1, c1_entries};
+pub use c1::{c1_entries, component1};
 pub use step::NestedStep;
 pub use verify::{sequence_costs, verify_sequence, Costs};
 
@@ -162,7 +162,15 @@ fn to_entries(s: &Scenario, eps: &[EntryPoint]) -> Result<Vec<SequenceEntry>> {
                 return Err(Error::Infeasible(format!("task {} ({}) has no reachable entry", e.task, task.name)));
             };
             let p = e.point(task);
-            Ok(SequenceEntry { task: e.task, k: e.k, point: [p.x, p.y, p.z], angles: e.angles, direction: e.dir, q, q_exit })
+            Ok(SequenceEntry {
+                task: e.task,
+                k: e.k,
+                point: [p.x, p.y, p.z],
+                angles: e.angles,
+                direction: e.dir,
+                q,
+                q_exit,
+            })
         })
         .collect()
 }

@@ -76,7 +76,14 @@ impl Constrict for NestedStep<'_> {
     fn cost(&self, a: &EntryPoint, b: &EntryPoint) -> f64 {
         self.problem.edge(a, b)
     }
-    fn constrict(&self, _region: usize, prev: &EntryPoint, next: &EntryPoint, current: &EntryPoint, mu: f64) -> EntryPoint {
+    fn constrict(
+        &self,
+        _region: usize,
+        prev: &EntryPoint,
+        next: &EntryPoint,
+        current: &EntryPoint,
+        mu: f64,
+    ) -> EntryPoint {
         let (Some(pe), Some(nq)) = (prev.q_exit, next.q) else { return current.clone() };
         if self.deadline.expired() {
             return current.clone();

@@ -102,7 +102,10 @@ pub fn verify_sequence(s: &Scenario, r: &SequenceResult) -> std::result::Result<
     }
     let c = sequence_costs(s, &eps);
     let close = |a: f64, b: f64| (a - b).abs() <= 1e-9 * (1.0 + a.abs());
-    if !(close(c.cartesian_m, r.costs.cartesian_m) && close(c.time_s, r.costs.time_s) && close(c.cspace_rad, r.costs.cspace_rad)) {
+    if !(close(c.cartesian_m, r.costs.cartesian_m)
+        && close(c.time_s, r.costs.time_s)
+        && close(c.cspace_rad, r.costs.cspace_rad))
+    {
         return Err(format!("costs: reported {:?}, recomputed {:?}", r.costs, c));
     }
     Ok(())

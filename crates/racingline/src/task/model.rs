@@ -277,7 +277,8 @@ fn fmt3(p: &Vector3<f64>) -> String {
 }
 
 fn check_normal(n: &Vector3<f64>, other: Option<&Vector3<f64>>) -> Result<()> {
-    if !((n.norm() - 1.0).abs() < 1e-9) {
+    let off_unit = (n.norm() - 1.0).abs();
+    if off_unit.is_nan() || off_unit >= 1e-9 {
         return Err(Error::invalid("normal", None, fmt3(n), "must be a unit vector"));
     }
     if let Some(o) = other {
@@ -341,19 +342,31 @@ mod tests {
     fn invalid_fields_are_named() {
         let mut t = circle_task(Direction::Ccw);
         t.tolerance = Relaxation::Disk { radius: -0.001 };
-        assert_eq!(t.validate().unwrap_err().to_string(), "tolerance.radius: -0.001: must be a finite length >= 0 in m");
+        assert_eq!(
+            t.validate().unwrap_err().to_string(),
+            "tolerance.radius: -0.001: must be a finite length >= 0 in m"
+        );
         t.tolerance = Relaxation::Box { extent: [0.0, f64::NAN, 0.0] };
-        assert_eq!(t.validate().unwrap_err().to_string(), "tolerance.extent[1]: NaN: must be a finite length >= 0 in m");
+        assert_eq!(
+            t.validate().unwrap_err().to_string(),
+            "tolerance.extent[1]: NaN: must be a finite length >= 0 in m"
+        );
         let s = Task {
             kind: TaskKind::Segment { from: Point::zeros(), to: Point::zeros(), normal: Vector3::z() },
             ..circle_task(Direction::Ccw)
         };
-        assert_eq!(s.validate().unwrap_err().to_string(), "to: [0, 0, 0]: a segment must have two distinct finite ends");
+        assert_eq!(
+            s.validate().unwrap_err().to_string(),
+            "to: [0, 0, 0]: a segment must have two distinct finite ends"
+        );
         let s = Task {
             kind: TaskKind::Segment { from: Point::zeros(), to: Point::x(), normal: Vector3::x() },
             ..circle_task(Direction::Ccw)
         };
-        assert_eq!(s.validate().unwrap_err().to_string(), "normal: [1, 0, 0]: must not be parallel to the path direction");
+        assert_eq!(
+            s.validate().unwrap_err().to_string(),
+            "normal: [1, 0, 0]: must not be parallel to the path direction"
+        );
         let p = Task {
             kind: TaskKind::Point { at: Point::zeros(), normal: Vector3::new(0.0, 0.0, 2.0), reference: Vector3::x() },
             ..circle_task(Direction::Ccw)

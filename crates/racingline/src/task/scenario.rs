@@ -177,8 +177,8 @@ impl Scenario {
     }
     /// Reads a scenario file.
     pub fn from_file(path: &Path) -> Result<Scenario> {
-        let text = std::fs::read_to_string(path)
-            .map_err(|source| Error::Io { path: path.display().to_string(), source })?;
+        let text =
+            std::fs::read_to_string(path).map_err(|source| Error::Io { path: path.display().to_string(), source })?;
         Scenario::from_yaml(&text, &path.display().to_string())
     }
     /// Parses scenario YAML; `path` names the source in messages.
@@ -194,9 +194,16 @@ impl Scenario {
         let robot = preset(&raw.robot).map_err(|e| Error::parse(path, 0, "robot", &raw.robot, reason(&e)))?;
         let home = raw.home_deg.unwrap_or([0.0, -90.0, 90.0, 0.0, 0.0, 0.0]).map(f64::to_radians);
         if !robot.within_limits(&home) {
-            return Err(Error::parse(path, 0, "home_deg", format!("{:?}", raw.home_deg), "must be within the joint limits"));
+            return Err(Error::parse(
+                path,
+                0,
+                "home_deg",
+                format!("{:?}", raw.home_deg),
+                "must be within the joint limits",
+            ));
         }
-        let cell = Cell::new(&robot, raw.tool_length, home).map_err(|e| Error::parse(path, 0, "tool_length", raw.tool_length, reason(&e)))?;
+        let cell = Cell::new(&robot, raw.tool_length, home)
+            .map_err(|e| Error::parse(path, 0, "tool_length", raw.tool_length, reason(&e)))?;
         let frame = raw.workpiece.map_or_else(
             || Frame::new([0.0; 3], Default::default()),
             |w| {
@@ -216,14 +223,15 @@ impl Scenario {
             let rt: RawTask = serde_norway::from_value(v)
                 .map_err(|e| Error::parse(path, line_of(i), label(&hint), "", e.to_string()))?;
             let name = rt.name.clone().unwrap_or_else(|| format!("task{i}"));
-            let task = build_task(rt, &name, &frame, &defaults)
-                .and_then(|t| t.validate().map(|_| t))
-                .map_err(|e| match e {
-                    Error::InvalidInput { field, value, reason, .. } => {
-                        Error::parse(path, line_of(i), format!("{}.{field}", label(&name)), value, reason)
-                    }
-                    other => Error::parse(path, line_of(i), label(&name), "", other.to_string()),
-                })?;
+            let task =
+                build_task(rt, &name, &frame, &defaults).and_then(|t| t.validate().map(|_| t)).map_err(
+                    |e| match e {
+                        Error::InvalidInput { field, value, reason, .. } => {
+                            Error::parse(path, line_of(i), format!("{}.{field}", label(&name)), value, reason)
+                        }
+                        other => Error::parse(path, line_of(i), label(&name), "", other.to_string()),
+                    },
+                )?;
             tasks.push(task);
         }
         let sc = Scenario { name: raw.name, robot_name: raw.robot, cell, tasks };
@@ -254,7 +262,10 @@ impl Scenario {
                 let mut sols = self.cell.ik(&ep.goal(t, self.cell.tool_length));
                 let home = self.cell.home;
                 sols.sort_by(|a, b| {
-                    let (da, db) = (crate::kinematics::metrics::cspace_distance(&a.q, &home), crate::kinematics::metrics::cspace_distance(&b.q, &home));
+                    let (da, db) = (
+                        crate::kinematics::metrics::cspace_distance(&a.q, &home),
+                        crate::kinematics::metrics::cspace_distance(&b.q, &home),
+                    );
                     da.total_cmp(&db)
                 });
                 for sol in sols {
@@ -278,13 +289,23 @@ fn reason(e: &Error) -> String {
 }
 
 fn build_task(rt: RawTask, name: &str, frame: &Frame, d: &Defaults) -> Result<Task> {
-    let window: Window = rt.window_deg.or(d.window_deg).unwrap_or(WindowDeg { a: [90.0, 90.0], b: [0.0, 0.0], c: [0.0, 0.0] }).into();
+    let window: Window =
+        rt.window_deg.or(d.window_deg).unwrap_or(WindowDeg { a: [90.0, 90.0], b: [0.0, 0.0], c: [0.0, 0.0] }).into();
     let tolerance = rt.tolerance.or(d.tolerance).unwrap_or_default();
     let direction = rt.direction.or(d.direction).unwrap_or_default();
-    let need = |field: &str, v: Option<[f64; 3]>| v.ok_or_else(|| Error::invalid(field, None, "missing", format!("a {} task needs `{field}`", rt.kind)));
+    let need = |field: &str, v: Option<[f64; 3]>| {
+        v.ok_or_else(|| Error::invalid(field, None, "missing", format!("a {} task needs `{field}`", rt.kind)))
+    };
     let normal = frame.rotate(&v3(rt.normal.unwrap_or([0.0, 0.0, 1.0])));
     let only = |allowed: &[&str]| -> Result<()> {
-        let given = [("curve", rt.curve.is_some()), ("from", rt.from.is_some()), ("to", rt.to.is_some()), ("at", rt.at.is_some()), ("normal", rt.normal.is_some()), ("reference", rt.reference.is_some())];
+        let given = [
+            ("curve", rt.curve.is_some()),
+            ("from", rt.from.is_some()),
+            ("to", rt.to.is_some()),
+            ("at", rt.at.is_some()),
+            ("normal", rt.normal.is_some()),
+            ("reference", rt.reference.is_some()),
+        ];
         for (f, g) in given {
             if g && !allowed.contains(&f) {
                 return Err(Error::invalid(f, None, "given", format!("a {} task has no `{f}`", rt.kind)));
@@ -295,7 +316,10 @@ fn build_task(rt: RawTask, name: &str, frame: &Frame, d: &Defaults) -> Result<Ta
     let kind = match rt.kind.as_str() {
         "contour" => {
             only(&["curve"])?;
-            let curve = rt.curve.clone().ok_or_else(|| Error::invalid("curve", None, "missing", "a contour task needs `curve`"))?;
+            let curve = rt
+                .curve
+                .clone()
+                .ok_or_else(|| Error::invalid("curve", None, "missing", "a contour task needs `curve`"))?;
             TaskKind::Contour(Contour::placed(curve, frame.clone()))
         }
         "segment" => {
@@ -306,7 +330,11 @@ fn build_task(rt: RawTask, name: &str, frame: &Frame, d: &Defaults) -> Result<Ta
         "point" => {
             only(&["at", "normal", "reference"])?;
             let at = need("at", rt.at)?;
-            TaskKind::Point { at: frame.to_global(&v3(at)), normal, reference: frame.rotate(&v3(rt.reference.unwrap_or([1.0, 0.0, 0.0]))) }
+            TaskKind::Point {
+                at: frame.to_global(&v3(at)),
+                normal,
+                reference: frame.rotate(&v3(rt.reference.unwrap_or([1.0, 0.0, 0.0]))),
+            }
         }
         other => return Err(Error::invalid("kind", None, other, "unknown kind; use contour, segment or point")),
     };
@@ -352,7 +380,10 @@ mod tests {
         assert_eq!(d.tasks.len(), 15);
         // The panel normal leans 20 deg towards the robot.
         let (_, m) = d.tasks[3].frame(0.0, super::super::Dir::Ccw);
-        assert!((m[(0, 0)] + 20f64.to_radians().sin()).abs() < 1e-12 && (m[(2, 0)] - 20f64.to_radians().cos()).abs() < 1e-12);
+        assert!(
+            (m[(0, 0)] + 20f64.to_radians().sin()).abs() < 1e-12
+                && (m[(2, 0)] - 20f64.to_radians().cos()).abs() < 1e-12
+        );
         assert_eq!(
             Scenario::builtin("nope").unwrap_err().to_string(),
             "scenario: nope: unknown built-in scenario; known: plastic-cover, dashboard-casing, or give a scenario file (.yaml)"
@@ -401,11 +432,17 @@ mod tests {
         assert!(e.starts_with("s.yaml:8: tasks[0] (u) = : unknown field `radus`"), "{e}");
         let e = err("  - name: d\n    kind: contour\n    curve: {type: circle, center: [0, 0], radius: 0.05}\n    direction: up\n");
         assert!(e.starts_with("s.yaml:8: tasks[0] (d) = : unknown variant `up`"), "{e}");
-        let e = Scenario::from_yaml("name: t\nrobot: kr99\ntool_length: 0.25\ntasks: []\n", "s.yaml").unwrap_err().to_string();
+        let e = Scenario::from_yaml("name: t\nrobot: kr99\ntool_length: 0.25\ntasks: []\n", "s.yaml")
+            .unwrap_err()
+            .to_string();
         assert!(e.starts_with("s.yaml:0: robot = kr99: unknown preset"), "{e}");
-        let e = Scenario::from_yaml("name: t\nrobot: kr30l16\ntool_length: 0.25\ntasks: []\n", "s.yaml").unwrap_err().to_string();
+        let e = Scenario::from_yaml("name: t\nrobot: kr30l16\ntool_length: 0.25\ntasks: []\n", "s.yaml")
+            .unwrap_err()
+            .to_string();
         assert_eq!(e, "s.yaml:0: tasks = []: a scenario needs at least one task");
-        let e = Scenario::from_yaml("name: t\nrobot: kr30l16\ntool_lenght: 0.25\ntasks: []\n", "s.yaml").unwrap_err().to_string();
+        let e = Scenario::from_yaml("name: t\nrobot: kr30l16\ntool_lenght: 0.25\ntasks: []\n", "s.yaml")
+            .unwrap_err()
+            .to_string();
         assert!(e.starts_with("s.yaml:3: scenario = : unknown field `tool_lenght`"), "{e}");
     }
 

@@ -92,7 +92,12 @@ impl Window {
                 return Err(Error::invalid(path, index, text, "lower bound must not exceed upper bound"));
             }
             if hi - lo > span + 1e-12 {
-                return Err(Error::invalid(path, index, text, format!("span must not exceed {} deg", span.to_degrees())));
+                return Err(Error::invalid(
+                    path,
+                    index,
+                    text,
+                    format!("span must not exceed {} deg", span.to_degrees()),
+                ));
             }
             if name == "a" && (lo < -1e-12 || hi > PI + 1e-12) {
                 return Err(Error::invalid(path, index, text, "the polar angle must lie within [0, 180] deg"));

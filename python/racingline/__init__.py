@@ -30,6 +30,8 @@ from .tspn import (
     verify_tour,
 )
 
+from .sequence import SCENARIO_NAMES, STRATEGY_NAMES, Scenario, SequenceResult, Task, sequence, verify_sequence
+
 _logging.getLogger("racingline").addHandler(_logging.NullHandler())
 
 __all__ = [
@@ -58,4 +60,11 @@ __all__ = [
     "SmoothResult",
     "solve",
     "verify_tour",
+    "SCENARIO_NAMES",
+    "STRATEGY_NAMES",
+    "Scenario",
+    "SequenceResult",
+    "Task",
+    "sequence",
+    "verify_sequence",
 ]

@@ -6,6 +6,7 @@ mod conversions;
 mod errors;
 mod io;
 mod robot;
+mod sequence;
 mod smooth;
 mod tspn;
 
@@ -17,6 +18,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     tspn::register(m)?;
     io::register(m)?;
     robot::register(m)?;
+    sequence::register(m)?;
     smooth::register(m)?;
     Ok(())
 }

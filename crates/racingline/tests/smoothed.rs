@@ -103,7 +103,24 @@ fn bad_input_is_reported() {
         ),
         "{e}"
     );
-    let text = include_str!("../data/smooth/circle.yaml").replace("radius: 0.06", "radius: 0.0");
+    let text = [
+        "name: empty",
+        "robot: kr30l16",
+        "duration: 10",
+        "vias: 20",
+        "frequency: 500",
+        "law: {type: min_jerk}",
+        "task:",
+        "  kind: contour",
+        "  origin: [1.9, 0, 0.5]",
+        "  curve: {type: circle, center: [0, 0], radius: 0.0}",
+        "  direction: ccw",
+        "  tool_length: 0.25",
+        "  tolerance: 0.002",
+        "  window_deg: {a: [30, 150], b: [-15, 15], c: [-5, 5]}",
+        "  nominal_deg: [90, 0, 0]",
+    ]
+    .join("\n");
     let e = SmoothScenario::parse(&text, "empty.yaml").unwrap_err().to_string();
     assert!(e.starts_with("empty.yaml:0: task = : "), "{e}");
 }

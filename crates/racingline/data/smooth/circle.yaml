@@ -8,12 +8,7 @@ vias: 24
 frequency: 500
 law: {type: trapezoidal, accel: 0.1, decel: 0.1, blend: 0.5}
 task:
-  kind: contour
-  origin: [1.9, 0.0, 0.5]
-  rpy_deg: [0, 0, 0]
-  curve: {type: circle, center: [0.24, -0.10], radius: 0.06}
+  kind: scenario          # the task of the relaxed-task scenario plastic-cover (its contour, 2 mm disk,
+  scenario: plastic-cover # knife window of Figure 7.3, tool length 0.25 m); the search starts mid-window
+  task: hole-d120
   direction: ccw
-  tool_length: 0.25
-  tolerance: 0.002
-  window_deg: {a: [30, 150], b: [-15, 15], c: [-5, 5]}
-  nominal_deg: [90, 0, 0]

@@ -10,7 +10,8 @@
 //! frequency: 500             # Hz of the output trajectory
 //! law: {type: trapezoidal, accel: 0.1, decel: 0.1, blend: 0.5}   # | {type: min_jerk}
 //! task:
-//!   kind: contour            # contour: origin, rpy_deg, curve, direction, tool_length, tolerance, window_deg, nominal_deg
+//!   kind: scenario           # a task of a relaxed-task scenario: scenario, task, direction (ccw | cw), k0
+//!   ...                      # contour: origin, rpy_deg, curve, direction, tool_length, tolerance, window_deg, nominal_deg
 //!   ...                      # arc: isocentre, axis, start, sweep_deg, distance, radial_tolerance, cone_deg
 //! ```
 //! Angles are degrees in files, radians inside.
@@ -78,6 +79,15 @@ struct Win {
 #[derive(Deserialize)]
 #[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
 enum RawTask {
+    /// A task of a relaxed-task scenario ([`crate::task::Scenario`]): its contour, relaxation, window and
+    /// tool length.
+    Scenario {
+        scenario: String,
+        task: String,
+        direction: String,
+        #[serde(default)]
+        k0: f64,
+    },
     Contour {
         origin: [f64; 3],
         #[serde(default)]
@@ -135,7 +145,28 @@ impl SmoothScenario {
             RawLaw::MinJerk => MotionLaw::min_jerk(raw.duration)?,
         };
         let d = f64::to_radians;
+        let dir_of = |d: &str| match d {
+            "ccw" => Ok(crate::task::Dir::Ccw),
+            "cw" => Ok(crate::task::Dir::Cw),
+            other => Err(Error::parse(origin, 0, "task.direction", other, "must be ccw or cw")),
+        };
         let task = match raw.task {
+            RawTask::Scenario { scenario, task, direction, k0 } => {
+                let s = crate::task::Scenario::load(&scenario)?;
+                let Some(t) = s.tasks.iter().find(|t| t.name == task) else {
+                    let names: Vec<_> = s.tasks.iter().map(|t| t.name.as_str()).collect();
+                    return Err(Error::parse(
+                        origin,
+                        0,
+                        "task.task",
+                        &task,
+                        format!("not a task of {scenario}; its tasks: {}", names.join(", ")),
+                    ));
+                };
+                let mut st = SmoothTask::from_task(t, s.cell.tool_length, k0, dir_of(&direction)?)?;
+                st.name = raw.name.clone();
+                st
+            }
             RawTask::Contour {
                 origin: o,
                 rpy_deg,

@@ -1,15 +1,17 @@
 //! The relaxed effective task as the Smoothed RBA sees it: a nominal tool path `k ∈ [0, 1]` with a
 //! neighbourhood at every `k`, discretised into via-neighbourhoods at `k ∈ {0, 1/m, …, 1}` (Section 6.3.1).
 //!
-//! Temporary, Component3-local types: they cover the two kinds of the case studies — a tool-tip path on a
+//! Component3-local types that cover the two kinds of the case studies — a tool-tip path on a
 //! closed contour with a disk relaxation and an orientation window (the knife of Section 7.2), and an arc
-//! of a source around an isocentre with a truncated-cone relaxation (the C-arm of Section 7.3.1) — and use
-//! the neighbourhood frame convention and GetGoal (Equation 5.1) of the relaxed-task issue: X_w = surface
+//! of a source around an isocentre with a truncated-cone relaxation (the C-arm of Section 7.3.1, which the
+//! relaxed-task model of [`crate::task`] does not describe: its tool length varies) — built from a
+//! [`crate::task::Task`] by [`SmoothTask::from_task`] where they can be, and using that model's
+//! neighbourhood frame convention and its GetGoal ([`crate::task::get_goal`], Equation 5.1): X_w = surface
 //! normal (for the arc: from the isocentre to the nominal source), Z_w = tangent in the direction of
 //! processing, Y_w = Z_w × X_w; flange position = task point + R·(sin a cos b, sin a sin b, cos a) in M_w,
 //! orientation `M_w·RotZ(b)·RotY(a)·RotZ(c)·RotX(180°)` (flange z axis pointing at the task point).
 
-use nalgebra::{Isometry3, Matrix3, Rotation3, Translation3, UnitQuaternion, Vector3};
+use nalgebra::{Isometry3, Matrix3, Rotation3, Vector3};
 
 use crate::geometry::{Contour, Point, Region};
 use crate::{Error, Result};
@@ -142,8 +144,6 @@ pub struct SmoothTask {
     pub hood: Neighbourhood,
 }
 
-const ROT_X_PI: Matrix3<f64> = Matrix3::new(1.0, 0.0, 0.0, 0.0, -1.0, 0.0, 0.0, 0.0, -1.0);
-
 /// Unit approach `(sin a cos b, sin a sin b, cos a)`.
 pub fn approach(a: f64, b: f64) -> Vector3<f64> {
     let (sa, ca) = a.sin_cos();
@@ -151,19 +151,55 @@ pub fn approach(a: f64, b: f64) -> Vector3<f64> {
     Vector3::new(sa * cb, sa * sb, ca)
 }
 
-/// GetGoal (Equation 5.1): the flange (`tool0`) pose for task point `p`, frame `m_w`, angles, length `r`.
+/// GetGoal (Equation 5.1) of the relaxed-task model: the flange (`tool0`) pose for task point `p`, frame
+/// `m_w`, angles and tool length `r`.
 pub fn goal(p: &Point, m_w: &Matrix3<f64>, angles: [f64; 3], r: f64) -> Isometry3<f64> {
-    let rz = |x: f64| *Rotation3::from_axis_angle(&Vector3::z_axis(), x).matrix();
-    let ry = |x: f64| *Rotation3::from_axis_angle(&Vector3::y_axis(), x).matrix();
-    let rot = m_w * rz(angles[1]) * ry(angles[0]) * rz(angles[2]) * ROT_X_PI;
-    let pos = p + m_w * (approach(angles[0], angles[1]) * r);
-    Isometry3::from_parts(
-        Translation3::from(pos),
-        UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_unchecked(rot)),
-    )
+    crate::task::get_goal(p, m_w, &angles, r)
 }
 
 impl SmoothTask {
+    /// The Smoothed RBA's view of a task of the relaxed-task model ([`crate::task::Task`]): a closed contour
+    /// with no or a disk relaxation, processed from `k0` in `dir` with a tool of `tool_length` m; the search
+    /// starts at the middle of the window.
+    pub fn from_task(task: &crate::task::Task, tool_length: f64, k0: f64, dir: crate::task::Dir) -> Result<SmoothTask> {
+        use crate::task::{Relaxation, TaskKind};
+        let TaskKind::Contour(contour) = &task.kind else {
+            return Err(Error::invalid(
+                "task",
+                None,
+                &task.name,
+                "the Smoothed RBA takes closed contours (or arcs of its own files)",
+            ));
+        };
+        let radius = match task.tolerance {
+            Relaxation::None => 0.0,
+            Relaxation::Disk { radius } => radius,
+            other => {
+                return Err(Error::invalid(
+                    "tolerance",
+                    None,
+                    format!("{other:?}"),
+                    "the Smoothed RBA takes no or a disk relaxation",
+                ))
+            }
+        };
+        let w = &task.window;
+        let t = SmoothTask {
+            name: task.name.clone(),
+            path: NominalPath::Contour { contour: contour.clone(), k0, dir: dir.sign() },
+            hood: Neighbourhood {
+                radius,
+                window: [w.a, w.b, w.c],
+                nominal: w.middle(),
+                cone: None,
+                length: [tool_length, tool_length],
+                nominal_length: tool_length,
+            },
+        };
+        t.validate()?;
+        Ok(t)
+    }
+
     /// Checks the neighbourhood; messages name the field.
     pub fn validate(&self) -> Result<()> {
         let h = &self.hood;

@@ -134,3 +134,19 @@ fn closed_contours_exit_one_turn_further() {
         assert_eq!(w[5].abs(), 1, "{name}: A6 turns once: {w:?}");
     }
 }
+
+#[test]
+fn component2_entry_points_feed_the_smoothed_rba() {
+    let sc = racingline::task::Scenario::load("plastic-cover").unwrap();
+    let i = sc.tasks.iter().position(|t| t.name == "hole-d120").unwrap();
+    let ep = sc.reachable_entry(i).expect("a reachable entry");
+    let law = racingline::motion::MotionLaw::trapezoidal(12.0, 0.1, 0.1, 0.5).unwrap();
+    let st = SmoothSettings { vias: 24, frequency: 100.0, iterations: 1, ..Default::default() };
+    let r = racingline::smoothed::smooth_entry(&sc.cell, &sc.tasks[i], &ep, &law, &st, |_, _| {}).unwrap();
+    let q0 = ep.q.unwrap();
+    assert!((0..6).all(|k| (r.trajectory.q[0][k] - q0[k]).abs() < 1e-9), "starts at the entry configuration");
+    let qe = ep.q_exit.unwrap();
+    let last = r.trajectory.q[r.trajectory.len() - 1];
+    assert!((0..6).all(|k| (last[k] - qe[k]).abs() < 1e-6), "ends at the exit configuration");
+    assert!(r.final_max_jerk <= r.initial_max_jerk);
+}

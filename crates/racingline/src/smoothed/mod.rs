@@ -446,6 +446,25 @@ fn better(c: (f64, f64), cur: (f64, f64)) -> bool {
     c.0 < cur.0 * (1.0 - 1e-9) || (c.0 <= cur.0 && c.1 < cur.1 * (1.0 - 1e-6))
 }
 
+/// Component2 → Component3: the Smoothed RBA of `task` of the relaxed-task model entered at `ep` (its
+/// `k`, direction, tip offset, angles, entry and exit configurations, e.g. from the Nested RBA), with the
+/// cell's robot and tool. The entry (and, for a closed contour, the exit) via stays at the entry point.
+pub fn smooth_entry(
+    cell: &crate::task::Cell,
+    task: &crate::task::Task,
+    ep: &crate::task::EntryPoint,
+    law: &MotionLaw,
+    settings: &SmoothSettings,
+    progress: impl FnMut(usize, f64),
+) -> Result<SmoothResult> {
+    let Some(q) = ep.q else {
+        return Err(Error::Infeasible(format!("task {}: the entry point has no configuration", task.name)));
+    };
+    let mut st = SmoothTask::from_task(task, cell.tool_length, ep.k, ep.dir)?;
+    st.entry = Some([ep.offset[1], ep.offset[2], ep.angles[0], ep.angles[1], ep.angles[2], cell.tool_length]);
+    smooth(cell.robot(), &st, law, Some(q), ep.q_exit, settings, progress)
+}
+
 /// Evaluates the candidate moves on the workers; the best `((max, l8), index)`.
 fn poll(workers: &mut [(Evaluator, Vec<Joints>)], q_via: &[Joints], cands: &[Move]) -> Result<PollBest> {
     if cands.is_empty() {

@@ -195,6 +195,7 @@ impl SmoothScenario {
                         length: [tool_length, tool_length],
                         nominal_length: tool_length,
                     },
+                    entry: None,
                 }
             }
             RawTask::Arc { isocentre, axis, start, sweep_deg, distance, radial_tolerance, cone_deg } => {
@@ -212,6 +213,7 @@ impl SmoothScenario {
                         length: [distance - radial_tolerance, distance + radial_tolerance],
                         nominal_length: distance,
                     },
+                    entry: None,
                 }
             }
         };

@@ -75,6 +75,8 @@ pub struct Via {
     pub frame: Matrix3<f64>,
     /// The neighbourhood (at a sharp corner of a contour the window of `c` spans both tangents).
     pub hood: Neighbourhood,
+    /// Start variables other than the nominal ones (the entry point of Component2 at the entry via).
+    pub start: Option<ViaVars>,
 }
 
 impl Via {
@@ -85,7 +87,7 @@ impl Via {
     /// The nominal variables.
     pub fn nominal(&self) -> ViaVars {
         let h = &self.hood;
-        [0.0, 0.0, h.nominal[0], h.nominal[1], h.nominal[2], h.nominal_length]
+        self.start.unwrap_or([0.0, 0.0, h.nominal[0], h.nominal[1], h.nominal[2], h.nominal_length])
     }
     /// Half-ranges of the variables (0: not searched).
     pub fn ranges(&self) -> ViaVars {
@@ -142,6 +144,9 @@ pub struct SmoothTask {
     pub path: NominalPath,
     /// Neighbourhood of every `k`.
     pub hood: Neighbourhood,
+    /// Variables of the entry via (and of the exit via of a closed contour) when they are given, e.g. by
+    /// an entry point of Component2; `None`: the nominal ones.
+    pub entry: Option<ViaVars>,
 }
 
 /// Unit approach `(sin a cos b, sin a sin b, cos a)`.
@@ -195,6 +200,7 @@ impl SmoothTask {
                 length: [tool_length, tool_length],
                 nominal_length: tool_length,
             },
+            entry: None,
         };
         t.validate()?;
         Ok(t)
@@ -291,7 +297,8 @@ impl SmoothTask {
             .map(|j| {
                 let k = j as f64 / m as f64;
                 let (point, frame) = self.frame(k);
-                let mut via = Via { k, point, frame, hood: self.hood };
+                let at_entry = j == 0 || (j == m && self.is_closed());
+                let mut via = Via { k, point, frame, hood: self.hood, start: self.entry.filter(|_| at_entry) };
                 if let NominalPath::Contour { contour, k0, dir } = &self.path {
                     let eps = 1e-9;
                     let kk = (k0 + dir * k).rem_euclid(1.0);

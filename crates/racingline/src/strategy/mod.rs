@@ -204,10 +204,10 @@ pub fn sequence(scenario: &Scenario, settings: &SequenceSettings, stop: Option<&
         }
         Strategy::C1PlusC2 => {
             let step = NestedStep::new(scenario, &problem, stop)?;
-            // Sweeps stop below a gain of 0.01 (rad or s; trials 0.05): the Nested RBA polish below refines
-            // with its relative accuracy, and at 1e-4 the constricting sweeps crept on for minutes.
+            // Sweeps stop below a gain of 0.05 (rad or s): the Nested RBA polish below refines with its
+            // relative accuracy, and at 1e-4 the constricting sweeps crept on for minutes.
             let s = CihSettings {
-                rba: RbaSettings::new(1e-2, 1e-4),
+                rba: RbaSettings::new(5e-2, 1e-4),
                 trial: RbaSettings::new(5e-2, step::TRIAL_MU),
                 random_pick: false,
             };

@@ -11,7 +11,9 @@ use std::sync::atomic::AtomicBool;
 use std::sync::Mutex;
 
 /// Factor on the stage accuracies of a trial insertion (CIH's trial `mu` at or above [`TRIAL_MU`]).
-pub const TRIAL_COARSENING: f64 = 20.0;
+pub const TRIAL_COARSENING: f64 = 100.0;
+/// Factor on the stage accuracies of CIH's kept insertions and closing sweeps.
+pub const KEPT_COARSENING: f64 = 20.0;
 /// The placement accuracy CIH's trial insertions pass; below it `constrict` runs at full accuracy.
 pub const TRIAL_MU: f64 = 1e-2;
 
@@ -20,14 +22,19 @@ pub const TRIAL_MU: f64 = 1e-2;
 /// Stage 2 at the current `k` and then Stage 1 between the two neighbours, keeping the entry unless the
 /// result is cheaper and verified by full tracking. A call with `mu >= TRIAL_MU` (CIH's trial insertions)
 /// runs the stages with accuracies [`TRIAL_COARSENING`] times coarser and checks improvements by coarse
-/// tracking only (their placements are reverted; the insertion kept is constricted again at full accuracy):
-/// measured on the dashboard casing, full-accuracy trials took over three CPU minutes for the C-space
-/// metric, and full tracking of every trial improvement 12 000 trackings (a quarter of the run).
+/// tracking only (their placements are reverted); the other calls run [`KEPT_COARSENING`] times coarser
+/// with full tracking, and the Nested RBA polish that closes `c1+c2` refines at full accuracy. Measured
+/// on the dashboard casing, C-space metric: full accuracy everywhere took over three CPU minutes; 20× in
+/// the trials with full tracking 86 s CPU (7.181 rad); 100× / 20× with coarse trial checks 31 s CPU
+/// (6.892 rad). With the time metric the coarser setting ends 4 % higher (5.708 against 5.492 s).
 #[derive(Debug)]
 pub struct NestedStep<'a> {
     problem: &'a Problem<'a>,
-    /// The same problem with 20 times coarser stage accuracies, for CIH's trial insertions.
+    /// The same problem with [`TRIAL_COARSENING`] times coarser stage accuracies, for CIH's trial insertions.
     trial: Problem<'a>,
+    /// [`KEPT_COARSENING`] times coarser accuracies with full verification, for CIH's kept insertions and
+    /// its closing sweeps (the Nested RBA polish refines at full accuracy).
+    kept: Problem<'a>,
     starts: Vec<EntryPoint>,
     deadline: Deadline<'a>,
     counts: Mutex<NestedCounts>,
@@ -42,15 +49,21 @@ impl<'a> NestedStep<'a> {
                     .ok_or_else(|| Error::Infeasible(format!("task {i} ({}) is unreachable", s.tasks[i].name)))
             })
             .collect::<Result<Vec<_>>>()?;
-        let mut trial = problem.clone();
-        trial.settings.k_accuracy *= TRIAL_COARSENING;
-        trial.settings.angle_accuracy *= TRIAL_COARSENING;
-        trial.settings.position_accuracy *= TRIAL_COARSENING;
-        // Trial placements are reverted; the insertion that is kept is constricted again at full accuracy.
+        let coarse = |f: f64| {
+            let mut p = problem.clone();
+            p.settings.k_accuracy *= f;
+            p.settings.angle_accuracy *= f;
+            p.settings.position_accuracy *= f;
+            p
+        };
+        let kept = coarse(KEPT_COARSENING);
+        let mut trial = coarse(TRIAL_COARSENING);
+        // Trial placements are reverted; the insertion that is kept is constricted again.
         trial.settings.coarse_verify = true;
         Ok(NestedStep {
             problem,
             trial,
+            kept,
             starts,
             deadline: Deadline::new(problem.settings.time_limit, stop),
             counts: Mutex::new(NestedCounts::default()),
@@ -88,7 +101,7 @@ impl Constrict for NestedStep<'_> {
         if self.deadline.expired() {
             return current.clone();
         }
-        let p = if mu >= TRIAL_MU { &self.trial } else { self.problem };
+        let p = if mu >= TRIAL_MU { &self.trial } else { &self.kept };
         let mut c = NestedCounts::default();
         let mut best = current.clone();
         let mut cost = local_cost(p, current, &pe, &nq);

@@ -103,7 +103,50 @@ fn bad_input_is_reported() {
         ),
         "{e}"
     );
-    let text = include_str!("../data/smooth/circle.yaml").replace("radius: 0.06", "radius: 0.0");
+    let text = [
+        "name: empty",
+        "robot: kr30l16",
+        "duration: 10",
+        "vias: 20",
+        "frequency: 500",
+        "law: {type: min_jerk}",
+        "task:",
+        "  kind: contour",
+        "  origin: [1.9, 0, 0.5]",
+        "  curve: {type: circle, center: [0, 0], radius: 0.0}",
+        "  direction: ccw",
+        "  tool_length: 0.25",
+        "  tolerance: 0.002",
+        "  window_deg: {a: [30, 150], b: [-15, 15], c: [-5, 5]}",
+        "  nominal_deg: [90, 0, 0]",
+    ]
+    .join("\n");
     let e = SmoothScenario::parse(&text, "empty.yaml").unwrap_err().to_string();
     assert!(e.starts_with("empty.yaml:0: task = : "), "{e}");
+}
+
+#[test]
+fn closed_contours_exit_one_turn_further() {
+    for name in ["plastic-cover/circle", "plastic-cover/rectangle"] {
+        let (_, _, q) = nominal(name, 100.0);
+        let w = racingline::smoothed::winding(&q[0], &q[q.len() - 1]).expect("whole turns");
+        assert_eq!(w.iter().map(|x| x.abs()).sum::<i32>(), 1, "{name}: winding {w:?}");
+        assert_eq!(w[5].abs(), 1, "{name}: A6 turns once: {w:?}");
+    }
+}
+
+#[test]
+fn component2_entry_points_feed_the_smoothed_rba() {
+    let sc = racingline::task::Scenario::load("plastic-cover").unwrap();
+    let i = sc.tasks.iter().position(|t| t.name == "hole-d120").unwrap();
+    let ep = sc.reachable_entry(i).expect("a reachable entry");
+    let law = racingline::motion::MotionLaw::trapezoidal(12.0, 0.1, 0.1, 0.5).unwrap();
+    let st = SmoothSettings { vias: 24, frequency: 100.0, iterations: 1, ..Default::default() };
+    let r = racingline::smoothed::smooth_entry(&sc.cell, &sc.tasks[i], &ep, &law, &st, |_, _| {}).unwrap();
+    let q0 = ep.q.unwrap();
+    assert!((0..6).all(|k| (r.trajectory.q[0][k] - q0[k]).abs() < 1e-9), "starts at the entry configuration");
+    let qe = ep.q_exit.unwrap();
+    let last = r.trajectory.q[r.trajectory.len() - 1];
+    assert!((0..6).all(|k| (last[k] - qe[k]).abs() < 1e-6), "ends at the exit configuration");
+    assert!(r.final_max_jerk <= r.initial_max_jerk);
 }

@@ -76,3 +76,25 @@ fn plastic_cover_c1_c2_improves_every_iteration_and_checks() {
     bad.costs.cspace_rad *= 0.9;
     assert!(verify_sequence(&sc, &bad).unwrap_err().starts_with("costs:"));
 }
+
+#[test]
+fn segments_and_point_tasks_sequence_and_check() {
+    let text = "name: mixed\nrobot: kr30l16\ntool_length: 0.25\nworkpiece: {origin: [1.9, 0.0, 0.5]}\n\
+                defaults:\n  window_deg: {a: [30, 150], b: [-15, 15], c: [-5, 5]}\n  direction: either\n\
+                tasks:\n\
+                \x20 - {name: seam, kind: segment, from: [-0.3, -0.1, 0], to: [-0.1, 0.1, 0]}\n\
+                \x20 - {name: shot, kind: point, at: [0.2, 0.0, 0], tolerance: {type: sphere, radius: 0.01}}\n\
+                \x20 - {name: hole, kind: contour, curve: {type: circle, center: [0.0, -0.15], radius: 0.03}}\n";
+    let sc = Scenario::from_yaml(text, "mixed.yaml").unwrap();
+    for st in [Strategy::C1, Strategy::C1C2, Strategy::C1PlusC2] {
+        let mut s = SequenceSettings::new(st, Metric::CSpaceDistance);
+        s.nested.iterations = Some(3);
+        let r = sequence(&sc, &s, None).unwrap();
+        verify_sequence(&sc, &r).unwrap_or_else(|e| panic!("{}: {e}", st.name()));
+        let shot = r.entries.iter().find(|e| e.task == 1).unwrap();
+        assert_eq!(shot.q, shot.q_exit, "a point task exits where it enters");
+        let seam = r.entries.iter().find(|e| e.task == 0).unwrap();
+        // A directed segment leaves at its other end: the exit configuration differs.
+        assert!((0..6).any(|i| (seam.q[i] - seam.q_exit[i]).abs() > 1e-3));
+    }
+}

@@ -94,8 +94,12 @@ pub(crate) struct Conic {
 }
 
 impl Conic {
+    #[inline]
     pub(crate) fn new(center: [f64; 2], a: f64, b: f64, angle: f64) -> Self {
-        Conic { cx: center[0], cy: center[1], a, b, cos: angle.cos(), sin: angle.sin() }
+        // Axis-aligned ellipses (all of Gentilini's) skip the two trigonometric calls: this runs once per
+        // constriction, the inner loop of RBA and C3-Opt.
+        let (sin, cos) = if angle == 0.0 { (0.0, 1.0) } else { angle.sin_cos() };
+        Conic { cx: center[0], cy: center[1], a, b, cos, sin }
     }
 
     /// Local (rotated, unscaled) coordinates of the projection of `p` onto the plane.
@@ -116,11 +120,6 @@ impl Conic {
         self.global(self.a * t.cos(), self.b * t.sin())
     }
 
-    #[inline]
-    fn tangent(&self, t: f64) -> (f64, f64) {
-        let (u, v) = (-self.a * t.sin(), self.b * t.cos());
-        (self.cos * u - self.sin * v, self.sin * u + self.cos * v)
-    }
 
     /// Scaled coordinates: the ellipse becomes the unit disk.
     #[inline]
@@ -259,12 +258,15 @@ impl Conic {
             }
         };
         let g = |t: f64| detour(a, &self.at(t), b);
+        // g'(t) and the boundary point at t, from one sin_cos.
         let dg = |t: f64| {
-            let p = self.at(t);
-            let (tx, ty) = self.tangent(t);
+            let (sn, cs) = t.sin_cos();
+            let p = self.global(self.a * cs, self.b * sn);
+            let (du, dv) = (-self.a * sn, self.b * cs);
+            let (tx, ty) = (self.cos * du - self.sin * dv, self.sin * du + self.cos * dv);
             let (ua, ub) = (p - a, p - b);
             let (na, nb) = (ua.norm().max(1e-300), ub.norm().max(1e-300));
-            tx * (ua.x / na + ub.x / nb) + ty * (ua.y / na + ub.y / nb)
+            (tx * (ua.x / na + ub.x / nb) + ty * (ua.y / na + ub.y / nb), p)
         };
         let t_near = param(near).unwrap_or(0.0);
         let mut t0 = t_near;
@@ -289,30 +291,31 @@ impl Conic {
         }
         let scale = self.a.max(self.b);
         let tol = (mu / scale).max(1e-15);
-        let mut f0 = dg(t0);
+        let (mut f0, p0) = dg(t0);
         if f0 == 0.0 {
-            return self.best_of(self.at(t0), current, a, b);
+            return self.best_of(p0, current, a, b);
         }
         // Bracket the sign change of g' walking downhill, with doubling steps.
         let dir = -f0.signum();
         let mut h = (0.05f64).max(4.0 * tol);
         let mut t1 = t0 + dir * h;
-        let mut f1 = dg(t1);
+        let (mut f1, mut p1) = dg(t1);
         let mut walked = h;
         while f1 * f0 > 0.0 {
             if walked > 2.0 * PI {
                 // No sign change found (degenerate): keep the best point seen.
-                return self.best_of(self.at(t1), current, a, b);
+                return self.best_of(p1, current, a, b);
             }
             t0 = t1;
             f0 = f1;
             h *= 2.0;
             t1 = t0 + dir * h;
-            f1 = dg(t1);
+            (f1, p1) = dg(t1);
             walked += h;
         }
-        // Illinois regula falsi on g' in [t0, t1].
-        let (mut ta, mut fa, mut tb, mut fb) = (t0, f0, t1, f1);
+        // Illinois regula falsi on g' in [t0, t1]; the latest iterate is the answer (the bracket around it
+        // is narrower than the accuracy when the loop ends).
+        let (mut ta, mut fa, mut tb, mut fb, mut pb) = (t0, f0, t1, f1, p1);
         for _ in 0..200 {
             if (tb - ta).abs() <= tol {
                 break;
@@ -321,10 +324,9 @@ impl Conic {
             if !tc.is_finite() || (tc - ta) * (tc - tb) > 0.0 {
                 tc = 0.5 * (ta + tb);
             }
-            let fc = dg(tc);
+            let (fc, pc) = dg(tc);
             if fc == 0.0 {
-                ta = tc;
-                tb = tc;
+                pb = pc;
                 break;
             }
             if fc * fb < 0.0 {
@@ -335,10 +337,9 @@ impl Conic {
             }
             tb = tc;
             fb = fc;
+            pb = pc;
         }
-        let t = if g(ta) <= g(tb) { ta } else { tb };
-        let _ = fa;
-        self.best_of(self.at(t), current, a, b)
+        self.best_of(pb, current, a, b)
     }
 
     /// The better of a boundary point and the current point (when the current point is in the region).

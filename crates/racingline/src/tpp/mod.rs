@@ -6,8 +6,11 @@
 //!   the Nested RBA with robot-space costs.
 //! - [`rba`] holds the Rubber-Band Algorithm (Algorithm 4.2) and mRBA (RBA from given start points,
 //!   Section 4.4).
+//! - [`socp`] places the points exactly for a fixed order when every region is convex (a second-order
+//!   cone program), to polish a tour and to measure how far RBA's placement is from optimal.
 
 pub mod rba;
+pub mod socp;
 
 pub use rba::{mrba, rba, RbaResult, RbaSettings};
 

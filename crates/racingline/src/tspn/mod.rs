@@ -8,17 +8,23 @@
 //! - [`c3opt`]: Constricting 3-Opt (Algorithms 4.4, 4.5).
 //! - [`kopt`]: 2-Opt / 3-Opt on fixed points and 2-Impr. / 3-Impr.
 //! - [`verify`]: the independent feasibility check of a tour.
+//! - [`ils`] (with [`neighbours`]): `racingline`, the anytime iterated local search beyond the
+//!   dissertation, finished by exact placement ([`crate::tpp::socp`]) where every region is convex.
 
 pub mod budget;
 pub mod c3opt;
 pub mod construct;
+pub mod ils;
 pub mod kopt;
+pub mod neighbours;
 pub mod verify;
 
 pub use budget::Budget;
 pub use c3opt::{c3opt, C3OptSettings};
 pub use construct::{cih, convex_hull_order, nearest_neighbour_order, CihSettings};
+pub use ils::{ils, IlsSettings, IlsStats};
 pub use kopt::{k_impr, three_opt, two_opt, KOpt};
+pub use neighbours::{neighbour_lists, BoundingSpheres, Neighbour, NeighbourLists};
 pub use verify::verify_tour;
 
 use crate::geometry::{validate_all, Point, Region, Shape};
@@ -59,6 +65,9 @@ pub enum Improvement {
     TwoOpt,
     /// 3-Opt on fixed points, then mRBA once.
     ThreeOpt,
+    /// Iterated local search ([`ils`]): 2-opt / Or-opt with local re-constriction, segment-swap kicks,
+    /// two seeded starts in parallel, exact SOCP placement at the end (beyond the dissertation, issue 7).
+    Ils,
 }
 
 /// A named algorithm combination, e.g. `cih+c3opt`.
@@ -70,12 +79,22 @@ pub struct Algorithm {
     pub improvement: Improvement,
 }
 
-/// The algorithm names of Tables 7.1–7.3, in the order they are benchmarked.
-pub const ALGORITHM_NAMES: &[&str] =
-    &["tsp-tpp", "tsp-tpp+3impr", "cih", "cih+2impr", "cih+3impr", "nn+c3opt", "rand+c3opt", "cih+c3opt"];
+/// The algorithm names of Tables 7.1–7.3, in the order they are benchmarked, then `racingline`
+/// (= `cih+ils`, beyond the dissertation).
+pub const ALGORITHM_NAMES: &[&str] = &[
+    "tsp-tpp",
+    "tsp-tpp+3impr",
+    "cih",
+    "cih+2impr",
+    "cih+3impr",
+    "nn+c3opt",
+    "rand+c3opt",
+    "cih+c3opt",
+    "racingline",
+];
 
-/// The default algorithm.
-pub const DEFAULT_ALGORITHM: &str = "cih+c3opt";
+/// The default algorithm: `racingline` (CIH, then the iterated local search of [`ils`]).
+pub const DEFAULT_ALGORITHM: &str = "racingline";
 
 impl FromStr for Algorithm {
     type Err = Error;
@@ -87,12 +106,15 @@ impl FromStr for Algorithm {
                 s,
                 format!(
                     "unknown algorithm; use CONSTRUCTION[+IMPROVEMENT] with CONSTRUCTION in cih, nn, rand, tsp-tpp \
-                     and IMPROVEMENT in c3opt, 2impr, 3impr, 2opt, 3opt (e.g. {})",
+                     and IMPROVEMENT in c3opt, 2impr, 3impr, 2opt, 3opt, ils (e.g. {})",
                     ALGORITHM_NAMES.join(", ")
                 ),
             )
         };
         let lower = s.trim().to_ascii_lowercase();
+        if lower == "racingline" {
+            return Ok(Algorithm { construction: Construction::Cih, improvement: Improvement::Ils });
+        }
         let (c, i) = match lower.split_once('+') {
             Some((c, i)) => (c, Some(i)),
             None => (lower.as_str(), None),
@@ -111,6 +133,7 @@ impl FromStr for Algorithm {
             Some("3impr") => Improvement::ThreeImpr,
             Some("2opt") => Improvement::TwoOpt,
             Some("3opt") => Improvement::ThreeOpt,
+            Some("ils") => Improvement::Ils,
             Some(_) => return Err(bad()),
         };
         Ok(Algorithm { construction, improvement })
@@ -119,6 +142,9 @@ impl FromStr for Algorithm {
 
 impl std::fmt::Display for Algorithm {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        if (self.construction, self.improvement) == (Construction::Cih, Improvement::Ils) {
+            return write!(f, "racingline");
+        }
         let c = match self.construction {
             Construction::Cih => "cih",
             Construction::NearestNeighbour => "nn",
@@ -132,6 +158,7 @@ impl std::fmt::Display for Algorithm {
             Improvement::ThreeImpr => "+3impr",
             Improvement::TwoOpt => "+2opt",
             Improvement::ThreeOpt => "+3opt",
+            Improvement::Ils => "+ils",
         };
         write!(f, "{c}{i}")
     }
@@ -264,26 +291,32 @@ pub fn solve_with_stop(regions: &[Shape], settings: &SolveSettings, stop: Option
     let n = regions.len();
     let alg = settings.algorithm;
 
-    let mut tour: Tour<Point> = match alg.construction {
-        Construction::Cih => {
-            let large = n > 100;
-            let s = CihSettings {
-                rba,
-                trial: RbaSettings::new(settings.trial_eps.unwrap_or(50.0 * eps), mu),
-                random_pick: settings.random_pick.unwrap_or(large),
-            };
-            cih(&step, &s, &mut rng, &budget, &mut counts)
-        }
-        Construction::NearestNeighbour => Tour::from_order(&step, nearest_neighbour_order(&step)),
-        Construction::FileOrder => Tour::from_order(&step, (0..n).collect()),
-        Construction::TspTpp => {
-            let mut t = Tour::from_order(&step, nearest_neighbour_order(&step));
-            counts.improvements += three_opt(&step, &mut t, &budget);
-            let mut t = Tour::from_order(&step, t.order);
-            counts.add(&mrba(&step, &mut t, &rba));
-            t
+    let random_pick = settings.random_pick.unwrap_or(n > 100);
+    let construct = |rng: &mut rand_chacha::ChaCha8Rng, counts: &mut Counts| -> Tour<Point> {
+        match alg.construction {
+            Construction::Cih => {
+                let s = CihSettings {
+                    rba,
+                    trial: RbaSettings::new(settings.trial_eps.unwrap_or(50.0 * eps), mu),
+                    random_pick,
+                };
+                cih(&step, &s, rng, &budget, counts)
+            }
+            Construction::NearestNeighbour => Tour::from_order(&step, nearest_neighbour_order(&step)),
+            Construction::FileOrder => Tour::from_order(&step, (0..n).collect()),
+            Construction::TspTpp => {
+                let mut t = Tour::from_order(&step, nearest_neighbour_order(&step));
+                counts.improvements += three_opt(&step, &mut t, &budget);
+                let mut t = Tour::from_order(&step, t.order);
+                counts.add(&mrba(&step, &mut t, &rba));
+                t
+            }
         }
     };
+    if alg.improvement == Improvement::Ils {
+        return ils_solve(regions, settings, &budget, construct, random_pick, scale, mu, polish);
+    }
+    let mut tour = construct(&mut rng, &mut counts);
     match alg.improvement {
         Improvement::None => {}
         Improvement::C3Opt => {
@@ -298,20 +331,103 @@ pub fn solve_with_stop(regions: &[Shape], settings: &SolveSettings, stop: Option
         Improvement::ThreeOpt => {
             counts.improvements += three_opt(&step, &mut tour, &budget);
         }
+        Improvement::Ils => unreachable!("handled by ils_solve above"),
     }
     // Final polish: mRBA at fine accuracy, so every algorithm reports converged placements.
     counts.add(&mrba(&step, &mut tour, &polish));
-    let status = if budget.expired() { TspnStatus::TimeLimit } else { TspnStatus::Converged };
-    let length = tour.cost(&step);
-    Ok(TspnResult {
-        order: tour.order,
-        points: tour.places,
-        length,
-        seconds: budget.elapsed(),
-        status,
-        counts,
-        algorithm: alg,
-    })
+    Ok(TspnResult::new(tour, budget.expired(), &budget, counts, alg))
+}
+
+impl TspnResult {
+    /// The result for `tour` (its length recomputed), stopped by the budget when `timed_out`.
+    fn new(tour: Tour<Point>, timed_out: bool, budget: &Budget, counts: Counts, algorithm: Algorithm) -> Self {
+        let length = crate::geometry::closed_length(&tour.places);
+        let status = if timed_out { TspnStatus::TimeLimit } else { TspnStatus::Converged };
+        TspnResult {
+            order: tour.order,
+            points: tour.places,
+            length,
+            seconds: budget.elapsed(),
+            status,
+            counts,
+            algorithm,
+        }
+    }
+}
+
+/// Neighbour-list length of `racingline`'s local search.
+const ILS_NEIGHBOURS: usize = 10;
+
+/// The `racingline` algorithm: the construction on every start thread (once when it is deterministic),
+/// the iterated local search, the fine mRBA polish, and exact SOCP placement when every region is convex
+/// (kept only when shorter and feasible).
+#[allow(clippy::too_many_arguments)]
+fn ils_solve<F>(
+    regions: &[Shape],
+    settings: &SolveSettings,
+    budget: &Budget,
+    construct: F,
+    random_start: bool,
+    scale: f64,
+    mu: f64,
+    polish: RbaSettings,
+) -> Result<TspnResult>
+where
+    F: Fn(&mut rand_chacha::ChaCha8Rng, &mut Counts) -> Tour<Point> + Sync,
+{
+    let step = Euclidean::new(regions);
+    let n = regions.len();
+    let alg = settings.algorithm;
+    let mut counts = Counts::default();
+    // The local search constricts to at least 1e-7 of the scale: gains of a move are exact for its
+    // placements, so a finer μ only costs time where the placement is already good.
+    let ils_mu = mu.min(1e-7 * scale);
+    let mut s = IlsSettings::for_size(n, ils_mu, scale, settings.seed);
+    // TEMP experiment overrides
+    let env = |k: &str| std::env::var(k).ok().and_then(|v| v.parse::<f64>().ok());
+    if let Some(v) = env("ILS_W") { s.window = v as usize; }
+    if let Some(v) = env("ILS_S") { s.sweeps = v as usize; }
+    if let Some(v) = env("ILS_STAG") { s.stagnation = (v * n as f64).max(env("ILS_STAG0").unwrap_or(0.0)) as usize; }
+    if let Some(v) = env("ILS_KICK") { s.kick_segment = v as usize; }
+    if let Some(v) = env("ILS_T") { s.threads = v as usize; }
+    if let Some(v) = env("ILS_SEG") { s.max_segment = v as usize; }
+    if let Some(v) = env("ILS_STOL") { s.settle_tol = v * scale; }
+    if let Some(v) = env("ILS_SB") { s.settle_base = v as usize; }
+    if let Some(v) = env("ILS_SP") { s.settle_per = v as usize; }
+    let deterministic = !(alg.construction == Construction::Cih && random_start);
+    let shared = deterministic.then(|| {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(settings.seed);
+        construct(&mut rng, &mut counts)
+    });
+    let thread_counts = std::sync::Mutex::new(Counts::default());
+    let starts = |t: usize| -> Tour<Point> {
+        if let Some(t0) = &shared {
+            return t0.clone();
+        }
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(settings.seed.wrapping_add(t as u64));
+        let mut c = Counts::default();
+        let tour = construct(&mut rng, &mut c);
+        let mut all = thread_counts.lock().expect("counts lock");
+        all.constrictions += c.constrictions;
+        all.rba_sweeps += c.rba_sweeps;
+        all.improvements += c.improvements;
+        tour
+    };
+    let nb = neighbour_lists(regions, ILS_NEIGHBOURS);
+    let lb = BoundingSpheres::new(regions);
+    let (mut tour, stats) = ils(&step, starts, &nb, &lb, &s, budget);
+    if std::env::var("ILS_DEBUG").is_ok() { eprintln!("{stats:?}"); }
+    let tc = thread_counts.into_inner().expect("counts lock");
+    counts.constrictions += tc.constrictions + stats.constrictions;
+    counts.rba_sweeps += tc.rba_sweeps;
+    counts.candidates += stats.evaluations;
+    counts.improvements += tc.improvements + stats.moves;
+    counts.add(&mrba(&step, &mut tour, &polish));
+    if let Some(exact) = crate::tpp::socp::polish(regions, &tour) {
+        tour = exact;
+        counts.add(&mrba(&step, &mut tour, &polish));
+    }
+    Ok(TspnResult::new(tour, budget.expired() || stats.timed_out, budget, counts, alg))
 }
 
 /// Length of the closed tour visiting `points` (convenience re-export).

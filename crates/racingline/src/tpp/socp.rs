@@ -1,0 +1,268 @@
+//! Exact placement for a fixed visiting order when every region is convex: the TPP as a second-order
+//! cone program, solved by the interior-point solver Clarabel (Goulart and Chen, 2024).
+//!
+//! Variables: one point `p_i` per tour position (2-D or 3-D) and one edge length `t_i`;
+//!
+//! `minimise Σ t_i  s.t.  ‖p_{i+1} − p_i‖ ≤ t_i,  p_i ∈ region(order_i)`,
+//!
+//! with the region constraints written as cones: a disk or sphere `‖p − c‖ ≤ r`; an ellipse
+//! `‖S⁻¹ Rᵀ (p − c)‖ ≤ 1`; a point `p = c` (zero cone); a 2-D region in a 3-D instance adds `z = 0`.
+//! This is Mennell's SOCP formulation of the Close-Enough TSP placement step (Mennell 2009, Ch. 4).
+//! A region kind without a convex description (a closed contour) makes [`socp_placement`] return `None`:
+//! the caller keeps the RBA placement.
+//!
+//! The solver's points may violate a region by its feasibility tolerance (~1e-8 relative); they are
+//! projected onto their regions with [`Region::closest_point`], so the result passes
+//! [`crate::tspn::verify_tour`].
+
+use crate::geometry::{closed_length, Point, Region, Shape};
+use crate::tpp::Tour;
+use clarabel::algebra::CscMatrix;
+use clarabel::solver::{DefaultSettings, DefaultSolver, IPSolver, SolverStatus, SupportedConeT};
+
+/// How the solve ended.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[non_exhaustive]
+pub enum SocpStatus {
+    /// Solved to the requested accuracy.
+    Solved,
+    /// Solved to Clarabel's reduced accuracy.
+    AlmostSolved,
+    /// No usable solution (numerical trouble, iteration limit); the points are the regions' centres.
+    Failed,
+}
+
+/// The result of [`socp_placement`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct SocpResult {
+    /// `points[i]` lies in region `order[i]` (projected onto it).
+    pub points: Vec<Point>,
+    /// Length of the closed tour through `points`.
+    pub length: f64,
+    /// How the solve ended.
+    pub status: SocpStatus,
+    /// Interior-point iterations.
+    pub iterations: u32,
+    /// Wall-clock seconds of the solve.
+    pub seconds: f64,
+}
+
+/// One affine row `a · p − rhs` of a region constraint.
+type Row = ([f64; 3], f64);
+
+/// A region as cone constraints on its point.
+enum Block {
+    /// `a · p = rhs` for every row.
+    Zero(Vec<Row>),
+    /// `‖(a_k · p − rhs_k)_k‖ ≤ r`.
+    Soc(f64, Vec<Row>),
+}
+
+/// The cone description of a region relative to `origin`, or `None` for a non-convex kind.
+fn blocks(shape: &Shape, origin: &Point, dim: usize) -> Option<Vec<Block>> {
+    let planar_in_3d = dim == 3 && shape.dim() == 2;
+    let mut out = Vec::with_capacity(2);
+    match shape {
+        Shape::Disk(d) => {
+            let (cx, cy) = (d.center[0] - origin.x, d.center[1] - origin.y);
+            out.push(Block::Soc(d.radius, vec![([1.0, 0.0, 0.0], cx), ([0.0, 1.0, 0.0], cy)]));
+        }
+        Shape::Ellipse(e) => {
+            let (c, s) = (e.angle.cos(), e.angle.sin());
+            let (cx, cy) = (e.center[0] - origin.x, e.center[1] - origin.y);
+            // Local coordinates u = Rᵀ (p − c), scaled by the semi-axes.
+            let r1 = [c / e.a, s / e.a, 0.0];
+            let r2 = [-s / e.b, c / e.b, 0.0];
+            out.push(Block::Soc(1.0, vec![(r1, r1[0] * cx + r1[1] * cy), (r2, r2[0] * cx + r2[1] * cy)]));
+        }
+        Shape::Point(p) => {
+            let rows = (0..dim)
+                .map(|k| {
+                    let mut a = [0.0; 3];
+                    a[k] = 1.0;
+                    (a, p.at[k] - origin[k])
+                })
+                .collect();
+            out.push(Block::Zero(rows));
+            return Some(out);
+        }
+        #[allow(unreachable_patterns)]
+        _ => return None,
+    }
+    if planar_in_3d {
+        out.push(Block::Zero(vec![([0.0, 0.0, 1.0], -origin.z)]));
+    }
+    Some(out)
+}
+
+/// Whether every region has a convex cone description (so [`socp_placement`] applies).
+pub fn all_convex(regions: &[Shape]) -> bool {
+    let o = Point::zeros();
+    regions.iter().all(|r| blocks(r, &o, 3).is_some())
+}
+
+/// The exactly optimal points for visiting `regions` in `order` (every region once), or `None` when a
+/// region is not convex.
+pub fn socp_placement(regions: &[Shape], order: &[usize]) -> Option<SocpResult> {
+    let t0 = std::time::Instant::now();
+    let n = order.len();
+    let dim = if regions.iter().all(|r| r.dim() == 2) { 2 } else { 3 };
+    let origin: Point = if regions.is_empty() {
+        Point::zeros()
+    } else {
+        regions.iter().map(|r| r.center()).sum::<Point>() / regions.len() as f64
+    };
+    let mut region_blocks = Vec::with_capacity(n);
+    for &r in order {
+        region_blocks.push(blocks(&regions[r], &origin, dim)?);
+    }
+    let centres: Vec<Point> = order.iter().map(|&r| regions[r].center()).collect();
+    if n < 2 {
+        return Some(SocpResult { points: centres, length: 0.0, status: SocpStatus::Solved, iterations: 0, seconds: 0.0 });
+    }
+    let nx = dim * n + n;
+    let t_col = |i: usize| dim * n + i;
+    let p_col = |i: usize, k: usize| dim * i + k;
+    let (mut ri, mut ci, mut vi) = (Vec::new(), Vec::new(), Vec::new());
+    let mut b: Vec<f64> = Vec::new();
+    let mut cones: Vec<SupportedConeT<f64>> = Vec::new();
+    let mut row = 0usize;
+    let put = |r: usize, c: usize, v: f64, ri: &mut Vec<usize>, ci: &mut Vec<usize>, vi: &mut Vec<f64>| {
+        if v != 0.0 {
+            ri.push(r);
+            ci.push(c);
+            vi.push(v);
+        }
+    };
+    // Region constraints.
+    for (i, bl) in region_blocks.iter().enumerate() {
+        for block in bl {
+            match block {
+                Block::Zero(rows) => {
+                    for (a, rhs) in rows {
+                        for k in 0..dim {
+                            put(row, p_col(i, k), a[k], &mut ri, &mut ci, &mut vi);
+                        }
+                        b.push(*rhs);
+                        row += 1;
+                    }
+                    cones.push(SupportedConeT::ZeroConeT(rows.len()));
+                }
+                Block::Soc(r, rows) => {
+                    b.push(*r);
+                    row += 1;
+                    for (a, rhs) in rows {
+                        for k in 0..dim {
+                            put(row, p_col(i, k), -a[k], &mut ri, &mut ci, &mut vi);
+                        }
+                        b.push(-*rhs);
+                        row += 1;
+                    }
+                    cones.push(SupportedConeT::SecondOrderConeT(rows.len() + 1));
+                }
+            }
+        }
+    }
+    // Edge cones (t_i, p_{i+1} − p_i).
+    for i in 0..n {
+        let j = (i + 1) % n;
+        put(row, t_col(i), -1.0, &mut ri, &mut ci, &mut vi);
+        b.push(0.0);
+        row += 1;
+        for k in 0..dim {
+            put(row, p_col(j, k), -1.0, &mut ri, &mut ci, &mut vi);
+            put(row, p_col(i, k), 1.0, &mut ri, &mut ci, &mut vi);
+            b.push(0.0);
+            row += 1;
+        }
+        cones.push(SupportedConeT::SecondOrderConeT(dim + 1));
+    }
+    let a = CscMatrix::new_from_triplets(row, nx, ri, ci, vi);
+    let p = CscMatrix::zeros((nx, nx));
+    let mut q = vec![0.0; nx];
+    for i in 0..n {
+        q[t_col(i)] = 1.0;
+    }
+    let mut settings = DefaultSettings::default();
+    settings.verbose = false;
+    settings.max_iter = 400;
+    settings.tol_gap_abs = 1e-10;
+    settings.tol_gap_rel = 1e-10;
+    settings.tol_feas = 1e-10;
+    let fail = |iterations| SocpResult {
+        length: closed_length(&centres),
+        points: centres.clone(),
+        status: SocpStatus::Failed,
+        iterations,
+        seconds: t0.elapsed().as_secs_f64(),
+    };
+    let Ok(mut solver) = DefaultSolver::new(&p, &q, &a, &b, &cones, settings) else {
+        return Some(fail(0));
+    };
+    solver.solve();
+    let sol = &solver.solution;
+    let status = match sol.status {
+        SolverStatus::Solved => SocpStatus::Solved,
+        SolverStatus::AlmostSolved => SocpStatus::AlmostSolved,
+        _ => return Some(fail(sol.iterations)),
+    };
+    let points: Vec<Point> = (0..n)
+        .map(|i| {
+            let mut x = origin;
+            for k in 0..dim {
+                x[k] += sol.x[p_col(i, k)];
+            }
+            if dim == 2 {
+                x.z = 0.0;
+            }
+            regions[order[i]].closest_point(&x)
+        })
+        .collect();
+    let length = closed_length(&points);
+    Some(SocpResult { points, length, status, iterations: sol.iterations, seconds: t0.elapsed().as_secs_f64() })
+}
+
+/// The tour with exactly optimal placement for its order when that is shorter and feasible; `None` when
+/// a region is not convex, the solve failed or RBA's placement is already as short.
+pub fn polish(regions: &[Shape], tour: &Tour<Point>) -> Option<Tour<Point>> {
+    let res = socp_placement(regions, &tour.order)?;
+    if res.status == SocpStatus::Failed {
+        return None;
+    }
+    let before = closed_length(&tour.places);
+    if !(res.length < before) {
+        return None;
+    }
+    crate::tspn::verify_tour(regions, &tour.order, &res.points, res.length).ok()?;
+    Some(Tour { order: tour.order.clone(), places: res.points })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::geometry::{Disk, Ellipse, PointRegion};
+
+    #[test]
+    fn three_disks_on_a_line() {
+        let regions: Vec<Shape> = (0..3).map(|i| Shape::Disk(Disk::new(10.0 * i as f64, 0.0, 1.0))).collect();
+        let r = socp_placement(&regions, &[0, 1, 2]).unwrap();
+        assert_eq!(r.status, SocpStatus::Solved);
+        assert!((r.length - 36.0).abs() < 1e-6, "{}", r.length);
+    }
+
+    #[test]
+    fn depot_and_ellipses() {
+        let regions = vec![
+            Shape::Point(PointRegion::new_2d(0.0, 0.0)),
+            Shape::Ellipse(Ellipse::rotated(10.0, 0.0, 3.0, 1.0, 0.5)),
+            Shape::Ellipse(Ellipse::axis_aligned(5.0, 8.0, 2.0, 1.0)),
+        ];
+        let r = socp_placement(&regions, &[0, 1, 2]).unwrap();
+        assert!(r.points[0].norm() < 1e-9);
+        crate::tspn::verify_tour(&regions, &[0, 1, 2], &r.points, r.length).unwrap();
+        // No worse than RBA at fine accuracy.
+        let step = crate::tpp::Euclidean::new(&regions);
+        let (_, rba) = crate::tpp::rba(&step, vec![0, 1, 2], &crate::tpp::RbaSettings::new(1e-12, 1e-12));
+        assert!(r.length <= rba.cost * (1.0 + 1e-9), "{} > {}", r.length, rba.cost);
+    }
+}

@@ -1,0 +1,225 @@
+//! `racingline`: an anytime iterated local search (ILS) for the TSPN, beyond the dissertation (issue 7).
+//!
+//! Each start (one per thread, thread `t` seeded with `seed + t`) improves a construction's tour by
+//!
+//! 1. a local search over neighbour lists ([`crate::tspn::neighbours`]) with don't-look bits: 2-opt and
+//!    Or-opt (segments of 1..=3 regions, both orientations), each move's gain evaluated after
+//!    re-constricting only the regions next to its junctions (see [`state`]);
+//! 2. a kick — two adjacent short segments swap places (a local double bridge) — followed by the local
+//!    search around the kicked regions;
+//! 3. acceptance of the better: the kicked tour is kept when shorter than the best of this start, otherwise
+//!    the best is restored;
+//!
+//! until `stagnation` kicks in a row bring no improvement, `max_kicks` kicks are done, or the [`Budget`]
+//! runs out. Without a time limit the result depends only on the seed (the threads never communicate
+//! until the end; the shortest tour wins, ties to the lower thread). The construction the caller passes
+//! is the start, and a start's best never gets longer, so the result is never worse than it.
+//!
+//! Generic over [`Constrict`], so a robot-space constricting step (Component2) can reuse it; the
+//! neighbour lists are passed in.
+//!
+//! The iterated local search follows Lourenço, Martin and Stützle, "Iterated Local Search" (2003), with
+//! the local double bridge of Applegate et al.'s Chained Lin–Kernighan; the neighbour lists and don't-look
+//! bits are Bentley's, "Fast algorithms for geometric traveling salesman problems" (1992).
+
+mod moves;
+mod state;
+
+use super::neighbours::{BoundingSpheres, NeighbourLists};
+use super::Budget;
+use crate::tpp::{Constrict, Tour};
+use moves::LocalSearch;
+use rand::SeedableRng;
+use state::State;
+
+/// Settings of the iterated local search.
+#[derive(Debug, Clone, PartialEq)]
+pub struct IlsSettings {
+    /// Independent starts, one thread each (thread `t` uses seed `seed + t`); fixed (not the machine's
+    /// core count), so results do not depend on the machine.
+    pub threads: usize,
+    /// Seed of the first thread.
+    pub seed: u64,
+    /// Placement accuracy μ of the point constrictions (length unit).
+    pub mu: f64,
+    /// After an applied move, a re-constricted region passes the change on to its neighbours when it
+    /// moved by more than this (length unit; the local mRBA's μ).
+    pub settle_tol: f64,
+    /// Constrictions of that local mRBA: `settle_base + settle_per ×` the regions the move touched.
+    pub settle_base: usize,
+    /// See `settle_base`.
+    pub settle_per: usize,
+    /// Regions within this many tour positions of a changed edge are re-constricted when a move is
+    /// evaluated.
+    pub window: usize,
+    /// Gauss–Seidel sweeps of a move evaluation.
+    pub sweeps: usize,
+    /// Longest Or-opt segment.
+    pub max_segment: usize,
+    /// Longest segment of a kick.
+    pub kick_segment: usize,
+    /// Stop a start after this many kicks in a row without improvement.
+    pub stagnation: usize,
+    /// Stop a start after this many kicks.
+    pub max_kicks: usize,
+    /// A move is applied when it shortens the tour by more than this (length unit).
+    pub min_gain: f64,
+}
+
+impl IlsSettings {
+    /// Defaults for `n` regions with accuracy `mu` and instance scale `scale` (bounding-box diagonal).
+    pub fn for_size(n: usize, mu: f64, scale: f64, seed: u64) -> Self {
+        IlsSettings {
+            threads: 2,
+            seed,
+            mu,
+            settle_tol: 1e-4 * scale,
+            settle_base: 8,
+            settle_per: 4,
+            window: 2,
+            sweeps: 2,
+            max_segment: 3,
+            kick_segment: 30,
+            stagnation: (20 * n).max(200),
+            max_kicks: usize::MAX,
+            min_gain: 1e-9 * scale,
+        }
+    }
+}
+
+/// Work counters and the stopping reason of an ILS run (summed over the starts).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct IlsStats {
+    /// Kicks done.
+    pub kicks: usize,
+    /// Kicks that improved their start's best tour.
+    pub improving_kicks: usize,
+    /// Local-search moves applied.
+    pub moves: usize,
+    /// Moves evaluated.
+    pub evaluations: usize,
+    /// Point constrictions.
+    pub constrictions: usize,
+    /// Whether the budget ended the run (otherwise the stagnation rule or `max_kicks`).
+    pub timed_out: bool,
+}
+
+/// One start of the ILS from `start`; returns the best tour found and its counters.
+pub fn ils_single<C: Constrict>(
+    step: &C,
+    start: &Tour<C::Place>,
+    nb: &NeighbourLists,
+    lb: &BoundingSpheres,
+    s: &IlsSettings,
+    seed: u64,
+    budget: &Budget,
+) -> (Tour<C::Place>, IlsStats) {
+    let mut stats = IlsStats::default();
+    let n = start.len();
+    if n < 5 || budget.expired() {
+        stats.timed_out = budget.expired();
+        return (start.clone(), stats);
+    }
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+    let new_state = || {
+        let mut st = State::new(step, start, s.mu, s.window, s.sweeps);
+        st.settle_tol = s.settle_tol;
+        st.settle_base = s.settle_base;
+        st.settle_per = s.settle_per;
+        st
+    };
+    let mut cur = new_state();
+    let mut ls = LocalSearch::new(nb, lb, s.max_segment, s.min_gain);
+    for i in 0..n {
+        ls.push(cur.order[i]);
+    }
+    let completed = ls.run(&mut cur, budget);
+    cur.recompute_cost();
+    let mut best = new_state();
+    if cur.cost < best.cost {
+        best.copy_from(&cur);
+    } else {
+        cur.copy_from(&best);
+    }
+    stats.timed_out = !completed;
+    let mut since = 0usize;
+    while completed && stats.kicks < s.max_kicks && since < s.stagnation {
+        if budget.expired() {
+            stats.timed_out = true;
+            break;
+        }
+        stats.kicks += 1;
+        ls.kick(&mut cur, &mut rng, s.kick_segment);
+        let done = ls.run(&mut cur, budget);
+        if cur.cost < best.cost - s.min_gain {
+            cur.recompute_cost();
+        }
+        if cur.cost < best.cost - s.min_gain {
+            best.copy_from(&cur);
+            stats.improving_kicks += 1;
+            since = 0;
+        } else {
+            ls.clear();
+            cur.copy_from(&best);
+            since += 1;
+        }
+        if !done {
+            stats.timed_out = true;
+            break;
+        }
+    }
+    stats.moves = ls.moves;
+    stats.evaluations = cur.evaluations + best.evaluations;
+    stats.constrictions = cur.constrictions + best.constrictions;
+    let tour = best.tour();
+    // The start is never beaten by a worse tour (the bookkeeping is exact up to rounding; check anyway).
+    if tour.cost(step) <= start.cost(step) {
+        (tour, stats)
+    } else {
+        (start.clone(), stats)
+    }
+}
+
+/// The ILS from one start per thread: `starts(t)` builds thread `t`'s start tour (on that thread).
+/// Returns the shortest result (ties to the lower thread) and the counters summed over the threads.
+pub fn ils<C, F>(
+    step: &C,
+    starts: F,
+    nb: &NeighbourLists,
+    lb: &BoundingSpheres,
+    s: &IlsSettings,
+    budget: &Budget,
+) -> (Tour<C::Place>, IlsStats)
+where
+    C: Constrict,
+    F: Fn(usize) -> Tour<C::Place> + Sync,
+{
+    let threads = s.threads.max(1);
+    let run = |t: usize| {
+        let start = starts(t);
+        ils_single(step, &start, nb, lb, s, s.seed.wrapping_add(t as u64), budget)
+    };
+    let results: Vec<(Tour<C::Place>, IlsStats)> = if threads == 1 {
+        vec![run(0)]
+    } else {
+        std::thread::scope(|sc| {
+            let handles: Vec<_> = (0..threads).map(|t| sc.spawn(move || run(t))).collect();
+            handles.into_iter().map(|h| h.join().expect("ILS thread panicked")).collect()
+        })
+    };
+    let mut total = IlsStats::default();
+    let mut best: Option<(f64, Tour<C::Place>)> = None;
+    for (tour, st) in results {
+        total.kicks += st.kicks;
+        total.improving_kicks += st.improving_kicks;
+        total.moves += st.moves;
+        total.evaluations += st.evaluations;
+        total.constrictions += st.constrictions;
+        total.timed_out |= st.timed_out;
+        let c = tour.cost(step);
+        if best.as_ref().map_or(true, |(b, _)| c < *b) {
+            best = Some((c, tour));
+        }
+    }
+    (best.expect("at least one thread").1, total)
+}

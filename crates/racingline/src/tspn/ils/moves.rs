@@ -1,0 +1,215 @@
+//! The moves of the local search — 2-opt and Or-opt (segments of 1..=`max_segment` regions, inserted in
+//! both orientations) over neighbour lists with don't-look bits — and the segment-swap kick (a local
+//! double bridge).
+
+use super::state::{Path, State};
+use crate::tpp::Constrict;
+use crate::tspn::neighbours::{BoundingSpheres, NeighbourLists};
+use crate::tspn::Budget;
+use rand::Rng;
+use std::collections::VecDeque;
+
+/// The local search: a queue of regions whose don't-look bit is off.
+pub(crate) struct LocalSearch<'n> {
+    pub nb: &'n NeighbourLists,
+    /// Lower bounds on new edges: a move whose removed edges cannot pay for them is not evaluated.
+    pub lb: &'n BoundingSpheres,
+    pub max_segment: usize,
+    /// A move is applied when its gain exceeds this (length unit).
+    pub min_gain: f64,
+    queue: VecDeque<usize>,
+    queued: Vec<bool>,
+    touched: Vec<usize>,
+    paths: Vec<Path>,
+    /// Moves applied.
+    pub moves: usize,
+}
+
+impl<'n> LocalSearch<'n> {
+    pub fn new(nb: &'n NeighbourLists, lb: &'n BoundingSpheres, max_segment: usize, min_gain: f64) -> Self {
+        let n = nb.len();
+        LocalSearch {
+            nb,
+            lb,
+            max_segment: max_segment.max(1),
+            min_gain,
+            queue: VecDeque::with_capacity(n),
+            queued: vec![false; n],
+            touched: Vec::new(),
+            paths: Vec::with_capacity(4),
+            moves: 0,
+        }
+    }
+
+    /// Turns the don't-look bit of `r` off.
+    pub fn push(&mut self, r: usize) {
+        if !self.queued[r] {
+            self.queued[r] = true;
+            self.queue.push_back(r);
+        }
+    }
+
+    /// Clears the queue (after a revert the queued regions refer to a discarded tour).
+    pub fn clear(&mut self) {
+        while let Some(r) = self.queue.pop_front() {
+            self.queued[r] = false;
+        }
+    }
+
+    /// Runs until no region has its don't-look bit off (a local optimum) or the budget expires.
+    /// Returns false when interrupted by the budget.
+    pub fn run<C: Constrict>(&mut self, st: &mut State<'_, C>, budget: &Budget) -> bool {
+        let mut polls = 0u32;
+        while let Some(a) = self.queue.pop_front() {
+            self.queued[a] = false;
+            polls += 1;
+            if polls % 64 == 0 && budget.expired() {
+                return false;
+            }
+            if self.improve(st, a) {
+                // Regions whose edges changed get their bit turned off (the moving one included).
+                self.push(a);
+                for i in 0..self.touched.len() {
+                    let r = self.touched[i];
+                    self.push(r);
+                }
+            }
+        }
+        true
+    }
+
+    fn try_apply<C: Constrict>(&mut self, st: &mut State<'_, C>) -> bool {
+        let gain = st.evaluate(&self.paths);
+        if gain > self.min_gain {
+            st.apply(&self.paths, gain, &mut self.touched);
+            self.moves += 1;
+            true
+        } else {
+            false
+        }
+    }
+
+    /// First improving 2-opt or Or-opt move around region `a`; applied. Returns whether one was found.
+    fn improve<C: Constrict>(&mut self, st: &mut State<'_, C>, a: usize) -> bool {
+        let n = st.n;
+        if n < 5 {
+            return false;
+        }
+        let nb = self.nb;
+        // 2-opt, both tour directions: remove (a, b) and (c, d), add (a, c) and (b, d).
+        for fwd in [true, false] {
+            let b = if fwd { st.succ(a) } else { st.pred(a) };
+            let g1 = st.edge(a, b);
+            for e in &nb[a] {
+                if e.dist >= g1 {
+                    break;
+                }
+                let c = e.region;
+                let d = if fwd { st.succ(c) } else { st.pred(c) };
+                if c == b || d == a {
+                    continue;
+                }
+                if g1 + st.edge(c, d) - e.dist - self.lb.lower_bound(b, d) <= self.min_gain {
+                    continue;
+                }
+                self.paths.clear();
+                if fwd {
+                    // a -> c, c ..back.. b, b -> d, d .. a
+                    self.paths.push(Path { from: st.pos[b], to: st.pos[c], rev: true });
+                    self.paths.push(Path { from: st.pos[d], to: st.pos[a], rev: false });
+                } else {
+                    // a .. d, d -> b, b ..back.. c, c -> a
+                    self.paths.push(Path { from: st.pos[a], to: st.pos[d], rev: false });
+                    self.paths.push(Path { from: st.pos[c], to: st.pos[b], rev: true });
+                }
+                if self.try_apply(st) {
+                    return true;
+                }
+            }
+        }
+        // Or-opt: a segment of k regions with `a` at one end, moved next to a neighbour of one of its ends.
+        for k in 1..=self.max_segment.min(n - 3) {
+            for a_first in [true, false] {
+                if k == 1 && !a_first {
+                    continue;
+                }
+                let i = if a_first { st.pos[a] } else { (st.pos[a] + n + 1 - k) % n };
+                let j = (i + k - 1) % n;
+                let (s1, sk) = (st.order[i], st.order[j]);
+                let p = st.order[(i + n - 1) % n];
+                let q = st.order[(j + 1) % n];
+                let g_rem = st.edge(p, s1) + st.edge(sk, q) - st.edge(p, q);
+                if g_rem <= self.min_gain {
+                    continue;
+                }
+                let in_seg = |st: &State<'_, C>, r: usize| (st.pos[r] + n - i) % n < k;
+                for x_first in [true, false] {
+                    if k == 1 && !x_first {
+                        continue;
+                    }
+                    let x = if x_first { s1 } else { sk };
+                    for e in &nb[x] {
+                        if e.dist >= g_rem {
+                            break;
+                        }
+                        let c = e.region;
+                        if in_seg(st, c) {
+                            continue;
+                        }
+                        // Insert between (c, succ c) with x next to c, or between (pred c, c).
+                        for c_before in [true, false] {
+                            let (u, v) = if c_before { (c, st.succ(c)) } else { (st.pred(c), c) };
+                            if in_seg(st, u) || in_seg(st, v) {
+                                continue;
+                            }
+                            let y = if x == s1 { sk } else { s1 };
+                            let far = if c_before { v } else { u };
+                            let bound = g_rem + st.edge(u, v) - e.dist - self.lb.lower_bound(y, far);
+                            if bound <= self.min_gain {
+                                continue;
+                            }
+                            // Forward orientation puts s1 after u.
+                            let x_after_u = c_before;
+                            let rev = x_after_u != x_first;
+                            self.paths.clear();
+                            self.paths.push(Path { from: st.pos[q], to: st.pos[u], rev: false });
+                            self.paths.push(Path { from: i, to: j, rev });
+                            self.paths.push(Path { from: st.pos[v], to: st.pos[p], rev: false });
+                            if self.try_apply(st) {
+                                return true;
+                            }
+                        }
+                    }
+                }
+            }
+        }
+        false
+    }
+
+    /// The kick: two adjacent segments of random lengths (1..=`max_len`) swap places (a double bridge
+    /// whose four cut points lie close together on the tour). The moved regions and the cut neighbours
+    /// get their don't-look bits turned off.
+    pub fn kick<C: Constrict, G: Rng>(&mut self, st: &mut State<'_, C>, rng: &mut G, max_len: usize) {
+        let n = st.n;
+        if n < 5 {
+            return;
+        }
+        let cap = max_len.max(1).min((n - 1) / 2);
+        let lb = rng.random_range(1..=cap);
+        let lc = rng.random_range(1..=cap.min(n - 1 - lb));
+        let p1 = rng.random_range(0..n);
+        let b0 = (p1 + 1) % n;
+        let c0 = (p1 + 1 + lb) % n;
+        let d0 = (p1 + 1 + lb + lc) % n;
+        self.paths.clear();
+        self.paths.push(Path { from: c0, to: (d0 + n - 1) % n, rev: false });
+        self.paths.push(Path { from: b0, to: (c0 + n - 1) % n, rev: false });
+        self.paths.push(Path { from: d0, to: p1, rev: false });
+        let gain = st.evaluate(&self.paths);
+        st.apply(&self.paths, gain, &mut self.touched);
+        for i in 0..self.touched.len() {
+            let r = self.touched[i];
+            self.push(r);
+        }
+    }
+}

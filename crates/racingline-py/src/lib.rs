@@ -5,6 +5,7 @@ use pyo3::prelude::*;
 mod conversions;
 mod errors;
 mod io;
+mod tpp;
 mod tspn;
 
 /// The compiled core of the `racingline` Python package.
@@ -13,6 +14,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("__version__", racingline::VERSION)?;
     errors::register(m)?;
     tspn::register(m)?;
+    tpp::register(m)?;
     io::register(m)?;
     Ok(())
 }

@@ -19,6 +19,7 @@ from typing import Any, Dict, Iterable, List, Optional, Sequence, Tuple
 
 from ..tspn import ALGORITHM_NAMES, algorithm_name, read_gentilini_optima, read_instance, read_mennell_best_known
 from ..tspn import solve
+from .. import bench_peers
 from ._common import EXIT_FAILED, EXIT_INTERRUPTED, EXIT_OK, CliError, add_solver_options, atomic_write, deviation_pct
 from ._common import positive_float
 from .report import BenchRow, markdown_report, print_tables, rows_csv
@@ -154,7 +155,8 @@ def _progress(total: int, desc: str) -> Any:
 def run_bench(args: argparse.Namespace) -> int:
     bench = SETS[args.set]
     names = args.algorithms.split(",") if args.algorithms else list(bench.algorithms)
-    algorithms = [algorithm_name(a.strip()) for a in names if a.strip()]
+    # Peers that are not core algorithms (issue 7: lkh+socp) run in racingline.bench_peers.
+    algorithms = [a.strip().lower() if bench_peers.is_peer(a) else algorithm_name(a.strip()) for a in names if a.strip()]
     if not algorithms:
         raise CliError(f"--algorithms {args.algorithms!r}: names no algorithm")
     directory = find_set_dir(bench, args.instances)
@@ -164,6 +166,7 @@ def run_bench(args: argparse.Namespace) -> int:
     log.info("%s: %d instances x %d algorithms from %s", bench.name, len(files), len(algorithms), directory)
 
     rows: List[BenchRow] = []
+    rba_gaps: Dict[str, float] = {}
     bar = _progress(len(files) * len(algorithms), bench.name)
     interrupted = False
     try:
@@ -173,8 +176,15 @@ def run_bench(args: argparse.Namespace) -> int:
             for alg in algorithms:
                 if bar is not None:
                     bar.set_postfix_str(f"{inst.name} {alg}")
-                r = solve(regions, alg, eps=args.eps, mu=args.mu, seed=args.seed, time_limit=args.time_limit,
-                          trial_eps=args.trial_eps)
+                if bench_peers.is_peer(alg):
+                    r = bench_peers.solve_peer(alg, regions)
+                else:
+                    r = solve(regions, alg, eps=args.eps, mu=args.mu, seed=args.seed, time_limit=args.time_limit,
+                              trial_eps=args.trial_eps)
+                    if alg == algorithms[0]:
+                        gap = bench_peers.rba_gap_pct(regions, r.order)
+                        if gap is not None:
+                            rba_gaps[inst.name] = gap
                 problem = r.verify(regions)
                 ref = refs.get(inst.name, {})
                 rows.append(BenchRow(
@@ -196,10 +206,15 @@ def run_bench(args: argparse.Namespace) -> int:
             bar.close()
 
     command = command_line(args)
+    summary = bench_peers.summary_lines(rows, algorithms, "best_known" if "best_known" in labels else labels[0],
+                                        rba_gaps)
     csv_path = atomic_write(out / f"{bench.name}.csv", rows_csv(rows, labels))
     md_path = atomic_write(out / f"{bench.name}.md",
-                           markdown_report(bench, rows, labels, algorithms, command, interrupted))
+                           markdown_report(bench, rows, labels, algorithms, command, interrupted)
+                           + "\n## Summary line\n\n" + "\n".join(f"- {x}" for x in summary) + "\n")
     print_tables(bench, rows, labels, algorithms)
+    print()
+    print("\n".join(summary))
     print(f"\nwrote {csv_path} and {md_path}")
     if interrupted:
         print("racingline: interrupted (Ctrl-C): the tables hold the solves finished so far", file=sys.stderr)

@@ -237,6 +237,18 @@ pub fn polish(regions: &[Shape], tour: &Tour<Point>) -> Option<Tour<Point>> {
     Some(Tour { order: tour.order.clone(), places: res.points })
 }
 
+/// RBA's placement for `order`, as the solvers compute it: RBA from the centres at the default accuracy
+/// (1e-4 of the bounding-box diagonal), then mRBA at 1e-10 of it. Returns the points and the length; the
+/// reference that [`socp_placement`] is compared with ("RBA gap to exact placement").
+pub fn rba_placement(regions: &[Shape], order: &[usize]) -> (Vec<Point>, f64) {
+    let scale = crate::tspn::instance_scale(regions);
+    let step = crate::tpp::Euclidean::new(regions);
+    let (mut tour, _) = crate::tpp::rba(&step, order.to_vec(), &crate::tpp::RbaSettings::new(1e-4 * scale, 1e-4 * scale));
+    crate::tpp::mrba(&step, &mut tour, &crate::tpp::RbaSettings::new(1e-10 * scale, 1e-10 * scale));
+    let length = closed_length(&tour.places);
+    (tour.places, length)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -355,6 +355,13 @@ impl TspnResult {
     }
 }
 
+fn log_stats(stats: &IlsStats) {
+    // Work counters of the search for benchmarks (RACINGLINE_ILS_STATS=1 prints them to stderr).
+    if std::env::var_os("RACINGLINE_ILS_STATS").is_some() {
+        eprintln!("{stats:?}");
+    }
+}
+
 /// Neighbour-list length of `racingline`'s local search.
 const ILS_NEIGHBOURS: usize = 10;
 
@@ -383,17 +390,9 @@ where
     // placements, so a finer μ only costs time where the placement is already good.
     let ils_mu = mu.min(1e-7 * scale);
     let mut s = IlsSettings::for_size(n, ils_mu, scale, settings.seed);
-    // TEMP experiment overrides
-    let env = |k: &str| std::env::var(k).ok().and_then(|v| v.parse::<f64>().ok());
-    if let Some(v) = env("ILS_W") { s.window = v as usize; }
-    if let Some(v) = env("ILS_S") { s.sweeps = v as usize; }
-    if let Some(v) = env("ILS_STAG") { s.stagnation = (v * n as f64).max(env("ILS_STAG0").unwrap_or(0.0)) as usize; }
-    if let Some(v) = env("ILS_KICK") { s.kick_segment = v as usize; }
-    if let Some(v) = env("ILS_T") { s.threads = v as usize; }
-    if let Some(v) = env("ILS_SEG") { s.max_segment = v as usize; }
-    if let Some(v) = env("ILS_STOL") { s.settle_tol = v * scale; }
-    if let Some(v) = env("ILS_SB") { s.settle_base = v as usize; }
-    if let Some(v) = env("ILS_SP") { s.settle_per = v as usize; }
+    if settings.time_limit.is_some() {
+        s.stagnation = s.stagnation_timed;
+    }
     let deterministic = !(alg.construction == Construction::Cih && random_start);
     let shared = deterministic.then(|| {
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(settings.seed);
@@ -416,7 +415,7 @@ where
     let nb = neighbour_lists(regions, ILS_NEIGHBOURS);
     let lb = BoundingSpheres::new(regions);
     let (mut tour, stats) = ils(&step, starts, &nb, &lb, &s, budget);
-    if std::env::var("ILS_DEBUG").is_ok() { eprintln!("{stats:?}"); }
+    log_stats(&stats);
     let tc = thread_counts.into_inner().expect("counts lock");
     counts.constrictions += tc.constrictions + stats.constrictions;
     counts.rba_sweeps += tc.rba_sweeps;
@@ -426,6 +425,13 @@ where
     if let Some(exact) = crate::tpp::socp::polish(regions, &tour) {
         tour = exact;
         counts.add(&mrba(&step, &mut tour, &polish));
+    }
+    // Never worse than the (shared) start with the same polish.
+    if let Some(mut start) = shared {
+        counts.add(&mrba(&step, &mut start, &polish));
+        if start.cost(&step) < tour.cost(&step) {
+            tour = start;
+        }
     }
     Ok(TspnResult::new(tour, budget.expired() || stats.timed_out, budget, counts, alg))
 }

@@ -206,6 +206,9 @@ pub fn neighbour_lists<R: Region + Sync>(regions: &[R], k: usize) -> NeighbourLi
 /// Centre distance of the `pool`-th nearest candidate of `i`.
 fn pool_radius(centres: &[Point], i: usize, cand: &[usize], pool: usize) -> f64 {
     let mut d: Vec<f64> = cand.iter().filter(|&&j| j != i).map(|&j| (centres[j] - centres[i]).norm()).collect();
+    if pool == 0 {
+        return 0.0;
+    }
     if d.len() < pool {
         return f64::INFINITY;
     }

@@ -29,7 +29,7 @@ use super::neighbours::{BoundingSpheres, NeighbourLists};
 use super::Budget;
 use crate::tpp::{Constrict, Tour};
 use moves::LocalSearch;
-use rand::SeedableRng;
+use rand::{Rng, SeedableRng};
 use state::State;
 
 /// Settings of the iterated local search.
@@ -56,10 +56,16 @@ pub struct IlsSettings {
     pub sweeps: usize,
     /// Longest Or-opt segment.
     pub max_segment: usize,
-    /// Longest segment of a kick.
+    /// Longest segment of a segment-swap kick.
     pub kick_segment: usize,
+    /// Regions of a ruin-and-recreate kick (at most); 0 = segment-swap kicks only. The kind of each kick
+    /// is drawn at random, half and half, when both are on.
+    pub ruin: usize,
     /// Stop a start after this many kicks in a row without improvement.
     pub stagnation: usize,
+    /// The stagnation rule that `solve` uses instead when a time limit is given (the time limit is then
+    /// the upper bound and the search may be more patient).
+    pub stagnation_timed: usize,
     /// Stop a start after this many kicks.
     pub max_kicks: usize,
     /// A move is applied when it shortens the tour by more than this (length unit).
@@ -76,13 +82,15 @@ impl IlsSettings {
             settle_tol: 1e-4 * scale,
             settle_base: 8,
             settle_per: 4,
-            window: 2,
+            window: 1,
             sweeps: 2,
             max_segment: 3,
             kick_segment: 30,
-            stagnation: (20 * n).max(200),
+            ruin: 0,
+            stagnation: n.max(10),
+            stagnation_timed: (100 * n).max(1000),
             max_kicks: usize::MAX,
-            min_gain: 1e-9 * scale,
+            min_gain: 1e-5 * scale,
         }
     }
 }
@@ -149,7 +157,11 @@ pub fn ils_single<C: Constrict>(
             break;
         }
         stats.kicks += 1;
-        ls.kick(&mut cur, &mut rng, s.kick_segment);
+        if s.ruin > 0 && (s.kick_segment == 0 || rng.random_bool(0.5)) {
+            ls.ruin_recreate(&mut cur, &mut rng, s.ruin);
+        } else {
+            ls.kick(&mut cur, &mut rng, s.kick_segment);
+        }
         let done = ls.run(&mut cur, budget);
         if cur.cost < best.cost - s.min_gain {
             cur.recompute_cost();

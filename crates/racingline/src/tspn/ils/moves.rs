@@ -79,9 +79,9 @@ impl<'n> LocalSearch<'n> {
     }
 
     fn try_apply<C: Constrict>(&mut self, st: &mut State<'_, C>) -> bool {
-        let gain = st.evaluate(&self.paths);
+        let gain = st.evaluate(&self.paths, &[]);
         if gain > self.min_gain {
-            st.apply(&self.paths, gain, &mut self.touched);
+            st.apply(&self.paths, &[], gain, &mut self.touched);
             self.moves += 1;
             true
         } else {
@@ -115,12 +115,12 @@ impl<'n> LocalSearch<'n> {
                 self.paths.clear();
                 if fwd {
                     // a -> c, c ..back.. b, b -> d, d .. a
-                    self.paths.push(Path { from: st.pos[b], to: st.pos[c], rev: true });
-                    self.paths.push(Path { from: st.pos[d], to: st.pos[a], rev: false });
+                    self.paths.push(Path::tour(st.pos[b], st.pos[c], true));
+                    self.paths.push(Path::tour(st.pos[d], st.pos[a], false));
                 } else {
                     // a .. d, d -> b, b ..back.. c, c -> a
-                    self.paths.push(Path { from: st.pos[a], to: st.pos[d], rev: false });
-                    self.paths.push(Path { from: st.pos[c], to: st.pos[b], rev: true });
+                    self.paths.push(Path::tour(st.pos[a], st.pos[d], false));
+                    self.paths.push(Path::tour(st.pos[c], st.pos[b], true));
                 }
                 if self.try_apply(st) {
                     return true;
@@ -172,9 +172,9 @@ impl<'n> LocalSearch<'n> {
                             let x_after_u = c_before;
                             let rev = x_after_u != x_first;
                             self.paths.clear();
-                            self.paths.push(Path { from: st.pos[q], to: st.pos[u], rev: false });
-                            self.paths.push(Path { from: i, to: j, rev });
-                            self.paths.push(Path { from: st.pos[v], to: st.pos[p], rev: false });
+                            self.paths.push(Path::tour(st.pos[q], st.pos[u], false));
+                            self.paths.push(Path::tour(i, j, rev));
+                            self.paths.push(Path::tour(st.pos[v], st.pos[p], false));
                             if self.try_apply(st) {
                                 return true;
                             }
@@ -202,14 +202,82 @@ impl<'n> LocalSearch<'n> {
         let c0 = (p1 + 1 + lb) % n;
         let d0 = (p1 + 1 + lb + lc) % n;
         self.paths.clear();
-        self.paths.push(Path { from: c0, to: (d0 + n - 1) % n, rev: false });
-        self.paths.push(Path { from: b0, to: (c0 + n - 1) % n, rev: false });
-        self.paths.push(Path { from: d0, to: p1, rev: false });
-        let gain = st.evaluate(&self.paths);
-        st.apply(&self.paths, gain, &mut self.touched);
+        self.paths.push(Path::tour(c0, (d0 + n - 1) % n, false));
+        self.paths.push(Path::tour(b0, (c0 + n - 1) % n, false));
+        self.paths.push(Path::tour(d0, p1, false));
+        let gain = st.evaluate(&self.paths, &[]);
+        st.apply(&self.paths, &[], gain, &mut self.touched);
         for i in 0..self.touched.len() {
             let r = self.touched[i];
             self.push(r);
+        }
+    }
+
+    /// The ruin-and-recreate kick: a random region and up to `size - 1` of its neighbours leave the tour
+    /// (each removal re-constricts the regions around the gap), then re-enter in random order, each at the
+    /// best of the edges next to its neighbours (evaluated with local re-constriction, so an edge that
+    /// already crosses the region costs nothing). After Schrimpf et al., "Record breaking optimization
+    /// results using the ruin and recreate principle" (2000).
+    pub fn ruin_recreate<C: Constrict, G: Rng>(&mut self, st: &mut State<'_, C>, rng: &mut G, size: usize) {
+        let n = st.n;
+        if n < 8 {
+            return;
+        }
+        let nb = self.nb;
+        let x = st.order[rng.random_range(0..n)];
+        let want = rng.random_range(2..=size.max(2)).min(n - 4);
+        let mut ruin = vec![x];
+        for e in &nb[x] {
+            if ruin.len() >= want {
+                break;
+            }
+            ruin.push(e.region);
+        }
+        for &r in &ruin {
+            let (p, q) = (st.pred(r), st.succ(r));
+            self.paths.clear();
+            self.paths.push(Path::tour(st.pos[q], st.pos[p], false));
+            let gain = st.evaluate(&self.paths, &[r]);
+            st.apply(&self.paths, &[r], gain, &mut self.touched);
+            for i in 0..self.touched.len() {
+                let t = self.touched[i];
+                self.push(t);
+            }
+        }
+        // Random re-insertion order (Fisher–Yates).
+        for i in (1..ruin.len()).rev() {
+            ruin.swap(i, rng.random_range(0..=i));
+        }
+        for &r in &ruin {
+            let mut best: Option<(f64, usize)> = None;
+            for e in &nb[r] {
+                let c = e.region;
+                if !st.in_tour[c] {
+                    continue;
+                }
+                for u in [c, st.pred(c)] {
+                    if best.is_some_and(|(_, b)| b == u) {
+                        continue;
+                    }
+                    self.paths.clear();
+                    self.paths.push(Path::tour(st.pos[st.succ(u)], st.pos[u], false));
+                    self.paths.push(Path::region(r));
+                    let g = st.evaluate(&self.paths, &[]);
+                    if best.map_or(true, |(bg, _)| g > bg) {
+                        best = Some((g, u));
+                    }
+                }
+            }
+            let u = best.map_or(st.order[0], |(_, u)| u);
+            self.paths.clear();
+            self.paths.push(Path::tour(st.pos[st.succ(u)], st.pos[u], false));
+            self.paths.push(Path::region(r));
+            let g = st.evaluate(&self.paths, &[]);
+            st.apply(&self.paths, &[], g, &mut self.touched);
+            for i in 0..self.touched.len() {
+                let t = self.touched[i];
+                self.push(t);
+            }
         }
     }
 }

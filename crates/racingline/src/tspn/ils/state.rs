@@ -15,12 +15,25 @@
 use crate::tpp::{Constrict, Tour};
 use std::collections::VecDeque;
 
-/// A path of the current tour: positions `from ..= to` walked forward (cyclically), reversed if `rev`.
+/// A path of the current tour: positions `from ..= to` walked forward (cyclically), reversed if `rev`;
+/// or (`one`) a single region that is not in the tour now (re-insertion of a removed region).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub(crate) struct Path {
     pub from: usize,
     pub to: usize,
     pub rev: bool,
+    pub one: Option<usize>,
+}
+
+impl Path {
+    /// Positions `from ..= to` of the tour, forward or reversed.
+    pub fn tour(from: usize, to: usize, rev: bool) -> Self {
+        Path { from, to, rev, one: None }
+    }
+    /// The region `r`, not in the tour now.
+    pub fn region(r: usize) -> Self {
+        Path { from: 0, to: 0, rev: false, one: Some(r) }
+    }
 }
 
 /// The search state: order, positions, a placement per region and the tracked cost.
@@ -31,6 +44,8 @@ pub(crate) struct State<'a, C: Constrict> {
     pub pos: Vec<usize>,
     /// `place[r]`: the placement of region `r` (indexed by region, so reversals move no placement).
     pub place: Vec<C::Place>,
+    /// Whether a region is in the tour (all are, except during a ruin-and-recreate kick).
+    pub in_tour: Vec<bool>,
     pub cost: f64,
     pub mu: f64,
     /// A settled region queues its neighbours when it moved by more than this (length unit).
@@ -73,6 +88,7 @@ impl<'a, C: Constrict> State<'a, C> {
             order: tour.order.clone(),
             pos,
             place,
+            in_tour: vec![true; step.len()],
             cost,
             mu,
             settle_tol: mu,
@@ -104,6 +120,8 @@ impl<'a, C: Constrict> State<'a, C> {
         self.order.clone_from(&o.order);
         self.pos.clone_from(&o.pos);
         self.place.clone_from(&o.place);
+        self.in_tour.clone_from(&o.in_tour);
+        self.n = o.n;
         self.cost = o.cost;
     }
 
@@ -131,18 +149,33 @@ impl<'a, C: Constrict> State<'a, C> {
     }
 
     fn path_len(&self, p: &Path) -> usize {
+        if p.one.is_some() {
+            return 1;
+        }
         (p.to + self.n - p.from) % self.n + 1
     }
     /// Region at index `k` of path `p`.
     #[inline]
     fn path_at(&self, p: &Path, k: usize) -> usize {
+        if let Some(r) = p.one {
+            return r;
+        }
         let i = if p.rev { (p.to + self.n - k) % self.n } else { (p.from + k) % self.n };
         self.order[i]
     }
 
-    /// Evaluates the move `paths` (a cyclic concatenation covering the tour once): returns the gain
-    /// (positive = shorter) with the re-constricted placements kept for [`State::apply`].
-    pub fn evaluate(&mut self, paths: &[Path]) -> f64 {
+    /// The tour edges of `r` (in the tour), the one to its predecessor only if that is not marked.
+    #[inline]
+    fn old_edges(&self, r: usize) -> f64 {
+        let p = self.pred(r);
+        let back = if self.mark[p] != self.epoch { self.edge(p, r) } else { 0.0 };
+        self.edge(r, self.succ(r)) + back
+    }
+
+    /// Evaluates the move `paths` (a cyclic concatenation covering the tour once, except the regions in
+    /// `removed`, which leave it): returns the gain (positive = shorter) with the re-constricted
+    /// placements kept for [`State::apply`].
+    pub fn evaluate(&mut self, paths: &[Path], removed: &[usize]) -> f64 {
         self.evaluations += 1;
         let w = self.window;
         self.seq.clear();
@@ -180,17 +213,19 @@ impl<'a, C: Constrict> State<'a, C> {
                 self.mark[self.seq[i]] = self.epoch;
             }
         }
-        // Old cost of the edges incident to the inner regions, each counted once.
+        for &r in removed {
+            self.mark[r] = self.epoch;
+        }
+        // Old cost of the edges incident to the inner (and removed) regions now in the tour, each once.
         let mut old = 0.0;
         for i in 0..m {
-            if self.seq_inner[i] {
-                let r = self.seq[i];
-                old += self.edge(r, self.succ(r));
-                let p = self.pred(r);
-                if self.mark[p] != self.epoch {
-                    old += self.edge(p, r);
-                }
+            let r = self.seq[i];
+            if self.seq_inner[i] && self.in_tour[r] {
+                old += self.old_edges(r);
             }
+        }
+        for &r in removed {
+            old += self.old_edges(r);
         }
         self.seq_place.clear();
         for i in 0..m {
@@ -237,7 +272,7 @@ impl<'a, C: Constrict> State<'a, C> {
 
     /// Applies the last evaluated move (`paths` must be the ones evaluated, `gain` its result), then
     /// propagates with a local mRBA. Returns the regions that were re-constricted (for don't-look bits).
-    pub fn apply(&mut self, paths: &[Path], gain: f64, touched: &mut Vec<usize>) {
+    pub fn apply(&mut self, paths: &[Path], removed: &[usize], gain: f64, touched: &mut Vec<usize>) {
         self.new_order.clear();
         for p in paths {
             let len = self.path_len(p);
@@ -246,8 +281,16 @@ impl<'a, C: Constrict> State<'a, C> {
                 self.new_order.push(r);
             }
         }
-        debug_assert_eq!(self.new_order.len(), self.n);
+        for &r in removed {
+            self.in_tour[r] = false;
+        }
+        for p in paths {
+            if let Some(r) = p.one {
+                self.in_tour[r] = true;
+            }
+        }
         std::mem::swap(&mut self.order, &mut self.new_order);
+        self.n = self.order.len();
         for (i, &r) in self.order.iter().enumerate() {
             self.pos[r] = i;
         }

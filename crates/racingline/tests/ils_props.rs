@@ -1,0 +1,80 @@
+//! Property tests of `racingline` (issue 7): the iterated local search returns feasible permutations and is
+//! never worse than its CIH start; exact SOCP placement is feasible and never longer than RBA's.
+
+use proptest::prelude::*;
+use racingline::geometry::{Disk, Ellipse, PointRegion, Region, Shape};
+use racingline::tpp::socp::{rba_placement, socp_placement, SocpStatus};
+use racingline::tspn::{solve, verify_tour, Algorithm, SolveSettings};
+
+fn region() -> impl Strategy<Value = Shape> {
+    prop_oneof![
+        (0.0..100.0f64, 0.0..100.0f64, 0.5..12.0f64).prop_map(|(x, y, r)| Shape::Disk(Disk::new(x, y, r))),
+        (0.0..100.0f64, 0.0..100.0f64, 0.5..12.0f64, 0.5..12.0f64, -3.2..3.2f64)
+            .prop_map(|(x, y, a, b, t)| Shape::Ellipse(Ellipse::rotated(x, y, a, b, t))),
+        (0.0..100.0f64, 0.0..100.0f64).prop_map(|(x, y)| Shape::Point(PointRegion::new_2d(x, y))),
+    ]
+}
+
+fn config() -> ProptestConfig {
+    ProptestConfig { cases: 32, failure_persistence: None, ..ProptestConfig::default() }
+}
+
+proptest! {
+    #![proptest_config(config())]
+
+    #[test]
+    fn racingline_is_feasible_and_never_worse_than_cih(regions in prop::collection::vec(region(), 1..40), seed in 0u64..4) {
+        let ils = SolveSettings { algorithm: "racingline".parse().unwrap(), seed, ..Default::default() };
+        let r = solve(&regions, &ils).unwrap();
+        if let Err(e) = verify_tour(&regions, &r.order, &r.points, r.length) {
+            return Err(TestCaseError::fail(e));
+        }
+        // The CIH start of thread 0 (same seed, same settings): racingline's result is never longer.
+        let cih = SolveSettings { algorithm: "cih".parse().unwrap(), seed, ..Default::default() };
+        let c = solve(&regions, &cih).unwrap();
+        prop_assert!(r.length <= c.length * (1.0 + 1e-9) + 1e-12, "racingline {} > cih {}", r.length, c.length);
+    }
+
+    #[test]
+    fn socp_placement_is_feasible_and_no_longer_than_rba(regions in prop::collection::vec(region(), 2..30)) {
+        let order: Vec<usize> = (0..regions.len()).collect();
+        let exact = socp_placement(&regions, &order).expect("all regions are convex");
+        prop_assert_ne!(exact.status, SocpStatus::Failed);
+        if let Err(e) = verify_tour(&regions, &order, &exact.points, exact.length) {
+            return Err(TestCaseError::fail(e));
+        }
+        let (_, rba) = rba_placement(&regions, &order);
+        prop_assert!(exact.length <= rba * (1.0 + 1e-6), "socp {} > rba {}", exact.length, rba);
+    }
+}
+
+#[test]
+fn racingline_is_the_default_and_deterministic() {
+    let d: Algorithm = racingline::tspn::DEFAULT_ALGORITHM.parse().unwrap();
+    assert_eq!(d.to_string(), "racingline");
+    assert_eq!("cih+ils".parse::<Algorithm>().unwrap().to_string(), "racingline");
+    for name in ["cih+2impr", "cih+c3opt", "tsp-tpp+3impr", "rand+ils"] {
+        assert_eq!(name.parse::<Algorithm>().unwrap().to_string(), name);
+    }
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../benchmarks/instances/mennell");
+    let inst = racingline::io::read_instance(&root.join("concentricCircles1.cetsp")).unwrap();
+    let s = SolveSettings { seed: 3, ..Default::default() };
+    let a = solve(&inst.regions, &s).unwrap();
+    let b = solve(&inst.regions, &s).unwrap();
+    assert_eq!(a.order, b.order);
+    assert_eq!(a.length, b.length);
+    // Best known 53.158 (Lei & Hao 2024; optimal, Gutow & Choset 2024).
+    assert!(a.length <= 53.158 * 1.0001, "{}", a.length);
+}
+
+#[test]
+fn gentilini_16_1_reaches_the_optimum() {
+    // The instance where the CIH tour is a local optimum of C3-Opt (cih+c3opt ends 3.97 % above).
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../benchmarks/instances/gentilini");
+    let optima = racingline::io::read_gentilini_optima(&root.join("optima.csv")).unwrap();
+    let opt = optima["tspn2DE16_1"].optimal_length;
+    let inst = racingline::io::read_instance(&root.join("tspn2DE16_1.dat")).unwrap();
+    let r = solve(&inst.regions, &SolveSettings::default()).unwrap();
+    assert!(r.length <= opt * (1.0 + 1e-4), "{} vs optimum {}", r.length, opt);
+    let _ = inst.regions[0].center();
+}

@@ -16,12 +16,12 @@ from __future__ import annotations
 import math
 import statistics
 import time
-from dataclasses import dataclass
 from typing import Any, Dict, List, Optional, Sequence
 
 import numpy as np
 
 from . import _core
+from .tspn import TspnResult
 
 #: The peers this module runs (names as in ``--algorithms``).
 PEERS = ("lkh+socp",)
@@ -33,27 +33,6 @@ LKH_RUNS = 10
 def is_peer(name: str) -> bool:
     """Whether ``name`` is a peer run here (not a core algorithm)."""
     return name.strip().lower() in PEERS
-
-
-@dataclass
-class PeerResult:
-    """A peer's tour, with the attributes of :class:`racingline.tspn.TspnResult` that the bench reads."""
-
-    order: np.ndarray
-    points: np.ndarray
-    length: float
-    seconds: float
-    status: str
-    algorithm: str
-
-    @property
-    def interrupted(self) -> bool:
-        return self.status == "interrupted"
-
-    def verify(self, regions: Any) -> Optional[str]:
-        """The independent feasibility check (the one every core tour passes)."""
-        return _core.verify_tour(regions, [int(i) for i in self.order], np.asarray(self.points).tolist(),
-                                 float(self.length))
 
 
 def _import_elkai() -> Any:
@@ -82,7 +61,7 @@ def lkh_order(centres: np.ndarray, runs: int = LKH_RUNS) -> List[int]:
     return order
 
 
-def solve_lkh_socp(regions: Any, runs: int = LKH_RUNS) -> PeerResult:
+def solve_lkh_socp(regions: Any, runs: int = LKH_RUNS) -> TspnResult:
     """The ``lkh+socp`` peer on ``regions`` (serde dicts or a JSON array)."""
     t0 = time.perf_counter()
     centres = np.asarray(_core.region_centres(regions), dtype=float)
@@ -90,12 +69,12 @@ def solve_lkh_socp(regions: Any, runs: int = LKH_RUNS) -> PeerResult:
     placed = _core.socp_placement(regions, order)
     if placed is None or placed["status"] == "failed":
         placed = _core.rba_placement(regions, order)
-    return PeerResult(order=np.asarray(order, dtype=np.intp), points=np.asarray(placed["points"]),
+    return TspnResult(order=np.asarray(order, dtype=np.intp), points=np.asarray(placed["points"]),
                       length=float(placed["length"]), seconds=time.perf_counter() - t0, status="converged",
                       algorithm="lkh+socp")
 
 
-def solve_peer(name: str, regions: Any) -> PeerResult:
+def solve_peer(name: str, regions: Any) -> TspnResult:
     """Runs the peer ``name`` (one of :data:`PEERS`)."""
     if name.strip().lower() == "lkh+socp":
         return solve_lkh_socp(regions)

@@ -192,13 +192,17 @@ pub fn neighbour_lists<R: Region + Sync>(regions: &[R], k: usize) -> NeighbourLi
         scored.sort_by(|a, b| a.0.total_cmp(&b.0));
         // Exact-ish distance for the most promising candidates.
         let take = scored.len().min(pool.max(2 * k));
-        let mut nb: Vec<Neighbour> = scored[..take]
+        // Ties (overlapping regions are all at distance 0) go to the nearer centre.
+        let mut nb: Vec<(Neighbour, f64)> = scored[..take]
             .iter()
-            .map(|&(_, j)| Neighbour { region: j, dist: region_distance(&regions[i], &regions[j]) })
+            .map(|&(_, j)| {
+                let d = region_distance(&regions[i], &regions[j]);
+                (Neighbour { region: j, dist: d }, (centres[j] - centres[i]).norm())
+            })
             .collect();
-        nb.sort_by(|a, b| a.dist.total_cmp(&b.dist).then(a.region.cmp(&b.region)));
+        nb.sort_by(|a, b| a.0.dist.total_cmp(&b.0.dist).then(a.1.total_cmp(&b.1)).then(a.0.region.cmp(&b.0.region)));
         nb.truncate(k);
-        lists.push(nb);
+        lists.push(nb.into_iter().map(|x| x.0).collect());
     }
     lists
 }

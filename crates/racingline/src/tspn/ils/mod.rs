@@ -70,6 +70,14 @@ pub struct IlsSettings {
     pub max_kicks: usize,
     /// A move is applied when it shortens the tour by more than this (length unit).
     pub min_gain: f64,
+    /// Overlap exploitation: regions that the tour passes through anyway leave the searched tour
+    /// (attached to the edge through them) and come back when no edge covers them any more. Off by
+    /// default: measured at 10 s it helps team3_300 (4.95 % -> 0.2-0.9 % above the best known) but the
+    /// coverage churn (the moves do not see which attached regions they uncover) slows the kicks 10x and
+    /// costs bubbles9 (3.5-5.6 % -> 12-18 %) and bonus1000 (2.4 % -> 5.8 %).
+    pub overlap: bool,
+    /// An edge covers a region when its detour through the region is at most this (length unit).
+    pub cover_tol: f64,
 }
 
 impl IlsSettings {
@@ -91,6 +99,8 @@ impl IlsSettings {
             stagnation_timed: (100 * n).max(1000),
             max_kicks: usize::MAX,
             min_gain: 1e-5 * scale,
+            overlap: false,
+            cover_tol: 1e-6 * scale,
         }
     }
 }
@@ -108,6 +118,10 @@ pub struct IlsStats {
     pub evaluations: usize,
     /// Point constrictions.
     pub constrictions: usize,
+    /// Regions attached to a covering edge, and re-inserted, by the overlap exploitation.
+    pub stripped: usize,
+    /// See `stripped`.
+    pub reinserted: usize,
     /// Whether the budget ended the run (otherwise the stagnation rule or `max_kicks`).
     pub timed_out: bool,
 }
@@ -134,6 +148,7 @@ pub fn ils_single<C: Constrict>(
         st.settle_tol = s.settle_tol;
         st.settle_base = s.settle_base;
         st.settle_per = s.settle_per;
+        st.cover_tol = s.cover_tol;
         st
     };
     let mut cur = new_state();
@@ -141,7 +156,7 @@ pub fn ils_single<C: Constrict>(
     for i in 0..n {
         ls.push(cur.order[i]);
     }
-    let completed = ls.run(&mut cur, budget);
+    let completed = ls.descend(&mut cur, budget, s.overlap);
     cur.recompute_cost();
     let mut best = new_state();
     if cur.cost < best.cost {
@@ -160,9 +175,15 @@ pub fn ils_single<C: Constrict>(
         if s.ruin > 0 && (s.kick_segment == 0 || rng.random_bool(0.5)) {
             ls.ruin_recreate(&mut cur, &mut rng, s.ruin);
         } else {
-            ls.kick(&mut cur, &mut rng, s.kick_segment);
+            // Segments of the same geometric reach when attached regions are out of the tour.
+            let len = (s.kick_segment * cur.n).div_ceil(n).max(3);
+            ls.kick(&mut cur, &mut rng, len);
         }
-        let done = ls.run(&mut cur, budget);
+        let done = ls.descend(&mut cur, budget, s.overlap);
+        if !done {
+            stats.timed_out = true;
+            break;
+        }
         if cur.cost < best.cost - s.min_gain {
             cur.recompute_cost();
         }
@@ -175,14 +196,14 @@ pub fn ils_single<C: Constrict>(
             cur.copy_from(&best);
             since += 1;
         }
-        if !done {
-            stats.timed_out = true;
-            break;
-        }
     }
     stats.moves = ls.moves;
+    stats.stripped = ls.stripped;
+    stats.reinserted = ls.reinserted;
     stats.evaluations = cur.evaluations + best.evaluations;
     stats.constrictions = cur.constrictions + best.constrictions;
+    ls.reinsert_all(&mut best);
+    best.recompute_cost();
     let tour = best.tour();
     // The start is never beaten by a worse tour (the bookkeeping is exact up to rounding; check anyway).
     if tour.cost(step) <= start.cost(step) {
@@ -225,6 +246,8 @@ where
         total.kicks += st.kicks;
         total.improving_kicks += st.improving_kicks;
         total.moves += st.moves;
+        total.stripped += st.stripped;
+        total.reinserted += st.reinserted;
         total.evaluations += st.evaluations;
         total.constrictions += st.constrictions;
         total.timed_out |= st.timed_out;

@@ -23,6 +23,11 @@ pub(crate) struct LocalSearch<'n> {
     paths: Vec<Path>,
     /// Moves applied.
     pub moves: usize,
+    /// Rounds of local search, strip and repair in [`LocalSearch::descend`].
+    pub rounds: usize,
+    /// Regions stripped (attached) and re-inserted by the overlap exploitation.
+    pub stripped: usize,
+    pub reinserted: usize,
 }
 
 impl<'n> LocalSearch<'n> {
@@ -38,6 +43,9 @@ impl<'n> LocalSearch<'n> {
             touched: Vec::new(),
             paths: Vec::with_capacity(4),
             moves: 0,
+            stripped: 0,
+            reinserted: 0,
+            rounds: 4,
         }
     }
 
@@ -62,6 +70,9 @@ impl<'n> LocalSearch<'n> {
         let mut polls = 0u32;
         while let Some(a) = self.queue.pop_front() {
             self.queued[a] = false;
+            if !st.in_tour[a] {
+                continue;
+            }
             polls += 1;
             if polls % 64 == 0 && budget.expired() {
                 return false;
@@ -105,6 +116,9 @@ impl<'n> LocalSearch<'n> {
                     break;
                 }
                 let c = e.region;
+                if !st.in_tour[c] {
+                    continue;
+                }
                 let d = if fwd { st.succ(c) } else { st.pred(c) };
                 if c == b || d == a {
                     continue;
@@ -153,7 +167,7 @@ impl<'n> LocalSearch<'n> {
                             break;
                         }
                         let c = e.region;
-                        if in_seg(st, c) {
+                        if !st.in_tour[c] || in_seg(st, c) {
                             continue;
                         }
                         // Insert between (c, succ c) with x next to c, or between (pred c, c).
@@ -231,7 +245,9 @@ impl<'n> LocalSearch<'n> {
             if ruin.len() >= want {
                 break;
             }
-            ruin.push(e.region);
+            if st.in_tour[e.region] {
+                ruin.push(e.region);
+            }
         }
         for &r in &ruin {
             let (p, q) = (st.pred(r), st.succ(r));
@@ -249,35 +265,162 @@ impl<'n> LocalSearch<'n> {
             ruin.swap(i, rng.random_range(0..=i));
         }
         for &r in &ruin {
-            let mut best: Option<(f64, usize)> = None;
-            for e in &nb[r] {
-                let c = e.region;
-                if !st.in_tour[c] {
+            self.insert_best(st, r, None);
+        }
+    }
+
+    /// Inserts region `r` (not in the tour) at the best of the edges next to its neighbours in the tour
+    /// (and `hint`'s edge), evaluated with local re-constriction; the touched regions are queued.
+    fn insert_best<C: Constrict>(&mut self, st: &mut State<'_, C>, r: usize, hint: Option<usize>) {
+        let nb = self.nb;
+        let mut best: Option<(f64, usize)> = None;
+        let hint = hint.filter(|&u| st.in_tour[u]).into_iter();
+        let cands = hint.chain(nb[r].iter().map(|e| e.region).filter(|&c| st.in_tour[c]));
+        let mut cands: Vec<usize> = cands.collect();
+        if cands.is_empty() {
+            // Every neighbour is out of the tour: try every tour edge.
+            cands.extend_from_slice(&st.order);
+        }
+        for c in cands {
+            for u in [c, st.pred(c)] {
+                if best.is_some_and(|(_, b)| b == u) {
                     continue;
                 }
-                for u in [c, st.pred(c)] {
-                    if best.is_some_and(|(_, b)| b == u) {
-                        continue;
-                    }
-                    self.paths.clear();
-                    self.paths.push(Path::tour(st.pos[st.succ(u)], st.pos[u], false));
-                    self.paths.push(Path::region(r));
-                    let g = st.evaluate(&self.paths, &[]);
-                    if best.map_or(true, |(bg, _)| g > bg) {
-                        best = Some((g, u));
-                    }
+                self.paths.clear();
+                self.paths.push(Path::tour(st.pos[st.succ(u)], st.pos[u], false));
+                self.paths.push(Path::region(r));
+                let g = st.evaluate(&self.paths, &[]);
+                if best.map_or(true, |(bg, _)| g > bg) {
+                    best = Some((g, u));
                 }
             }
-            let u = best.map_or(st.order[0], |(_, u)| u);
+        }
+        let u = best.map_or(st.order[0], |(_, u)| u);
+        self.paths.clear();
+        self.paths.push(Path::tour(st.pos[st.succ(u)], st.pos[u], false));
+        self.paths.push(Path::region(r));
+        let g = st.evaluate(&self.paths, &[]);
+        st.apply(&self.paths, &[], g, &mut self.touched);
+        for i in 0..self.touched.len() {
+            let t = self.touched[i];
+            self.push(t);
+        }
+    }
+
+    /// Overlap exploitation, step 1: every tour region that the segment between its two neighbours
+    /// passes through leaves the tour and becomes *attached* (it is visited at no cost). The search then
+    /// moves only the regions that shape the tour. Returns whether any region left.
+    pub fn strip<C: Constrict>(&mut self, st: &mut State<'_, C>) -> bool {
+        let snapshot = st.order.clone();
+        let mut any = false;
+        for r in snapshot {
+            if st.n <= 5 {
+                break;
+            }
+            let (p, q) = (st.pred(r), st.succ(r));
+            st.in_tour[r] = false;
+            // The edge (p, q) as it would be after the removal, with the current points.
+            let (a, b) = (&st.place[p], &st.place[q]);
+            let cand = st.step.constrict(r, a, b, &st.place[r], st.mu);
+            st.constrictions += 1;
+            let detour = st.step.cost(a, &cand) + st.step.cost(&cand, b) - st.step.cost(a, b);
+            st.in_tour[r] = true;
+            if detour > st.cover_tol {
+                continue;
+            }
             self.paths.clear();
-            self.paths.push(Path::tour(st.pos[st.succ(u)], st.pos[u], false));
-            self.paths.push(Path::region(r));
-            let g = st.evaluate(&self.paths, &[]);
-            st.apply(&self.paths, &[], g, &mut self.touched);
+            self.paths.push(Path::tour(st.pos[q], st.pos[p], false));
+            let gain = st.evaluate(&self.paths, &[r]);
+            st.apply(&self.paths, &[r], gain, &mut self.touched);
+            st.place[r] = cand;
+            st.cover[r] = p;
+            any = true;
+            self.stripped += 1;
             for i in 0..self.touched.len() {
                 let t = self.touched[i];
                 self.push(t);
             }
         }
+        any
+    }
+
+    /// Overlap exploitation, step 2: every attached region that no tour edge near it passes through any
+    /// more is inserted back (at its best edge). Returns whether any was inserted. On return every attached
+    /// region is covered by an edge.
+    pub fn repair<C: Constrict>(&mut self, st: &mut State<'_, C>) -> bool {
+        let nb = self.nb;
+        let mut inserted = false;
+        loop {
+            let mut changed = false;
+            for r in 0..st.in_tour.len() {
+                if st.in_tour[r] {
+                    continue;
+                }
+                let u = st.cover[r];
+                if st.in_tour[u] && st.edge_covers(r, u) {
+                    continue;
+                }
+                let mut found = false;
+                for e in &nb[r] {
+                    let c = e.region;
+                    if !st.in_tour[c] {
+                        continue;
+                    }
+                    let pc = st.pred(c);
+                    if st.edge_covers(r, c) {
+                        st.cover[r] = c;
+                        found = true;
+                        break;
+                    }
+                    if st.edge_covers(r, pc) {
+                        st.cover[r] = pc;
+                        found = true;
+                        break;
+                    }
+                }
+                if !found {
+                    self.insert_best(st, r, Some(u));
+                    self.reinserted += 1;
+                    changed = true;
+                    inserted = true;
+                }
+            }
+            if !changed {
+                break;
+            }
+        }
+        inserted
+    }
+
+    /// Puts every attached region back into the tour (at its covering edge, at no cost up to the
+    /// tolerance), so the tour visits every region again.
+    pub fn reinsert_all<C: Constrict>(&mut self, st: &mut State<'_, C>) {
+        for r in 0..st.in_tour.len() {
+            if !st.in_tour[r] {
+                let hint = st.cover[r];
+                self.insert_best(st, r, Some(hint));
+            }
+        }
+        self.clear();
+    }
+
+    /// The local search with overlap exploitation: run to a local optimum, strip the regions the tour
+    /// passes through anyway, repair coverage, and repeat while that changes the tour (at most 4 rounds).
+    /// On a true return every region is in the tour or covered. False when the budget ran out.
+    pub fn descend<C: Constrict>(&mut self, st: &mut State<'_, C>, budget: &Budget, overlap: bool) -> bool {
+        if !overlap {
+            return self.run(st, budget);
+        }
+        for _ in 0..self.rounds {
+            if !self.run(st, budget) {
+                return false;
+            }
+            let stripped = self.strip(st);
+            let inserted = self.repair(st);
+            if !stripped && !inserted {
+                break;
+            }
+        }
+        true
     }
 }

@@ -44,8 +44,14 @@ pub(crate) struct State<'a, C: Constrict> {
     pub pos: Vec<usize>,
     /// `place[r]`: the placement of region `r` (indexed by region, so reversals move no placement).
     pub place: Vec<C::Place>,
-    /// Whether a region is in the tour (all are, except during a ruin-and-recreate kick).
+    /// Whether a region is in the tour. A region out of it is either being re-inserted (ruin and
+    /// recreate) or *attached*: a tour edge passes through it, so it is visited at no cost.
     pub in_tour: Vec<bool>,
+    /// For an attached region `r`: the tour region `u` whose edge `(u, succ u)` passed through it when last
+    /// checked.
+    pub cover: Vec<usize>,
+    /// An edge passes through a region when the detour through the region's best point is at most this.
+    pub cover_tol: f64,
     pub cost: f64,
     pub mu: f64,
     /// A settled region queues its neighbours when it moved by more than this (length unit).
@@ -89,6 +95,8 @@ impl<'a, C: Constrict> State<'a, C> {
             pos,
             place,
             in_tour: vec![true; step.len()],
+            cover: vec![0; step.len()],
+            cover_tol: 0.0,
             cost,
             mu,
             settle_tol: mu,
@@ -121,6 +129,7 @@ impl<'a, C: Constrict> State<'a, C> {
         self.pos.clone_from(&o.pos);
         self.place.clone_from(&o.place);
         self.in_tour.clone_from(&o.in_tour);
+        self.cover.clone_from(&o.cover);
         self.n = o.n;
         self.cost = o.cost;
     }
@@ -304,6 +313,22 @@ impl<'a, C: Constrict> State<'a, C> {
         }
         self.cost -= gain;
         self.settle(touched);
+    }
+
+    /// Whether the edge `(u, succ u)` passes through region `r` (not in the tour); if so `r`'s placement
+    /// becomes its best point on that edge.
+    pub fn edge_covers(&mut self, r: usize, u: usize) -> bool {
+        let v = self.succ(u);
+        let (a, b) = (&self.place[u], &self.place[v]);
+        let cand = self.step.constrict(r, a, b, &self.place[r], self.mu);
+        self.constrictions += 1;
+        let detour = self.step.cost(a, &cand) + self.step.cost(&cand, b) - self.step.cost(a, b);
+        if detour <= self.cover_tol {
+            self.place[r] = cand;
+            true
+        } else {
+            false
+        }
     }
 
     /// Local mRBA from `start`: constrict each listed region between its neighbours; a region whose

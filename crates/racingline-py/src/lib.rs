@@ -5,6 +5,7 @@ use pyo3::prelude::*;
 mod conversions;
 mod errors;
 mod io;
+mod robot;
 mod tpp;
 mod tspn;
 
@@ -16,5 +17,6 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     tspn::register(m)?;
     tpp::register(m)?;
     io::register(m)?;
+    robot::register(m)?;
     Ok(())
 }

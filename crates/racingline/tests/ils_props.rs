@@ -2,7 +2,7 @@
 //! never worse than its CIH start; exact SOCP placement is feasible and never longer than RBA's.
 
 use proptest::prelude::*;
-use racingline::geometry::{Disk, Ellipse, PointRegion, Region, Shape};
+use racingline::geometry::{BoxRegion, Disk, Ellipse, Ellipsoid, PointRegion, Polygon, Region, Rotation, Shape, Sphere};
 use racingline::tpp::socp::{rba_placement, socp_placement, SocpStatus};
 use racingline::tspn::{solve, verify_tour, Algorithm, SolveSettings};
 
@@ -13,6 +13,37 @@ fn region() -> impl Strategy<Value = Shape> {
             .prop_map(|(x, y, a, b, t)| Shape::Ellipse(Ellipse::rotated(x, y, a, b, t))),
         (0.0..100.0f64, 0.0..100.0f64).prop_map(|(x, y)| Shape::Point(PointRegion::new_2d(x, y))),
     ]
+}
+
+/// Convex regions of every kind with an SOCP form, in 3-D (planar ones in z = 0) or all planar.
+fn convex_region(planar: bool) -> BoxedStrategy<Shape> {
+    let flat = prop_oneof![
+        region(),
+        (0.0..100.0f64, 0.0..100.0f64, 1.0..10.0f64, 3usize..7).prop_map(|(x, y, r, k)| {
+            let v = (0..k)
+                .map(|i| {
+                    let t = std::f64::consts::TAU * i as f64 / k as f64;
+                    [x + r * t.cos(), y + r * t.sin()]
+                })
+                .collect();
+            Shape::Polygon(Polygon::new(v))
+        }),
+    ];
+    if planar {
+        return flat.boxed();
+    }
+    prop_oneof![
+        flat,
+        (0.0..100.0f64, 0.0..100.0f64, -20.0..20.0f64, 0.5..10.0f64)
+            .prop_map(|(x, y, z, r)| Shape::Sphere(Sphere::new(x, y, z, r))),
+        (0.0..100.0f64, 0.0..100.0f64, -20.0..20.0f64, 0.5..10.0f64, 0.5..10.0f64, 0.5..10.0f64)
+            .prop_map(|(x, y, z, a, b, c)| Shape::Box(BoxRegion::new([x, y, z], [x + a, y + b, z + c]))),
+        (0.0..100.0f64, 0.0..100.0f64, -20.0..20.0f64, 0.5..10.0f64, 0.5..10.0f64, -3.0..3.0f64)
+            .prop_map(|(x, y, z, a, b, t)| {
+                Shape::Ellipsoid(Ellipsoid::rotated([x, y, z], [a, b, 0.5 * (a + b)], Rotation::rpy(t, 0.3 * t, -t)))
+            }),
+    ]
+    .boxed()
 }
 
 fn config() -> ProptestConfig {
@@ -36,7 +67,9 @@ proptest! {
     }
 
     #[test]
-    fn socp_placement_is_feasible_and_no_longer_than_rba(regions in prop::collection::vec(region(), 2..30)) {
+    fn socp_placement_is_feasible_and_no_longer_than_rba(
+        regions in prop::bool::ANY.prop_flat_map(|planar| prop::collection::vec(convex_region(planar), 2..30))
+    ) {
         let order: Vec<usize> = (0..regions.len()).collect();
         let exact = socp_placement(&regions, &order).expect("all regions are convex");
         prop_assert_ne!(exact.status, SocpStatus::Failed);

@@ -8,13 +8,30 @@
 //! Points are 3-D ([`Point`]); a 2-D instance lives in the plane z = 0 and reports `dim() == 2`.
 //! All lengths are in the instance's unit (metres for robot cells).
 
+mod arc;
+mod box_region;
+mod contour;
+mod curve;
 mod disk;
 mod ellipse;
+mod ellipsoid;
+pub mod frame;
+pub(crate) mod minimise;
+mod planar;
 mod point;
+mod polygon;
+mod sphere;
 
+pub use box_region::BoxRegion;
+pub use contour::{Contour, Curve};
 pub use disk::Disk;
 pub use ellipse::Ellipse;
+pub use ellipsoid::Ellipsoid;
+pub use frame::{Frame, Rotation, RotationSpec};
+pub use planar::{PlaneRegion, Planar};
 pub use point::PointRegion;
+pub use polygon::Polygon;
+pub use sphere::Sphere;
 
 use serde::{Deserialize, Serialize};
 
@@ -76,9 +93,10 @@ pub trait Region {
     /// closed-contour region, around the contour). `None` for regions without a 1-D boundary (volumes).
     fn boundary_point(&self, t: f64) -> Option<Point>;
     /// Point constriction, the step of the Rubber-Band Algorithm: a point `p` of the region that minimises
-    /// `|a - p| + |p - b|`. `current` is the point the region has now (a warm start and a tie-breaker:
-    /// among equally good points the one nearest `current` is preferred); `mu` is the placement accuracy
-    /// (length unit). The result is never worse than `current` by more than the accuracy.
+    /// `|a - p| + |p - b|`. `current` is the point the region has now (a warm start; when the segment
+    /// a–b crosses the region every chord point is optimal and the chord's midpoint is returned, see
+    /// DEVELOPERS.md); `mu` is the placement accuracy (length unit). The result is never worse than
+    /// `current` by more than the accuracy.
     fn constrict(&self, a: &Point, b: &Point, current: &Point, mu: f64) -> Point;
     /// Checks the parameters (finite, positive sizes...).
     fn validate(&self) -> crate::Result<()>;
@@ -97,6 +115,19 @@ pub enum Shape {
     Disk(Disk),
     /// A single point (a radius-0 region, e.g. a depot).
     Point(PointRegion),
+    /// A filled convex polygon in the plane z = 0 (either orientation; stored counter-clockwise).
+    Polygon(Polygon),
+    /// A closed curve — polyline, circle, rounded rectangle or stadium — entered at any of its points (a
+    /// closed-contour task); in z = 0 or placed in 3-D by a frame.
+    Contour(Contour),
+    /// A solid sphere in 3-D.
+    Sphere(Sphere),
+    /// A solid axis-aligned box in 3-D, given by its min and max corners.
+    Box(BoxRegion),
+    /// A solid ellipsoid in 3-D, optionally rotated.
+    Ellipsoid(Ellipsoid),
+    /// A planar region (ellipse, disk or polygon) in the local x-y plane of a frame in 3-D.
+    Planar(Planar),
 }
 
 macro_rules! dispatch {
@@ -105,6 +136,12 @@ macro_rules! dispatch {
             Shape::Ellipse($r) => $e,
             Shape::Disk($r) => $e,
             Shape::Point($r) => $e,
+            Shape::Polygon($r) => $e,
+            Shape::Contour($r) => $e,
+            Shape::Sphere($r) => $e,
+            Shape::Box($r) => $e,
+            Shape::Ellipsoid($r) => $e,
+            Shape::Planar($r) => $e,
         }
     };
 }

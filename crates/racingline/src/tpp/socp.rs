@@ -5,8 +5,10 @@
 //!
 //! `minimise Σ t_i  s.t.  ‖p_{i+1} − p_i‖ ≤ t_i,  p_i ∈ region(order_i)`,
 //!
-//! with the region constraints written as cones: a disk or sphere `‖p − c‖ ≤ r`; an ellipse
-//! `‖S⁻¹ Rᵀ (p − c)‖ ≤ 1`; a point `p = c` (zero cone); a 2-D region in a 3-D instance adds `z = 0`.
+//! with the region constraints written as cones: a disk or sphere `‖p − c‖ ≤ r`; an ellipse or
+//! ellipsoid `‖S⁻¹ Rᵀ (p − c)‖ ≤ 1`; a convex polygon one half-plane per edge and a box its bounds
+//! (nonnegative cone); a point `p = c` (zero cone); a 2-D region in a 3-D instance adds `z = 0`, a planar
+//! region in a frame its constraints in the frame's coordinates plus the plane equation.
 //! This is Mennell's SOCP formulation of the Close-Enough TSP placement step (Mennell 2009, Ch. 4).
 //! A region kind without a convex description (a closed contour) makes [`socp_placement`] return `None`:
 //! the caller keeps the RBA placement.
@@ -15,7 +17,7 @@
 //! projected onto their regions with [`Region::closest_point`], so the result passes
 //! [`crate::tspn::verify_tour`].
 
-use crate::geometry::{closed_length, Point, Region, Shape};
+use crate::geometry::{closed_length, PlaneRegion, Point, Region, Shape};
 use crate::tpp::Tour;
 use clarabel::algebra::CscMatrix;
 use clarabel::solver::{DefaultSettings, DefaultSolver, IPSolver, SolverStatus, SupportedConeT};
@@ -54,45 +56,124 @@ type Row = ([f64; 3], f64);
 enum Block {
     /// `a · p = rhs` for every row.
     Zero(Vec<Row>),
+    /// `a · p ≤ rhs` for every row.
+    Le(Vec<Row>),
     /// `‖(a_k · p − rhs_k)_k‖ ≤ r`.
     Soc(f64, Vec<Row>),
 }
 
-/// The cone description of a region relative to `origin`, or `None` for a non-convex kind.
-fn blocks(shape: &Shape, origin: &Point, dim: usize) -> Option<Vec<Block>> {
-    let planar_in_3d = dim == 3 && shape.dim() == 2;
-    let mut out = Vec::with_capacity(2);
-    match shape {
-        Shape::Disk(d) => {
-            let (cx, cy) = (d.center[0] - origin.x, d.center[1] - origin.y);
-            out.push(Block::Soc(d.radius, vec![([1.0, 0.0, 0.0], cx), ([0.0, 1.0, 0.0], cy)]));
+impl Block {
+    fn rows_mut(&mut self) -> &mut Vec<Row> {
+        match self {
+            Block::Zero(r) | Block::Le(r) | Block::Soc(_, r) => r,
         }
-        Shape::Ellipse(e) => {
-            let (c, s) = (e.angle.cos(), e.angle.sin());
-            let (cx, cy) = (e.center[0] - origin.x, e.center[1] - origin.y);
-            // Local coordinates u = Rᵀ (p − c), scaled by the semi-axes.
-            let r1 = [c / e.a, s / e.a, 0.0];
-            let r2 = [-s / e.b, c / e.b, 0.0];
-            out.push(Block::Soc(1.0, vec![(r1, r1[0] * cx + r1[1] * cy), (r2, r2[0] * cx + r2[1] * cy)]));
+    }
+}
+
+fn unit(k: usize) -> [f64; 3] {
+    let mut a = [0.0; 3];
+    a[k] = 1.0;
+    a
+}
+
+/// Rows `e_k · p − c_k` for the first `d` axes.
+fn axis_rows(c: &[f64], d: usize) -> Vec<Row> {
+    (0..d).map(|k| (unit(k), c[k])).collect()
+}
+
+/// Substitutes `u = M p + t` into rows written on `u`: `a · u − rhs = (Mᵀ a) · p − (rhs − a · t)`.
+fn substitute(blocks: &mut [Block], m: &nalgebra::Matrix3<f64>, t: &Point) {
+    for b in blocks.iter_mut() {
+        for (a, rhs) in b.rows_mut().iter_mut() {
+            let av = Point::new(a[0], a[1], a[2]);
+            let na = m.transpose() * av;
+            *rhs -= av.dot(t);
+            *a = [na.x, na.y, na.z];
         }
-        Shape::Point(p) => {
-            let rows = (0..dim)
+    }
+}
+
+/// Cone blocks of a planar region in its own plane coordinates (x, y); `None` for non-convex kinds.
+fn planar_blocks(shape: &Shape) -> Option<Vec<Block>> {
+    Some(match shape {
+        Shape::Disk(d) => vec![Block::Soc(d.radius, axis_rows(&d.center, 2))],
+        Shape::Ellipse(e) => vec![ellipse_block(e)],
+        Shape::Polygon(p) => vec![polygon_block(p)],
+        _ => return None,
+    })
+}
+
+/// `‖S⁻¹ Rᵀ (p − c)‖ ≤ 1` in the ellipse's plane.
+fn ellipse_block(e: &crate::geometry::Ellipse) -> Block {
+    let (c, s) = (e.angle.cos(), e.angle.sin());
+    let (cx, cy) = (e.center[0], e.center[1]);
+    let r1 = [c / e.a, s / e.a, 0.0];
+    let r2 = [-s / e.b, c / e.b, 0.0];
+    Block::Soc(1.0, vec![(r1, r1[0] * cx + r1[1] * cy), (r2, r2[0] * cx + r2[1] * cy)])
+}
+
+/// One half-plane `n · p ≤ n · v_i` per edge of a counter-clockwise convex polygon.
+fn polygon_block(p: &crate::geometry::Polygon) -> Block {
+    let v = p.vertices();
+    let rows = (0..v.len())
+        .map(|i| {
+            let (a, b) = (v[i], v[(i + 1) % v.len()]);
+            let n = [b[1] - a[1], a[0] - b[0], 0.0];
+            (n, n[0] * a[0] + n[1] * a[1])
+        })
+        .collect();
+    Block::Le(rows)
+}
+
+/// The cone description of a region in global coordinates, or `None` for a non-convex kind.
+fn global_blocks(shape: &Shape, dim: usize) -> Option<Vec<Block>> {
+    let mut out = match shape {
+        Shape::Point(p) => return Some(vec![Block::Zero(axis_rows(&p.at, dim))]),
+        Shape::Sphere(s) => vec![Block::Soc(s.radius, axis_rows(&s.center, 3))],
+        Shape::Box(b) => {
+            let mut rows: Vec<Row> = (0..3).map(|k| (unit(k), b.max[k])).collect();
+            rows.extend((0..3).map(|k| ([-unit(k)[0], -unit(k)[1], -unit(k)[2]], -b.min[k])));
+            vec![Block::Le(rows)]
+        }
+        Shape::Ellipsoid(e) => {
+            // u = Rᵀ (p − c) scaled by the semi-axes: rows (R_k / e_k) · p − (R_k · c) / e_k.
+            let m = e.rotation.matrix();
+            let c = Point::from(e.center);
+            let rows = (0..3)
                 .map(|k| {
-                    let mut a = [0.0; 3];
-                    a[k] = 1.0;
-                    (a, p.at[k] - origin[k])
+                    let col = m.column(k) / e.semi_axes[k];
+                    ([col[0], col[1], col[2]], col.dot(&c))
                 })
                 .collect();
-            out.push(Block::Zero(rows));
-            return Some(out);
+            vec![Block::Soc(1.0, rows)]
         }
-        #[allow(unreachable_patterns)]
-        _ => return None,
-    }
-    if planar_in_3d {
-        out.push(Block::Zero(vec![([0.0, 0.0, 1.0], -origin.z)]));
+        Shape::Planar(pl) => {
+            let inner = match &pl.region {
+                PlaneRegion::Disk(d) => Shape::Disk(d.clone()),
+                PlaneRegion::Ellipse(e) => Shape::Ellipse(e.clone()),
+                PlaneRegion::Polygon(p) => Shape::Polygon(p.clone()),
+            };
+            let mut b = planar_blocks(&inner)?;
+            // Local coordinates u = Rᵀ p − Rᵀ o; the plane is u_z = 0.
+            b.push(Block::Zero(vec![(unit(2), 0.0)]));
+            let m = pl.frame.rotation.matrix().transpose();
+            let t = -(m * pl.frame.origin());
+            substitute(&mut b, &m, &t);
+            return Some(b);
+        }
+        other => planar_blocks(other)?,
+    };
+    if dim == 3 && shape.dim() == 2 {
+        out.push(Block::Zero(vec![(unit(2), 0.0)]));
     }
     Some(out)
+}
+
+/// [`global_blocks`] relative to `origin` (better conditioned: the solver sees coordinates near 0).
+fn blocks(shape: &Shape, origin: &Point, dim: usize) -> Option<Vec<Block>> {
+    let mut b = global_blocks(shape, dim)?;
+    substitute(&mut b, &nalgebra::Matrix3::identity(), origin);
+    Some(b)
 }
 
 /// Whether every region has a convex cone description (so [`socp_placement`] applies).
@@ -147,6 +228,16 @@ pub fn socp_placement(regions: &[Shape], order: &[usize]) -> Option<SocpResult> 
                         row += 1;
                     }
                     cones.push(SupportedConeT::ZeroConeT(rows.len()));
+                }
+                Block::Le(rows) => {
+                    for (a, rhs) in rows {
+                        for k in 0..dim {
+                            put(row, p_col(i, k), a[k], &mut ri, &mut ci, &mut vi);
+                        }
+                        b.push(*rhs);
+                        row += 1;
+                    }
+                    cones.push(SupportedConeT::NonnegativeConeT(rows.len()));
                 }
                 Block::Soc(r, rows) => {
                     b.push(*r);

@@ -22,7 +22,7 @@ pub mod verify;
 pub use budget::Budget;
 pub use c3opt::{c3opt, C3OptSettings};
 pub use construct::{cih, convex_hull_order, nearest_neighbour_order, CihSettings};
-pub use ils::{ils, IlsSettings, IlsStats};
+pub use ils::{ils, IlsSettings, IlsStats, Overlap};
 pub use kopt::{k_impr, three_opt, two_opt, KOpt};
 pub use neighbours::{neighbour_lists, BoundingSpheres, Neighbour, NeighbourLists};
 pub use verify::verify_tour;

@@ -32,6 +32,17 @@ use moves::LocalSearch;
 use rand::{Rng, SeedableRng};
 use state::State;
 
+/// Where the overlap exploitation ([`IlsSettings::overlap`]) runs.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Overlap {
+    /// Nowhere: every region stays in the searched tour.
+    Off,
+    /// On every start.
+    On,
+    /// On the odd threads only: a portfolio of the two searches, the shorter tour wins.
+    OddThreads,
+}
+
 /// Settings of the iterated local search.
 #[derive(Debug, Clone, PartialEq)]
 pub struct IlsSettings {
@@ -71,11 +82,12 @@ pub struct IlsSettings {
     /// A move is applied when it shortens the tour by more than this (length unit).
     pub min_gain: f64,
     /// Overlap exploitation: regions that the tour passes through anyway leave the searched tour
-    /// (attached to the edge through them) and come back when no edge covers them any more. Off by
-    /// default: measured at 10 s it helps team3_300 (4.95 % -> 0.2-0.9 % above the best known) but the
-    /// coverage churn (the moves do not see which attached regions they uncover) slows the kicks 10x and
-    /// costs bubbles9 (3.5-5.6 % -> 12-18 %) and bonus1000 (2.4 % -> 5.8 %).
-    pub overlap: bool,
+    /// (attached to the edge through them) and come back when no edge covers them any more. Measured at
+    /// 10 s on both threads it helps team3_300 (4.95 % -> 0.2-0.9 % above the best known) but the coverage
+    /// churn (the moves do not see which attached regions they uncover) slows the kicks 10x and costs
+    /// bubbles9 (3.5-5.6 % -> 12-18 %) and bonus1000 (2.4 % -> 5.8 %); so by default it runs on the odd
+    /// threads only, a portfolio.
+    pub overlap: Overlap,
     /// An edge covers a region when its detour through the region is at most this (length unit).
     pub cover_tol: f64,
 }
@@ -99,7 +111,7 @@ impl IlsSettings {
             stagnation_timed: (100 * n).max(1000),
             max_kicks: usize::MAX,
             min_gain: 1e-5 * scale,
-            overlap: false,
+            overlap: Overlap::OddThreads,
             cover_tol: 1e-6 * scale,
         }
     }
@@ -156,7 +168,12 @@ pub fn ils_single<C: Constrict>(
     for i in 0..n {
         ls.push(cur.order[i]);
     }
-    let completed = ls.descend(&mut cur, budget, s.overlap);
+    let overlap = match s.overlap {
+        Overlap::Off => false,
+        Overlap::On => true,
+        Overlap::OddThreads => seed.wrapping_sub(s.seed) % 2 == 1,
+    };
+    let completed = ls.descend(&mut cur, budget, overlap);
     cur.recompute_cost();
     let mut best = new_state();
     if cur.cost < best.cost {
@@ -179,7 +196,7 @@ pub fn ils_single<C: Constrict>(
             let len = (s.kick_segment * cur.n).div_ceil(n).max(3);
             ls.kick(&mut cur, &mut rng, len);
         }
-        let done = ls.descend(&mut cur, budget, s.overlap);
+        let done = ls.descend(&mut cur, budget, overlap);
         if !done {
             stats.timed_out = true;
             break;

@@ -43,7 +43,7 @@ def test_json_output_schema(capsys, path):
     assert len(lines) == 1
     obj = json.loads(lines[0])
     check_solution_json(obj, path)
-    assert obj["algorithm"] == "cih+c3opt"
+    assert obj["algorithm"] == "racingline"  # the default (issue 7)
 
 
 def test_json_output_through_the_installed_script():

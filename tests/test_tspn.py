@@ -34,7 +34,7 @@ def test_every_algorithm_gives_a_feasible_tour(name, algorithm, optima):
 
 def test_default_algorithm_is_near_the_optimum(optima):
     r = solve(read_instance(GENTILINI / "tspn2DE12_2.dat"))
-    assert r.algorithm == racingline.DEFAULT_ALGORITHM == "cih+c3opt"
+    assert r.algorithm == racingline.DEFAULT_ALGORITHM == "racingline"
     assert r.length <= optima["tspn2DE12_2"] * 1.01
 
 

@@ -43,7 +43,7 @@ class _Instance(TypedDict):
 
 def solve_tspn(
     regions: _Regions,
-    algorithm: str = "cih+c3opt",
+    algorithm: str = "racingline",
     eps: Optional[float] = None,
     mu: Optional[float] = None,
     seed: int = 0,

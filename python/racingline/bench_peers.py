@@ -91,6 +91,29 @@ def rba_gap_pct(regions: Any, order: Sequence[int]) -> Optional[float]:
     return 100.0 * (rba["length"] - exact["length"]) / exact["length"]
 
 
+#: A tour "beats" a published best when it is shorter by more than this relative margin (the published
+#: values carry 4-7 significant digits).
+RECORD_RTOL = 1e-5
+
+
+def save_if_record(directory: Any, inst: Any, result: Any, best_known: Optional[float], problem: Optional[str]) -> \
+        Optional[str]:
+    """Writes ``directory/NAME.json`` (the ``tspn solve --json`` object) when ``result`` is feasible and shorter
+    than ``best_known`` by more than :data:`RECORD_RTOL`; returns the path written, else None."""
+    if problem is not None or best_known is None or not result.length < best_known * (1.0 - RECORD_RTOL):
+        return None
+    import json
+    from pathlib import Path
+
+    from .cli._common import atomic_write
+    from .cli.tspn import solution_json
+
+    obj = solution_json(inst, result)
+    obj["best_known_value"] = best_known
+    path = atomic_write(Path(directory) / f"{inst.name}.json", json.dumps(obj) + "\n")
+    return str(path)
+
+
 def _mean(xs: Sequence[float]) -> Optional[float]:
     return statistics.fmean(xs) if xs else None
 

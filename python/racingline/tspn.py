@@ -1,8 +1,9 @@
 """The Traveling Salesman Problem with Neighbourhoods (Chapter 4 of the dissertation).
 
 :func:`solve` finds a closed tour through one point of every region with a named algorithm
-(``"cih+c3opt"`` by default: the Constricting Insertion Heuristic, Algorithm 4.3, improved by Constricting
-3-Opt, Algorithm 4.4). The solve runs in Rust with the GIL released; Ctrl-C stops it and returns the best
+(``"racingline"`` by default: the Constricting Insertion Heuristic, Algorithm 4.3, improved by an iterated
+local search with exact placement, beyond the dissertation; ``"cih+c3opt"`` is Constricting 3-Opt,
+Algorithm 4.4). The solve runs in Rust with the GIL released; Ctrl-C stops it and returns the best
 tour so far with ``status == "interrupted"``.
 
 Example
@@ -43,7 +44,7 @@ log = logging.getLogger("racingline")
 
 #: The algorithm names of Tables 7.1-7.3 of the dissertation, in benchmark order.
 ALGORITHM_NAMES: List[str] = list(_core.ALGORITHM_NAMES)
-#: The default algorithm, ``"cih+c3opt"``.
+#: The default algorithm, ``"racingline"``.
 DEFAULT_ALGORITHM: str = _core.DEFAULT_ALGORITHM
 
 PathLike = Union[str, "os.PathLike[str]"]

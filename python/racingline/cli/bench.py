@@ -186,6 +186,10 @@ def run_bench(args: argparse.Namespace) -> int:
                         if gap is not None:
                             rba_gaps[inst.name] = gap
                 problem = r.verify(regions)
+                if alg == algorithms[0]:
+                    bench_peers.save_if_record((find_benchmarks_dir() or out.parent) / "tours", inst, r,
+                                               refs.get(inst.name, {}).get("best_known"),
+                                               problem)
                 ref = refs.get(inst.name, {})
                 rows.append(BenchRow(
                     instance=inst.name, n_regions=len(inst), algorithm=alg, length=r.length,

@@ -43,7 +43,7 @@ class _Instance(TypedDict):
 
 def solve_tspn(
     regions: _Regions,
-    algorithm: str = "cih+c3opt",
+    algorithm: str = "racingline",
     eps: Optional[float] = None,
     mu: Optional[float] = None,
     seed: int = 0,
@@ -119,3 +119,17 @@ def sequence(
 ) -> Dict[str, Any]: ...
 def verify_sequence(scenario: str, result: Dict[str, Any], text: bool = False) -> Optional[str]: ...
 def scenario_info(scenario: str, text: bool = False) -> Dict[str, Any]: ...
+
+# Placement for a fixed order (crates/racingline-py/src/tpp.rs).
+class _Placement(TypedDict):
+    points: np.ndarray  # shape (n, dim), float64; points[i] lies in region order[i]
+    length: float
+
+class _SocpPlacement(_Placement):
+    status: str  # "solved" | "almost_solved" | "failed"
+    iterations: int
+    seconds: float
+
+def socp_placement(regions: _Regions, order: Sequence[int]) -> Optional[_SocpPlacement]: ...
+def rba_placement(regions: _Regions, order: Sequence[int]) -> _Placement: ...
+def region_centres(regions: _Regions) -> np.ndarray: ...

@@ -8,6 +8,7 @@ mod io;
 mod robot;
 mod sequence;
 mod smooth;
+mod tpp;
 mod tspn;
 
 /// The compiled core of the `racingline` Python package.
@@ -16,6 +17,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("__version__", racingline::VERSION)?;
     errors::register(m)?;
     tspn::register(m)?;
+    tpp::register(m)?;
     io::register(m)?;
     robot::register(m)?;
     sequence::register(m)?;

@@ -18,6 +18,7 @@ import logging as _logging
 from ._core import FEASIBILITY_RTOL, InfeasibleError, InvalidInputError, RacinglineError
 from ._core import __version__ as __version__
 from .robot import Robot
+from .smooth import SmoothResult, smooth
 from .geometry import Box, Contour, Disk, Ellipse, Ellipsoid, Planar, Point, Polygon, Region, Sphere
 from .tspn import (
     ALGORITHM_NAMES,
@@ -28,6 +29,8 @@ from .tspn import (
     solve,
     verify_tour,
 )
+
+from .sequence import SCENARIO_NAMES, STRATEGY_NAMES, Scenario, SequenceResult, Task, sequence, verify_sequence
 
 _logging.getLogger("racingline").addHandler(_logging.NullHandler())
 
@@ -53,6 +56,15 @@ __all__ = [
     "InvalidInputError",
     "InfeasibleError",
     "read_instance",
+    "smooth",
+    "SmoothResult",
     "solve",
     "verify_tour",
+    "SCENARIO_NAMES",
+    "STRATEGY_NAMES",
+    "Scenario",
+    "SequenceResult",
+    "Task",
+    "sequence",
+    "verify_sequence",
 ]

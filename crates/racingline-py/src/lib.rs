@@ -6,6 +6,8 @@ mod conversions;
 mod errors;
 mod io;
 mod robot;
+mod sequence;
+mod smooth;
 mod tpp;
 mod tspn;
 
@@ -18,5 +20,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     tpp::register(m)?;
     io::register(m)?;
     robot::register(m)?;
+    sequence::register(m)?;
+    smooth::register(m)?;
     Ok(())
 }

@@ -421,10 +421,10 @@ where
     counts.rba_sweeps += tc.rba_sweeps;
     counts.candidates += stats.evaluations;
     counts.improvements += tc.improvements + stats.moves;
-    counts.add(&mrba(&step, &mut tour, &polish));
-    if let Some(exact) = crate::tpp::socp::polish(regions, &tour) {
-        tour = exact;
-        counts.add(&mrba(&step, &mut tour, &polish));
+    // Exact placement where every region is convex (RBA's fine polish is then only the fallback).
+    match crate::tpp::socp::polish(regions, &tour) {
+        Some(exact) => tour = exact,
+        None => counts.add(&mrba(&step, &mut tour, &polish)),
     }
     // Never worse than the (shared) start with the same polish.
     if let Some(mut start) = shared {

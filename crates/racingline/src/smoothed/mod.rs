@@ -1,0 +1,516 @@
+//! Component3: the Smoothed RBA (Algorithm 6.1 of the dissertation) — the jerk-optimal tool path inside
+//! a relaxed effective task under a given motion law — and motion-law optimisation for a fixed path
+//! (case "B" of Section 7.3).
+//!
+//! The relaxed task ([`task::SmoothTask`]) is discretised into via-neighbourhoods at
+//! `k ∈ {0, 1/m, …, 1}`. The search starts from the nominal path (every via at its nominal point and
+//! angles), computes the C-space trajectory with GetTrajectory ([`trajectory`], Algorithm 6.2) and its cost
+//! (Equation 7.1, the maximal joint jerk; an infeasible trajectory costs +∞), then sweeps the via points
+//! one by one. At each via a pattern search polls `±h` on every free variable (tip offset in the disk,
+//! angles a, b, c, tool length), the polls of one via evaluated on two threads; the best improving poll is
+//! taken (up to [`SmoothSettings::moves_per_visit`] moves per visit), otherwise that via's step halves.
+//! Steps persist across iterations as in the RBA. Given an entry configuration (from Component2) the entry
+//! via is fixed, and for a closed contour so is the exit via (same pose, A6 one turn further); when the
+//! task runs alone (no entry given) the entry via is searched as well, moved together with the exit via.
+//! Stopping rule: iterations, time budget, or every step below [`SmoothSettings::min_step`] × its range.
+//! The result is never worse than the start; the cost after every iteration is reported (Figure 7.10).
+
+pub mod law_opt;
+pub mod scenario;
+pub mod task;
+pub mod trajectory;
+
+use std::time::Instant;
+
+use nalgebra::{Isometry3, Vector3};
+
+use crate::kinematics::{Joints, Robot};
+use crate::motion::{CspaceTrajectory, MotionLaw};
+use crate::{Error, Result};
+pub use law_opt::{optimise_law, LawOptResult};
+pub use scenario::{run_scenario, LawChoice, ScenarioRun, SmoothScenario, SMOOTH_SCENARIOS};
+pub use task::{Neighbourhood, NominalPath, SmoothTask, Via, ViaVars};
+pub use trajectory::{ik_nearest, Evaluation, Evaluator};
+
+/// Largest joint change between consecutive via points, rad (a 90° corner turns A6 by π/2 in one step).
+pub const MAX_VIA_STEP: f64 = 2.4;
+
+/// The tool path is kept inside the relaxation shrunk by this factor at the arc samples, so that it stays
+/// inside the full relaxation between them at the output frequency.
+pub const GUARD_MARGIN: f64 = 0.95;
+
+/// Settings and stopping rule of the Smoothed RBA.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SmoothSettings {
+    /// Number of via intervals m (m + 1 via points).
+    pub vias: usize,
+    /// Output frequency, Hz.
+    pub frequency: f64,
+    /// Maximum number of iterations (sweeps over all via points).
+    pub iterations: usize,
+    /// Time budget, s.
+    pub time_limit: f64,
+    /// Steps below this fraction of their range end the search.
+    pub min_step: f64,
+    /// Accepted moves per via and visit.
+    pub moves_per_visit: usize,
+    /// Worker threads for the polls of one via (1 = serial).
+    pub threads: usize,
+    /// The search samples the trajectory at `min(frequency, search_frequency)` Hz; the returned trajectory
+    /// and its reported cost are at `frequency`, and a result that is not better there than the start is
+    /// not returned. Default: search at the output frequency (measured: searching the rectangle at 250 Hz
+    /// for a 500 Hz output ran 200 iterations in 83 s but ended at 174.9 rad/s³ against 143.7 after 30
+    /// iterations at 500 Hz — the corner peaks are under-sampled).
+    pub search_frequency: f64,
+}
+
+impl Default for SmoothSettings {
+    fn default() -> Self {
+        SmoothSettings {
+            vias: 44,
+            frequency: 500.0,
+            iterations: 25,
+            time_limit: 100.0,
+            min_step: 1e-3,
+            moves_per_visit: 3,
+            threads: 2,
+            search_frequency: f64::INFINITY,
+        }
+    }
+}
+
+/// Why the search stopped.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum SmoothStatus {
+    /// Every step fell below the minimum.
+    Converged,
+    /// The iteration limit was reached.
+    IterationLimit,
+    /// The time budget ran out.
+    TimeLimit,
+}
+
+impl SmoothStatus {
+    /// `converged`, `iteration-limit`, `time-limit`.
+    pub fn name(self) -> &'static str {
+        match self {
+            SmoothStatus::Converged => "converged",
+            SmoothStatus::IterationLimit => "iteration-limit",
+            SmoothStatus::TimeLimit => "time-limit",
+        }
+    }
+}
+
+/// What the Smoothed RBA returns.
+#[derive(Debug, Clone)]
+pub struct SmoothResult {
+    /// Cost of the nominal path, rad/s³.
+    pub initial_max_jerk: f64,
+    /// Cost of the returned trajectory, rad/s³.
+    pub final_max_jerk: f64,
+    /// The returned trajectory (feasible).
+    pub trajectory: CspaceTrajectory,
+    /// The initial (nominal-path) trajectory.
+    pub initial_trajectory: CspaceTrajectory,
+    /// Parameters `k` of the via points.
+    pub via_k: Vec<f64>,
+    /// Final via variables `[dy, dz, a, b, c, R]`.
+    pub via_vars: Vec<ViaVars>,
+    /// Final via configurations, rad.
+    pub via_q: Vec<Joints>,
+    /// Cost after iteration 0 (the start), 1, 2, … (sampled at the search frequency)
+    pub history: Vec<f64>,
+    /// Iterations done.
+    pub iterations: usize,
+    /// Trajectory evaluations.
+    pub evaluations: usize,
+    /// Wall time, s.
+    pub seconds: f64,
+    /// Why it stopped.
+    pub status: SmoothStatus,
+    /// Largest excess of the sampled tool path over the relaxation: (position m, angle rad); 0 = inside.
+    pub max_deviation: (f64, f64),
+    /// The returned path's max jerk resampled at twice the frequency, rad/s³ (no hidden impulses: close
+    /// to `final_max_jerk`).
+    pub final_max_jerk_double_frequency: f64,
+}
+
+/// IK of every via on one branch, from `entry` (each the nearest continuation of its predecessor).
+pub fn chain_ik(robot: &Robot, poses: &[Isometry3<f64>], entry: &Joints) -> Option<Vec<Joints>> {
+    let mut out = Vec::with_capacity(poses.len());
+    let mut prev = *entry;
+    for p in poses {
+        let q = ik_nearest(robot, p, &prev, MAX_VIA_STEP)?;
+        out.push(q);
+        prev = q;
+    }
+    Some(out)
+}
+
+/// `(q1 − q0) / 2π` per joint if every difference is a whole number of turns (to 1e-6 rad): for a closed
+/// contour the exit configuration is the entry one with A6 (mostly) one turn further.
+pub fn winding(q0: &Joints, q1: &Joints) -> Option<[i32; 6]> {
+    let mut w = [0i32; 6];
+    for i in 0..6 {
+        let turns = (q1[i] - q0[i]) / std::f64::consts::TAU;
+        if (turns - turns.round()).abs() * std::f64::consts::TAU > 1e-6 {
+            return None;
+        }
+        w[i] = turns.round() as i32;
+    }
+    Some(w)
+}
+
+/// The tool tip in the TCP (`tool0`) frame: R along z for a contour task, the TCP itself for an arc.
+pub fn tip_offset(task: &SmoothTask) -> Vector3<f64> {
+    if task.is_closed() {
+        Vector3::new(0.0, 0.0, task.hood.nominal_length)
+    } else {
+        Vector3::zeros()
+    }
+}
+
+/// The via parameters `k_j = j / m`.
+pub fn via_params(m: usize) -> Vec<f64> {
+    (0..=m).map(|j| j as f64 / m as f64).collect()
+}
+
+/// Entry configurations to try when none is given: every IK solution of the first via pose.
+pub fn entry_candidates(robot: &Robot, via: &Via) -> Vec<Joints> {
+    robot.ik(&via.pose(&via.nominal())).into_iter().map(|s| s.q).collect()
+}
+
+/// The nominal path's via configurations and evaluation from the best feasible entry (or `entry`).
+pub fn nominal_start(
+    robot: &Robot,
+    task: &SmoothTask,
+    ev: &mut Evaluator,
+    m: usize,
+    entry: Option<Joints>,
+    exit: Option<Joints>,
+) -> Result<(Vec<Joints>, Evaluation)> {
+    task.validate()?;
+    if m < 3 {
+        return Err(Error::invalid("vias", None, m, "at least 3 via intervals are needed"));
+    }
+    let vias = task.discretise(m);
+    let poses: Vec<_> = vias.iter().map(|v| v.pose(&v.nominal())).collect();
+    let entries = match entry {
+        Some(q) => vec![q],
+        None => entry_candidates(robot, &vias[0]),
+    };
+    if entries.is_empty() {
+        return Err(Error::Infeasible(format!("task {}: the entry pose is unreachable", task.name)));
+    }
+    let mut best: Option<(Vec<Joints>, Evaluation)> = None;
+    let mut worst_violation = None;
+    let mut outside = false;
+    for q0 in entries {
+        let Some(q_via) = chain_ik(robot, &poses, &q0) else { continue };
+        if task.is_closed() && winding(&q_via[0], &q_via[m]).is_none() {
+            // The exit pose equals the entry pose: the configurations must differ by whole turns.
+            continue;
+        }
+        if let Some(qe) = exit {
+            let d = (0..6).map(|i| (q_via[m][i] - qe[i]).abs()).fold(0.0, f64::max);
+            if d > 1e-6 {
+                continue;
+            }
+        }
+        let e = ev.evaluate(&q_via)?;
+        if e.feasible() {
+            if best.as_ref().map_or(true, |(_, b)| e.max_jerk < b.max_jerk) {
+                best = Some((q_via, e));
+            }
+        } else if let Some(v) = e.violation {
+            worst_violation = Some(v);
+        } else {
+            outside = true;
+        }
+    }
+    match (best, worst_violation) {
+        (Some(b), _) => Ok(b),
+        (None, Some(v)) if v.kind != crate::motion::LimitKind::Position => {
+            let dur = ev.law().duration();
+            let scale = match v.kind {
+                crate::motion::LimitKind::Velocity => v.ratio,
+                _ => v.ratio.sqrt(),
+            };
+            Err(Error::invalid(
+                "duration",
+                None,
+                format!("{dur} s"),
+                format!(
+                    "too short for the joint limits along the nominal path ({v}); try a duration of at least {:.2} s",
+                    dur * scale * 1.05
+                ),
+            ))
+        }
+        (None, Some(v)) => {
+            Err(Error::Infeasible(format!("task {}: the nominal path leaves the joint limits ({v})", task.name)))
+        }
+        (None, None) if outside => Err(Error::Infeasible(format!(
+            "task {}: the nominal path through {} via points leaves the relaxation between them; use more via points",
+            task.name,
+            m + 1
+        ))),
+        (None, None) => Err(Error::Infeasible(format!(
+            "task {}: no IK branch follows the nominal path from the entry within the joint limits{}",
+            task.name,
+            if exit.is_some() { " to the given exit configuration" } else { "" }
+        ))),
+    }
+}
+
+/// The Smoothed RBA (Algorithm 6.1) for `task` with the TCP of `robot` at `tool0`.
+pub fn smooth(
+    robot: &Robot,
+    task: &SmoothTask,
+    law: &MotionLaw,
+    entry: Option<Joints>,
+    exit: Option<Joints>,
+    settings: &SmoothSettings,
+    mut progress: impl FnMut(usize, f64),
+) -> Result<SmoothResult> {
+    let clock = Instant::now();
+    let m = settings.vias;
+    let mut ev = Evaluator::new(robot, tip_offset(task), law, settings.frequency.min(settings.search_frequency))?;
+    ev.set_guard(task, GUARD_MARGIN);
+    let (mut q_via, start) = nominal_start(robot, task, &mut ev, m, entry, exit)?;
+    let q_start = q_via.clone();
+    let mut out = Evaluator::new(robot, tip_offset(task), law, settings.frequency)?;
+    let vias = task.discretise(m);
+    let ks = via_params(m);
+    let mut xs: Vec<ViaVars> = vias.iter().map(|v| v.nominal()).collect();
+    let mut steps: Vec<ViaVars> = vias.iter().map(|v| v.ranges().map(|r| 0.5 * r)).collect();
+    let mut cost = (start.max_jerk, start.l8);
+    let mut history = vec![cost.0];
+    progress(0, cost.0);
+    let last_free = if task.is_closed() { m - 1 } else { m };
+    // Without a given entry the task runs alone and its entry via is searched too (for a closed contour
+    // together with the exit via, which has the same pose).
+    let first_free = if entry.is_none() { 0 } else { 1 };
+    let mut status = SmoothStatus::IterationLimit;
+    let mut restart_cost = cost.0;
+    let mut iterations = 0;
+    let threads = settings.threads.max(1);
+    let mut workers: Vec<(Evaluator, Vec<Joints>)> = (0..threads).map(|_| (ev.clone(), q_via.clone())).collect();
+    'outer: for it in 1..=settings.iterations {
+        let mut active = false;
+        for j in first_free..=last_free {
+            if clock.elapsed().as_secs_f64() > settings.time_limit {
+                status = SmoothStatus::TimeLimit;
+                break 'outer;
+            }
+            let ranges = vias[j].ranges();
+            for _ in 0..settings.moves_per_visit {
+                let h = steps[j];
+                if (0..6).all(|v| ranges[v] == 0.0 || h[v] < settings.min_step * ranges[v]) {
+                    break;
+                }
+                active = true;
+                let mut cands: Vec<Move> = Vec::with_capacity(24);
+                for v in 0..6 {
+                    if ranges[v] == 0.0 || h[v] < settings.min_step * ranges[v] {
+                        continue;
+                    }
+                    for sgn in [-1.0, 1.0] {
+                        // The via alone, and a block of 2·BLOCK + 1 vias around it with tapered weights.
+                        for block in [0, BLOCK] {
+                            let lo = j.saturating_sub(block).max(first_free);
+                            let hi = (j + block).min(last_free);
+                            let mut mv: Move = Vec::with_capacity(hi - lo + 1);
+                            for i in lo..=hi {
+                                let w = 1.0 - (i as f64 - j as f64).abs() / (block as f64 + 1.0);
+                                let mut x = xs[i];
+                                x[v] += sgn * w * h[v];
+                                if !vias[i].contains(&x) {
+                                    mv.clear();
+                                    break;
+                                }
+                                match ik_nearest(robot, &vias[i].pose(&x), &q_via[i], 0.5) {
+                                    Some(q) => mv.push((i, x, q)),
+                                    None => {
+                                        mv.clear();
+                                        break;
+                                    }
+                                }
+                                if i == 0 && task.is_closed() {
+                                    match ik_nearest(robot, &vias[m].pose(&x), &q_via[m], 0.5) {
+                                        Some(q) => mv.push((m, x, q)),
+                                        None => {
+                                            mv.clear();
+                                            break;
+                                        }
+                                    }
+                                }
+                            }
+                            if !mv.is_empty() {
+                                cands.push(mv);
+                            }
+                        }
+                    }
+                }
+                let best = poll(&mut workers, &q_via, &cands)?;
+                match best {
+                    Some((c, i)) if better(c, cost) => {
+                        cost = c;
+                        for &(k, x, q) in &cands[i] {
+                            xs[k] = x;
+                            q_via[k] = q;
+                            for w in workers.iter_mut() {
+                                w.1[k] = q;
+                            }
+                        }
+                    }
+                    _ => {
+                        steps[j] = h.map(|s| 0.5 * s);
+                        break;
+                    }
+                }
+            }
+        }
+        iterations = it;
+        history.push(cost.0);
+        progress(it, cost.0);
+        if !active {
+            // Every step is below the minimum: restart the steps (at a quarter of the ranges) as long as the
+            // previous restart improved the cost.
+            if cost.0 < restart_cost * (1.0 - 1e-6) {
+                restart_cost = cost.0;
+                steps = vias.iter().map(|v| v.ranges().map(|r| 0.25 * r)).collect();
+                continue;
+            }
+            status = SmoothStatus::Converged;
+            break;
+        }
+    }
+    let evaluations = ev.evaluations + workers.iter().map(|w| w.0.evaluations).sum::<usize>();
+    let initial_trajectory = out.trajectory(&q_start)?;
+    let deviation = |tr: &CspaceTrajectory| {
+        tr.q.iter().fold((0.0f64, 0.0f64), |d, q| {
+            let e = task.deviation(&robot.fk(q));
+            (d.0.max(e.0), d.1.max(e.1))
+        })
+    };
+    let mut trajectory = out.trajectory(&q_via)?;
+    let worse = trajectory.max_jerk() > initial_trajectory.max_jerk()
+        || trajectory.check_limits(robot).is_some()
+        || deviation(&trajectory) != (0.0, 0.0);
+    if worse {
+        // Not better at the output frequency than the start: return the start.
+        q_via = q_start;
+        xs = vias.iter().map(|v| v.nominal()).collect();
+        trajectory = initial_trajectory.clone();
+    }
+    if let Some(v) = trajectory.check_limits(robot) {
+        return Err(Error::Infeasible(format!(
+            "the nominal path violates a joint limit at {} Hz ({v})",
+            settings.frequency
+        )));
+    }
+    let mut ev2 = Evaluator::new(robot, tip_offset(task), law, 2.0 * settings.frequency)?;
+    let double = ev2.trajectory(&q_via)?.max_jerk();
+    let dev = deviation(&trajectory);
+    Ok(SmoothResult {
+        initial_max_jerk: initial_trajectory.max_jerk(),
+        final_max_jerk: trajectory.max_jerk(),
+        trajectory,
+        initial_trajectory,
+        via_k: ks,
+        via_vars: xs,
+        via_q: q_via,
+        history,
+        iterations,
+        evaluations,
+        seconds: clock.elapsed().as_secs_f64(),
+        status,
+        max_deviation: dev,
+        final_max_jerk_double_frequency: double,
+    })
+}
+
+/// The best poll: `((max jerk, L8), candidate index)`.
+type PollBest = Option<((f64, f64), usize)>;
+
+/// A candidate move: new variables and configuration of one or several vias.
+type Move = Vec<(usize, ViaVars, Joints)>;
+
+/// Half-width of the via blocks that the pattern search also moves together (tapered weights), so that
+/// neighbouring vias can lean or turn coherently (the "tuples of via points" suggested in Chapter 8).
+pub const BLOCK: usize = 3;
+
+/// Whether `(max, l8)` improves on `cur`: a lower maximum, or the same maximum and a lower L8 norm (the
+/// maximum is never allowed to grow).
+fn better(c: (f64, f64), cur: (f64, f64)) -> bool {
+    c.0 < cur.0 * (1.0 - 1e-9) || (c.0 <= cur.0 && c.1 < cur.1 * (1.0 - 1e-6))
+}
+
+/// Component2 → Component3: the Smoothed RBA of `task` of the relaxed-task model entered at `ep` (its
+/// `k`, direction, tip offset, angles, entry and exit configurations, e.g. from the Nested RBA), with the
+/// cell's robot and tool. The entry (and, for a closed contour, the exit) via stays at the entry point.
+pub fn smooth_entry(
+    cell: &crate::task::Cell,
+    task: &crate::task::Task,
+    ep: &crate::task::EntryPoint,
+    law: &MotionLaw,
+    settings: &SmoothSettings,
+    progress: impl FnMut(usize, f64),
+) -> Result<SmoothResult> {
+    let Some(q) = ep.q else {
+        return Err(Error::Infeasible(format!("task {}: the entry point has no configuration", task.name)));
+    };
+    let mut st = SmoothTask::from_task(task, cell.tool_length, ep.k, ep.dir)?;
+    st.entry = Some([ep.offset[1], ep.offset[2], ep.angles[0], ep.angles[1], ep.angles[2], cell.tool_length]);
+    smooth(cell.robot(), &st, law, Some(q), ep.q_exit, settings, progress)
+}
+
+/// Evaluates the candidate moves on the workers; the best `((max, l8), index)`.
+fn poll(workers: &mut [(Evaluator, Vec<Joints>)], q_via: &[Joints], cands: &[Move]) -> Result<PollBest> {
+    if cands.is_empty() {
+        return Ok(None);
+    }
+    let n = workers.len().min(cands.len());
+    let chunk = cands.len().div_ceil(n);
+    let run = |w: &mut (Evaluator, Vec<Joints>), lo: usize| -> Result<PollBest> {
+        let mut best: PollBest = None;
+        for (i, c) in cands.iter().enumerate().skip(lo).take(chunk) {
+            for &(k, _, q) in c {
+                w.1[k] = q;
+            }
+            let e = w.0.evaluate(&w.1)?;
+            for &(k, _, _) in c {
+                w.1[k] = q_via[k];
+            }
+            let key = (e.cost(), if e.feasible() { e.l8 } else { f64::INFINITY });
+            if e.feasible() && best.map_or(true, |(b, _)| better(key, b)) {
+                best = Some((key, i));
+            }
+        }
+        Ok(best)
+    };
+    let results: Vec<Result<PollBest>> = if n == 1 {
+        vec![run(&mut workers[0], 0)]
+    } else {
+        std::thread::scope(|s| {
+            let handles: Vec<_> = workers[..n]
+                .iter_mut()
+                .enumerate()
+                .map(|(t, w)| {
+                    let run = &run;
+                    s.spawn(move || run(w, t * chunk))
+                })
+                .collect();
+            handles.into_iter().map(|h| h.join().expect("worker panicked")).collect()
+        })
+    };
+    let mut best: PollBest = None;
+    for r in results {
+        if let Some((c, i)) = r? {
+            if best.map_or(true, |(b, _)| better(c, b)) {
+                best = Some((c, i));
+            }
+        }
+    }
+    Ok(best)
+}

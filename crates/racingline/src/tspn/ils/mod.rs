@@ -86,7 +86,7 @@ pub struct IlsSettings {
     /// 10 s on both threads it helps team3_300 (4.95 % -> 0.2-0.9 % above the best known) but the coverage
     /// churn (the moves do not see which attached regions they uncover) slows the kicks 10x and costs
     /// bubbles9 (3.5-5.6 % -> 12-18 %) and bonus1000 (2.4 % -> 5.8 %); so by default it runs on the odd
-    /// threads only, a portfolio.
+    /// threads only, a portfolio, from 100 regions on.
     pub overlap: Overlap,
     /// An edge covers a region when its detour through the region is at most this (length unit).
     pub cover_tol: f64,
@@ -111,7 +111,9 @@ impl IlsSettings {
             stagnation_timed: (100 * n).max(1000),
             max_kicks: usize::MAX,
             min_gain: 1e-5 * scale,
-            overlap: Overlap::OddThreads,
+            // Below 100 regions the plain search alone reached every optimum / best known value of the
+            // bundled sets, and the overlap thread only costs time (Gentilini: 6 ms mean, 25 ms max with it).
+            overlap: if n >= 100 { Overlap::OddThreads } else { Overlap::Off },
             cover_tol: 1e-6 * scale,
         }
     }

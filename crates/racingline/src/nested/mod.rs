@@ -37,8 +37,7 @@ pub mod stages;
 use crate::kinematics::{Joints, Metric};
 use crate::task::{apply_winding, track_exit, winding, Cell, Dir, EntryPoint, Task, TaskKind, TrackSettings};
 use std::collections::HashMap;
-use std::sync::atomic::{AtomicBool, Ordering};
-use std::time::{Duration, Instant};
+use std::sync::atomic::AtomicBool;
 
 /// Settings of the Nested RBA.
 #[derive(Debug, Clone, PartialEq)]
@@ -166,28 +165,8 @@ pub struct NestedResult {
     pub counts: NestedCounts,
 }
 
-/// A wall-clock budget and a stop flag.
-#[derive(Debug, Clone, Copy)]
-pub struct Deadline<'a> {
-    start: Instant,
-    limit: Option<Duration>,
-    stop: Option<&'a AtomicBool>,
-}
-
-impl<'a> Deadline<'a> {
-    /// `limit` seconds from now (`None`: unlimited), interruptible by `stop`.
-    pub fn new(limit: Option<f64>, stop: Option<&'a AtomicBool>) -> Self {
-        Deadline { start: Instant::now(), limit: limit.map(Duration::from_secs_f64), stop }
-    }
-    /// Whether the time is up or a stop was requested.
-    pub fn expired(&self) -> bool {
-        self.stop.is_some_and(|s| s.load(Ordering::Relaxed)) || self.limit.is_some_and(|l| self.start.elapsed() >= l)
-    }
-    /// Seconds since the start.
-    pub fn elapsed(&self) -> f64 {
-        self.start.elapsed().as_secs_f64()
-    }
-}
+/// The wall-clock budget and stop flag of the Nested RBA: the same type as the sequencing solvers'.
+pub use crate::tspn::Budget as Deadline;
 
 /// The optimisation problem: the cell, the tasks, the metric and the cached windings.
 #[derive(Debug, Clone)]

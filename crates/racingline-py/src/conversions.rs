@@ -24,7 +24,9 @@ pub fn panic_error(payload: Box<dyn std::any::Any + Send>) -> PyErr {
         .map(|s| s.to_string())
         .or_else(|| payload.downcast_ref::<String>().cloned())
         .unwrap_or_else(|| "unknown panic".to_string());
-    RacinglineError::new_err(format!("internal error (a bug in racingline, please report it): {msg}"))
+    RacinglineError::new_err(format!(
+        "internal error (a bug in racingline, please report it): {msg}"
+    ))
 }
 
 /// A Python object (dict, list, tuple, str, number, bool, None, or anything with `to_dict()`) as JSON;
@@ -97,7 +99,10 @@ pub fn json_to_py<'py>(py: Python<'py>, v: &Value) -> PyResult<Bound<'py, PyAny>
         },
         Value::String(s) => PyString::new(py, s).into_any(),
         Value::Array(a) => {
-            let items = a.iter().map(|x| json_to_py(py, x)).collect::<PyResult<Vec<_>>>()?;
+            let items = a
+                .iter()
+                .map(|x| json_to_py(py, x))
+                .collect::<PyResult<Vec<_>>>()?;
             PyList::new(py, items)?.into_any()
         }
         Value::Object(m) => {
@@ -116,14 +121,15 @@ pub fn regions_from_py(obj: &Bound<'_, PyAny>) -> PyResult<Vec<Shape>> {
         return serde_json::from_str(&s.to_cow()?)
             .map_err(|e| InvalidInputError::new_err(format!("regions: {e}")));
     }
-    let seq = obj
-        .cast::<PySequence>()
-        .map_err(|_| PyTypeError::new_err("regions must be a JSON string or a sequence of regions"))?;
+    let seq = obj.cast::<PySequence>().map_err(|_| {
+        PyTypeError::new_err("regions must be a JSON string or a sequence of regions")
+    })?;
     let mut shapes = Vec::with_capacity(seq.len()?);
     for (i, item) in seq.try_iter()?.enumerate() {
         let path = format!("regions[{i}]");
         let value = py_to_json(&item?, &path)?;
-        let shape = serde_json::from_value(value).map_err(|e| InvalidInputError::new_err(format!("{path}: {e}")))?;
+        let shape = serde_json::from_value(value)
+            .map_err(|e| InvalidInputError::new_err(format!("{path}: {e}")))?;
         shapes.push(shape);
     }
     Ok(shapes)
@@ -131,13 +137,17 @@ pub fn regions_from_py(obj: &Bound<'_, PyAny>) -> PyResult<Vec<Shape>> {
 
 /// Regions as a list of dicts in their serde form.
 pub fn regions_to_py<'py>(py: Python<'py>, regions: &[Shape]) -> PyResult<Bound<'py, PyAny>> {
-    let value = serde_json::to_value(regions).map_err(|e| RacinglineError::new_err(e.to_string()))?;
+    let value =
+        serde_json::to_value(regions).map_err(|e| RacinglineError::new_err(e.to_string()))?;
     json_to_py(py, &value)
 }
 
 /// Points as rows of `dim` coordinates (2 drops z).
 pub fn points_to_rows(points: &[Point], dim: usize) -> Vec<Vec<f64>> {
-    points.iter().map(|p| p.iter().take(dim).copied().collect()).collect()
+    points
+        .iter()
+        .map(|p| p.iter().take(dim).copied().collect())
+        .collect()
 }
 
 /// Rows of 2 or 3 coordinates as points (z = 0 for 2-D rows).

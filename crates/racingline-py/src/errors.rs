@@ -4,9 +4,24 @@ use pyo3::create_exception;
 use pyo3::exceptions::PyException;
 use pyo3::prelude::*;
 
-create_exception!(_core, RacinglineError, PyException, "Base class of racingline's errors.");
-create_exception!(_core, InvalidInputError, RacinglineError, "Invalid parameter or input file.");
-create_exception!(_core, InfeasibleError, RacinglineError, "The problem has no feasible solution.");
+create_exception!(
+    _core,
+    RacinglineError,
+    PyException,
+    "Base class of racingline's errors."
+);
+create_exception!(
+    _core,
+    InvalidInputError,
+    RacinglineError,
+    "Invalid parameter or input file."
+);
+create_exception!(
+    _core,
+    InfeasibleError,
+    RacinglineError,
+    "The problem has no feasible solution."
+);
 
 /// Wrapper so `?` converts core errors into Python exceptions.
 pub struct CoreError(pub racingline::Error);

@@ -16,7 +16,6 @@ enum Msg<T, P> {
     Done(std::thread::Result<T>),
 }
 
-
 /// Runs `work(stop, report)` on a worker thread; `on_progress` receives each report on the calling thread
 /// (with the GIL). Returns the work's value and whether Ctrl-C interrupted it (a KeyboardInterrupt from a
 /// signal or from `on_progress`); another error of either stops the work and is returned.
@@ -34,7 +33,8 @@ pub fn run_interruptible<T: Send, P: Send>(
             let report = |p: P| {
                 let _ = progress_tx.send(Msg::Progress(p));
             };
-            let r = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| work(stop_ref, &report)));
+            let r =
+                std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| work(stop_ref, &report)));
             let _ = tx.send(Msg::Done(r));
         });
         let mut rx = rx;
@@ -56,7 +56,8 @@ pub fn run_interruptible<T: Send, P: Send>(
                 }
                 Err(RecvTimeoutError::Timeout) => {}
                 Err(RecvTimeoutError::Disconnected) => {
-                    let lost: Box<dyn std::any::Any + Send> = Box::new("the worker thread ended without a result");
+                    let lost: Box<dyn std::any::Any + Send> =
+                        Box::new("the worker thread ended without a result");
                     break (Err(lost), signal);
                 }
             }

@@ -9,7 +9,9 @@ use crate::interrupt::run_interruptible;
 use crate::robot::PyRobot;
 use pyo3::prelude::*;
 use racingline::kinematics::AngleUnit;
-use racingline::plan::{plan as run_plan, tool_robot, Plan, PlanProgress, PlanSettings, PlanStatus};
+use racingline::plan::{
+    plan as run_plan, tool_robot, Plan, PlanProgress, PlanSettings, PlanStatus,
+};
 use racingline::strategy::metric_name;
 use racingline::task::{Cell, Scenario, TaskKind};
 use serde_json::{json, Value};
@@ -114,16 +116,25 @@ fn plan(
     progress: Option<Py<PyAny>>,
 ) -> PyResult<String> {
     guard(|| {
-        let mut sc = if text { Scenario::from_yaml(scenario, source) } else { Scenario::load(scenario) }
-            .map_err(CoreError::from)?;
+        let mut sc = if text {
+            Scenario::from_yaml(scenario, source)
+        } else {
+            Scenario::load(scenario)
+        }
+        .map_err(CoreError::from)?;
         if let Some(r) = robot {
-            sc.cell = Cell::new(&r.inner, sc.cell.tool_length, sc.cell.home).map_err(CoreError::from)?;
+            sc.cell =
+                Cell::new(&r.inner, sc.cell.tool_length, sc.cell.home).map_err(CoreError::from)?;
             sc.robot_name = r.inner.name().to_string();
         }
         let settings = PlanSettings::from_json(settings).map_err(CoreError::from)?;
         let (result, interrupted) = run_interruptible(
             py,
-            |stop, report| run_plan(&sc, &settings, Some(stop), |p: &PlanProgress| report(p.clone())),
+            |stop, report| {
+                run_plan(&sc, &settings, Some(stop), |p: &PlanProgress| {
+                    report(p.clone())
+                })
+            },
             |py, p: PlanProgress| match &progress {
                 Some(cb) => cb.call1(py, (p.done, p.total, p.stage)).map(|_| ()),
                 None => Ok(()),
@@ -132,7 +143,8 @@ fn plan(
         let mut p = result.map_err(CoreError::from)?;
         if interrupted && p.status != PlanStatus::Interrupted {
             p.status = PlanStatus::Interrupted;
-            p.notes.push("interrupted (Ctrl-C) after the last stage had finished".into());
+            p.notes
+                .push("interrupted (Ctrl-C) after the last stage had finished".into());
         }
         let v = plan_json(&sc, &p)?;
         Ok(v.to_string())

@@ -23,49 +23,83 @@ fn bad(msg: String) -> PyErr {
 
 fn shape_text(shape: &[usize]) -> String {
     let items: Vec<String> = shape.iter().map(|d| d.to_string()).collect();
-    if items.len() == 1 { format!("({},)", items[0]) } else { format!("({})", items.join(", ")) }
+    if items.len() == 1 {
+        format!("({},)", items[0])
+    } else {
+        format!("({})", items.join(", "))
+    }
 }
 
 fn joints(a: &ArrayViewD<'_, f64>, name: &str) -> PyResult<Joints> {
     if a.shape() != [6] {
-        return Err(bad(format!("{name}: shape {}: must be (6,)", shape_text(a.shape()))));
+        return Err(bad(format!(
+            "{name}: shape {}: must be (6,)",
+            shape_text(a.shape())
+        )));
     }
     Ok(std::array::from_fn(|i| a[[i]]))
 }
 
 fn joint_rows(a: &ArrayViewD<'_, f64>, name: &str) -> PyResult<Vec<Joints>> {
     if a.ndim() != 2 || a.shape()[1] != 6 {
-        return Err(bad(format!("{name}: shape {}: must be (n, 6)", shape_text(a.shape()))));
+        return Err(bad(format!(
+            "{name}: shape {}: must be (n, 6)",
+            shape_text(a.shape())
+        )));
     }
-    Ok((0..a.shape()[0]).map(|r| std::array::from_fn(|i| a[[r, i]])).collect())
+    Ok((0..a.shape()[0])
+        .map(|r| std::array::from_fn(|i| a[[r, i]]))
+        .collect())
 }
 
 /// A homogeneous 4×4 transform as an isometry; the rotation must be orthonormal to 1e-6.
 fn isometry(m: ArrayView2<'_, f64>, name: &str) -> PyResult<Isometry3<f64>> {
     if m.shape() != [4, 4] {
-        return Err(bad(format!("{name}: shape {}: must be (4, 4)", shape_text(m.shape()))));
+        return Err(bad(format!(
+            "{name}: shape {}: must be (4, 4)",
+            shape_text(m.shape())
+        )));
     }
     if m.iter().any(|x| !x.is_finite()) {
         return Err(bad(format!("{name}: must be finite")));
     }
     let r = Matrix3::from_fn(|i, j| m[[i, j]]);
-    let orthonormal = (r.transpose() * r - Matrix3::identity()).abs().max() <= 1e-6 && r.determinant() > 0.0;
+    let orthonormal =
+        (r.transpose() * r - Matrix3::identity()).abs().max() <= 1e-6 && r.determinant() > 0.0;
     if !orthonormal {
-        return Err(bad(format!("{name}: the upper-left 3x3 block must be a rotation (orthonormal, det = +1)")));
+        return Err(bad(format!(
+            "{name}: the upper-left 3x3 block must be a rotation (orthonormal, det = +1)"
+        )));
     }
     if (m[[3, 0]], m[[3, 1]], m[[3, 2]], m[[3, 3]]) != (0.0, 0.0, 0.0, 1.0) {
         return Err(bad(format!("{name}: the last row must be [0, 0, 0, 1]")));
     }
     let q = UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix(&r));
-    Ok(Isometry3::from_parts(Translation3::new(m[[0, 3]], m[[1, 3]], m[[2, 3]]), q))
+    Ok(Isometry3::from_parts(
+        Translation3::new(m[[0, 3]], m[[1, 3]], m[[2, 3]]),
+        q,
+    ))
 }
 
 fn isometries(a: &ArrayViewD<'_, f64>, name: &str) -> PyResult<Vec<Isometry3<f64>>> {
     if a.ndim() != 3 || a.shape()[1..] != [4, 4] {
-        return Err(bad(format!("{name}: shape {}: must be (n, 4, 4)", shape_text(a.shape()))));
+        return Err(bad(format!(
+            "{name}: shape {}: must be (n, 4, 4)",
+            shape_text(a.shape())
+        )));
     }
-    let a3 = a.view().into_dimensionality::<numpy::ndarray::Ix3>().expect("3-D");
-    (0..a.shape()[0]).map(|k| isometry(a3.index_axis(numpy::ndarray::Axis(0), k), &format!("{name}[{k}]"))).collect()
+    let a3 = a
+        .view()
+        .into_dimensionality::<numpy::ndarray::Ix3>()
+        .expect("3-D");
+    (0..a.shape()[0])
+        .map(|k| {
+            isometry(
+                a3.index_axis(numpy::ndarray::Axis(0), k),
+                &format!("{name}[{k}]"),
+            )
+        })
+        .collect()
 }
 
 fn matrix_rows(t: &Isometry3<f64>) -> [f64; 16] {
@@ -74,16 +108,24 @@ fn matrix_rows(t: &Isometry3<f64>) -> [f64; 16] {
 }
 
 fn to_array44<'py>(py: Python<'py>, t: &Isometry3<f64>) -> Bound<'py, PyArray2<f64>> {
-    Array2::from_shape_vec((4, 4), matrix_rows(t).to_vec()).expect("4x4").into_pyarray(py)
+    Array2::from_shape_vec((4, 4), matrix_rows(t).to_vec())
+        .expect("4x4")
+        .into_pyarray(py)
 }
 
 fn rows_to_array<'py>(py: Python<'py>, rows: &[Joints]) -> Bound<'py, PyArray2<f64>> {
     let flat: Vec<f64> = rows.iter().flatten().copied().collect();
-    Array2::from_shape_vec((rows.len(), 6), flat).expect("rows of 6").into_pyarray(py)
+    Array2::from_shape_vec((rows.len(), 6), flat)
+        .expect("rows of 6")
+        .into_pyarray(py)
 }
 
 fn metric(synchronised: bool) -> Metric {
-    if synchronised { Metric::PtpTimeSynchronised } else { Metric::PtpTime }
+    if synchronised {
+        Metric::PtpTimeSynchronised
+    } else {
+        Metric::PtpTime
+    }
 }
 
 fn distance_metric(weights: Option<PyReadonlyArrayDyn<'_, f64>>) -> PyResult<Metric> {
@@ -103,10 +145,15 @@ impl PyRobot {
         q1: PyReadonlyArrayDyn<'py, f64>,
         m: Metric,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
-        let (a, b) = (joint_rows(&q0.as_array(), "q0")?, joint_rows(&q1.as_array(), "q1")?);
+        let (a, b) = (
+            joint_rows(&q0.as_array(), "q0")?,
+            joint_rows(&q1.as_array(), "q1")?,
+        );
         let s = self.inner.spec();
         let (v, acc) = (s.max_velocity, s.max_acceleration);
-        let out = py.detach(|| m.eval_batch(&a, &b, &v, &acc)).map_err(CoreError::from)?;
+        let out = py
+            .detach(|| m.eval_batch(&a, &b, &v, &acc))
+            .map_err(CoreError::from)?;
         Ok(Array1::from(out).into_pyarray(py))
     }
 }
@@ -116,7 +163,11 @@ impl PyRobot {
     /// A built-in robot by name (see `Robot.presets()`).
     #[staticmethod]
     fn preset(name: &str) -> PyResult<Self> {
-        guard(|| Ok(PyRobot { inner: kinematics::preset(name).map_err(CoreError::from)? }))
+        guard(|| {
+            Ok(PyRobot {
+                inner: kinematics::preset(name).map_err(CoreError::from)?,
+            })
+        })
     }
 
     /// Names of the built-in robots.
@@ -128,14 +179,22 @@ impl PyRobot {
     /// Reads a racingline robot YAML file or a ROS-Industrial `opw_kinematics` parameter file.
     #[staticmethod]
     fn from_file(path: std::path::PathBuf) -> PyResult<Self> {
-        guard(|| Ok(PyRobot { inner: Robot::from_file(&path).map_err(CoreError::from)? }))
+        guard(|| {
+            Ok(PyRobot {
+                inner: Robot::from_file(&path).map_err(CoreError::from)?,
+            })
+        })
     }
 
     /// Parses robot YAML text; `source` names it in error messages.
     #[staticmethod]
     #[pyo3(signature = (text, source = "<string>", name = "robot"))]
     fn from_yaml(text: &str, source: &str, name: &str) -> PyResult<Self> {
-        guard(|| Ok(PyRobot { inner: Robot::from_yaml_str(text, source, name).map_err(CoreError::from)? }))
+        guard(|| {
+            Ok(PyRobot {
+                inner: Robot::from_yaml_str(text, source, name).map_err(CoreError::from)?,
+            })
+        })
     }
 
     /// The robot as racingline YAML, angles in `angle_unit` ("deg" or "rad").
@@ -152,44 +211,90 @@ impl PyRobot {
     /// The same robot with the TCP `tool` (4x4, in the flange frame).
     fn with_tool(&self, tool: PyReadonlyArrayDyn<'_, f64>) -> PyResult<Self> {
         let t = isometry(as_2d(&tool, "tool")?, "tool")?;
-        guard(|| Ok(PyRobot { inner: self.inner.with_tool(t).map_err(CoreError::from)? }))
+        guard(|| {
+            Ok(PyRobot {
+                inner: self.inner.with_tool(t).map_err(CoreError::from)?,
+            })
+        })
     }
 
     /// The same robot on `base` (4x4, base frame in the world frame).
     fn with_base(&self, base: PyReadonlyArrayDyn<'_, f64>) -> PyResult<Self> {
         let t = isometry(as_2d(&base, "base")?, "base")?;
-        guard(|| Ok(PyRobot { inner: self.inner.with_base(t).map_err(CoreError::from)? }))
+        guard(|| {
+            Ok(PyRobot {
+                inner: self.inner.with_base(t).map_err(CoreError::from)?,
+            })
+        })
     }
 
     /// TCP pose (4x4) of joint vector `q` (6,).
-    fn fk<'py>(&self, py: Python<'py>, q: PyReadonlyArrayDyn<'py, f64>) -> PyResult<Bound<'py, PyArray2<f64>>> {
+    fn fk<'py>(
+        &self,
+        py: Python<'py>,
+        q: PyReadonlyArrayDyn<'py, f64>,
+    ) -> PyResult<Bound<'py, PyArray2<f64>>> {
         Ok(to_array44(py, &self.inner.fk(&joints(&q.as_array(), "q")?)))
     }
 
     /// Flange pose (4x4) of joint vector `q` (6,).
-    fn fk_flange<'py>(&self, py: Python<'py>, q: PyReadonlyArrayDyn<'py, f64>) -> PyResult<Bound<'py, PyArray2<f64>>> {
-        Ok(to_array44(py, &self.inner.fk_flange(&joints(&q.as_array(), "q")?)))
+    fn fk_flange<'py>(
+        &self,
+        py: Python<'py>,
+        q: PyReadonlyArrayDyn<'py, f64>,
+    ) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        Ok(to_array44(
+            py,
+            &self.inner.fk_flange(&joints(&q.as_array(), "q")?),
+        ))
     }
 
     /// TCP poses (n, 4, 4) of joint vectors (n, 6).
-    fn fk_batch<'py>(&self, py: Python<'py>, q: PyReadonlyArrayDyn<'py, f64>) -> PyResult<Bound<'py, PyArray3<f64>>> {
+    fn fk_batch<'py>(
+        &self,
+        py: Python<'py>,
+        q: PyReadonlyArrayDyn<'py, f64>,
+    ) -> PyResult<Bound<'py, PyArray3<f64>>> {
         let rows = joint_rows(&q.as_array(), "q")?;
-        let flat: Vec<f64> = py.detach(|| rows.iter().flat_map(|q| matrix_rows(&self.inner.fk(q))).collect());
-        Ok(Array3::from_shape_vec((rows.len(), 4, 4), flat).expect("n x 4 x 4").into_pyarray(py))
+        let flat: Vec<f64> = py.detach(|| {
+            rows.iter()
+                .flat_map(|q| matrix_rows(&self.inner.fk(q)))
+                .collect()
+        });
+        Ok(Array3::from_shape_vec((rows.len(), 4, 4), flat)
+            .expect("n x 4 x 4")
+            .into_pyarray(py))
     }
 
     /// Stick-model points (n, 8, 3) of configurations (n, 6): base, axis-1 top, shoulder, elbow, forearm
     /// bend, wrist centre, flange, TCP (world frame, m).
-    fn link_points_batch<'py>(&self, py: Python<'py>, q: PyReadonlyArrayDyn<'py, f64>) -> PyResult<Bound<'py, PyArray3<f64>>> {
+    fn link_points_batch<'py>(
+        &self,
+        py: Python<'py>,
+        q: PyReadonlyArrayDyn<'py, f64>,
+    ) -> PyResult<Bound<'py, PyArray3<f64>>> {
         let rows = joint_rows(&q.as_array(), "q")?;
         let flat: Vec<f64> = py.detach(|| {
-            rows.iter().flat_map(|q| self.inner.link_points(q).into_iter().flat_map(|p| [p.x, p.y, p.z])).collect()
+            rows.iter()
+                .flat_map(|q| {
+                    self.inner
+                        .link_points(q)
+                        .into_iter()
+                        .flat_map(|p| [p.x, p.y, p.z])
+                })
+                .collect()
         });
-        Ok(Array3::from_shape_vec((rows.len(), 8, 3), flat).expect("n x 8 x 3").into_pyarray(py))
+        Ok(Array3::from_shape_vec((rows.len(), 8, 3), flat)
+            .expect("n x 8 x 3")
+            .into_pyarray(py))
     }
 
     /// Every solution (m, 6) for the TCP pose `pose` (4x4); m = 0 if unreachable.
-    fn ik<'py>(&self, py: Python<'py>, pose: PyReadonlyArrayDyn<'py, f64>) -> PyResult<Bound<'py, PyArray2<f64>>> {
+    fn ik<'py>(
+        &self,
+        py: Python<'py>,
+        pose: PyReadonlyArrayDyn<'py, f64>,
+    ) -> PyResult<Bound<'py, PyArray2<f64>>> {
         let t = isometry(as_2d(&pose, "pose")?, "pose")?;
         let sols: Vec<Joints> = self.inner.ik(&t).iter().map(|s| s.q).collect();
         Ok(rows_to_array(py, &sols))
@@ -204,14 +309,24 @@ impl PyRobot {
         let t = isometry(as_2d(&pose, "pose")?, "pose")?;
         let sols = self.inner.ik(&t);
         let q: Vec<Joints> = sols.iter().map(|s| s.q).collect();
-        Ok((rows_to_array(py, &q), sols.iter().map(|s| s.branch.to_string()).collect()))
+        Ok((
+            rows_to_array(py, &q),
+            sols.iter().map(|s| s.branch.to_string()).collect(),
+        ))
     }
 
     /// Solutions for each pose of (n, 4, 4): a list of n arrays (m_i, 6).
-    fn ik_batch<'py>(&self, py: Python<'py>, poses: PyReadonlyArrayDyn<'py, f64>) -> PyResult<Vec<Bound<'py, PyArray2<f64>>>> {
+    fn ik_batch<'py>(
+        &self,
+        py: Python<'py>,
+        poses: PyReadonlyArrayDyn<'py, f64>,
+    ) -> PyResult<Vec<Bound<'py, PyArray2<f64>>>> {
         let ts = isometries(&poses.as_array(), "poses")?;
-        let all: Vec<Vec<Joints>> =
-            py.detach(|| ts.iter().map(|t| self.inner.ik(t).iter().map(|s| s.q).collect()).collect());
+        let all: Vec<Vec<Joints>> = py.detach(|| {
+            ts.iter()
+                .map(|t| self.inner.ik(t).iter().map(|s| s.q).collect())
+                .collect()
+        });
         Ok(all.iter().map(|rows| rows_to_array(py, rows)).collect())
     }
 
@@ -227,7 +342,12 @@ impl PyRobot {
 
     /// Rest-to-rest PTP time (s) from `q0` to `q1`.
     #[pyo3(signature = (q0, q1, synchronised = false))]
-    fn ptp_time(&self, q0: PyReadonlyArrayDyn<'_, f64>, q1: PyReadonlyArrayDyn<'_, f64>, synchronised: bool) -> PyResult<f64> {
+    fn ptp_time(
+        &self,
+        q0: PyReadonlyArrayDyn<'_, f64>,
+        q1: PyReadonlyArrayDyn<'_, f64>,
+        synchronised: bool,
+    ) -> PyResult<f64> {
         let (a, b) = (joints(&q0.as_array(), "q0")?, joints(&q1.as_array(), "q1")?);
         Ok(self.inner.metric(&metric(synchronised), &a, &b))
     }
@@ -299,13 +419,25 @@ impl PyRobot {
     }
     #[getter]
     fn flange(&self) -> &'static str {
-        if self.inner.spec().flange == FlangeFrame::Kuka { "kuka" } else { "ros" }
+        if self.inner.spec().flange == FlangeFrame::Kuka {
+            "kuka"
+        } else {
+            "ros"
+        }
     }
     #[getter]
     fn opw<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let o = self.inner.spec().opw;
         let d = PyDict::new(py);
-        for (k, v) in [("a1", o.a1), ("a2", o.a2), ("b", o.b), ("c1", o.c1), ("c2", o.c2), ("c3", o.c3), ("c4", o.c4)] {
+        for (k, v) in [
+            ("a1", o.a1),
+            ("a2", o.a2),
+            ("b", o.b),
+            ("c1", o.c1),
+            ("c2", o.c2),
+            ("c3", o.c3),
+            ("c4", o.c4),
+        ] {
             d.set_item(k, v)?;
         }
         Ok(d)
@@ -327,7 +459,12 @@ impl PyRobot {
 fn as_2d<'a>(a: &'a PyReadonlyArrayDyn<'_, f64>, name: &str) -> PyResult<ArrayView2<'a, f64>> {
     a.as_array()
         .into_dimensionality::<numpy::ndarray::Ix2>()
-        .map_err(|_| bad(format!("{name}: shape {}: must be (4, 4)", shape_text(a.as_array().shape()))))
+        .map_err(|_| {
+            bad(format!(
+                "{name}: shape {}: must be (4, 4)",
+                shape_text(a.as_array().shape())
+            ))
+        })
 }
 
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {

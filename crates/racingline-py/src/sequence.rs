@@ -4,18 +4,22 @@
 //! `racingline sequence --json`. A run holds no GIL; Ctrl-C stops it and returns the best sequence so far.
 
 use crate::conversions::{guard, json_to_py, py_to_json};
-use crate::interrupt::run_interruptible;
 use crate::errors::{CoreError, InvalidInputError};
+use crate::interrupt::run_interruptible;
 use pyo3::prelude::*;
 use racingline::strategy::{
-    metric_name, parse_metric, sequence as run_sequence, verify_sequence as verify, Costs, SequenceEntry,
-    SequenceResult, SequenceSettings, Strategy,
+    metric_name, parse_metric, sequence as run_sequence, verify_sequence as verify, Costs,
+    SequenceEntry, SequenceResult, SequenceSettings, Strategy,
 };
 use racingline::task::{Dir, Scenario, BUILTIN_SCENARIOS};
 use serde_json::{json, Value};
 
 fn load(scenario: &str, text: bool) -> PyResult<Scenario> {
-    let s = if text { Scenario::from_yaml(scenario, "<scenario>") } else { Scenario::load(scenario) };
+    let s = if text {
+        Scenario::from_yaml(scenario, "<scenario>")
+    } else {
+        Scenario::load(scenario)
+    };
     Ok(s.map_err(CoreError::from)?)
 }
 
@@ -61,33 +65,53 @@ fn bad(msg: String) -> PyErr {
 }
 
 fn f64s<const N: usize>(v: &Value, what: &str) -> PyResult<[f64; N]> {
-    let a =
-        v.as_array().filter(|a| a.len() == N).ok_or_else(|| bad(format!("{what}: must be a list of {N} numbers")))?;
+    let a = v
+        .as_array()
+        .filter(|a| a.len() == N)
+        .ok_or_else(|| bad(format!("{what}: must be a list of {N} numbers")))?;
     let mut out = [0.0; N];
     for (i, x) in a.iter().enumerate() {
-        out[i] = x.as_f64().ok_or_else(|| bad(format!("{what}[{i}]: must be a number")))?;
+        out[i] = x
+            .as_f64()
+            .ok_or_else(|| bad(format!("{what}[{i}]: must be a number")))?;
     }
     Ok(out)
 }
 
 /// A result dict back into a [`SequenceResult`] (for the check).
 fn result_from_json(v: &Value) -> PyResult<SequenceResult> {
-    let num = |k: &str| v.get(k).and_then(Value::as_f64).ok_or_else(|| bad(format!("result.{k}: must be a number")));
-    let entries =
-        v.get("entries").and_then(Value::as_array).ok_or_else(|| bad("result.entries: must be a list".into()))?;
+    let num = |k: &str| {
+        v.get(k)
+            .and_then(Value::as_f64)
+            .ok_or_else(|| bad(format!("result.{k}: must be a number")))
+    };
+    let entries = v
+        .get("entries")
+        .and_then(Value::as_array)
+        .ok_or_else(|| bad("result.entries: must be a list".into()))?;
     let mut out = Vec::with_capacity(entries.len());
     for (j, e) in entries.iter().enumerate() {
         let w = |k: &str| format!("result.entries[{j}].{k}");
         let field = |k: &str| e.get(k).ok_or_else(|| bad(format!("{}: missing", w(k))));
-        let task = field("task")?.as_u64().ok_or_else(|| bad(format!("{}: must be an integer", w("task"))))? as usize;
+        let task = field("task")?
+            .as_u64()
+            .ok_or_else(|| bad(format!("{}: must be an integer", w("task"))))?
+            as usize;
         let direction = match field("direction")?.as_str() {
             Some("ccw") => Dir::Ccw,
             Some("cw") => Dir::Cw,
-            _ => return Err(bad(format!("{}: must be \"ccw\" or \"cw\"", w("direction")))),
+            _ => {
+                return Err(bad(format!(
+                    "{}: must be \"ccw\" or \"cw\"",
+                    w("direction")
+                )))
+            }
         };
         out.push(SequenceEntry {
             task,
-            k: field("k")?.as_f64().ok_or_else(|| bad(format!("{}: must be a number", w("k"))))?,
+            k: field("k")?
+                .as_f64()
+                .ok_or_else(|| bad(format!("{}: must be a number", w("k"))))?,
             point: f64s::<3>(field("point")?, &w("point"))?,
             angles: f64s::<3>(field("angles_deg")?, &w("angles_deg"))?.map(f64::to_radians),
             direction,
@@ -95,14 +119,19 @@ fn result_from_json(v: &Value) -> PyResult<SequenceResult> {
             q_exit: f64s::<6>(field("q_exit")?, &w("q_exit"))?,
         });
     }
-    let metric = parse_metric(v.get("metric").and_then(Value::as_str).unwrap_or("cspace")).map_err(CoreError::from)?;
+    let metric = parse_metric(v.get("metric").and_then(Value::as_str).unwrap_or("cspace"))
+        .map_err(CoreError::from)?;
     Ok(SequenceResult {
         strategy: Strategy::C1,
         metric,
         seconds: 0.0,
         order: out.iter().map(|e| e.task).collect(),
         entries: out,
-        costs: Costs { cartesian_m: num("cartesian_m")?, time_s: num("time_s")?, cspace_rad: num("cspace_rad")? },
+        costs: Costs {
+            cartesian_m: num("cartesian_m")?,
+            time_s: num("time_s")?,
+            cspace_rad: num("cspace_rad")?,
+        },
         c1_layered: None,
         history: vec![],
         status: racingline::nested::NestedStatus::Converged,
@@ -129,7 +158,8 @@ fn sequence<'py>(
     guard(|| {
         let sc = py.detach(|| load(scenario, text))?;
         let st: Strategy = strategy.parse().map_err(CoreError::from)?;
-        let mut settings = SequenceSettings::new(st, parse_metric(metric).map_err(CoreError::from)?);
+        let mut settings =
+            SequenceSettings::new(st, parse_metric(metric).map_err(CoreError::from)?);
         settings.seed = seed;
         if iterations.is_some() {
             settings.nested.iterations = iterations;
@@ -141,8 +171,11 @@ fn sequence<'py>(
             }
             settings.nested.accuracy = a;
         }
-        let (r, interrupted) =
-            run_interruptible(py, |stop, _: &dyn Fn(())| run_sequence(&sc, &settings, Some(stop)), |_, ()| Ok(()))?;
+        let (r, interrupted) = run_interruptible(
+            py,
+            |stop, _: &dyn Fn(())| run_sequence(&sc, &settings, Some(stop)),
+            |_, ()| Ok(()),
+        )?;
         let r = r.map_err(CoreError::from)?;
         json_to_py(py, &result_json(&sc, &r, interrupted))
     })
@@ -151,7 +184,12 @@ fn sequence<'py>(
 /// The independent check of a result dict: `None` when feasible, else the first violation.
 #[pyfunction]
 #[pyo3(signature = (scenario, result, text = false))]
-fn verify_sequence(py: Python<'_>, scenario: &str, result: &Bound<'_, PyAny>, text: bool) -> PyResult<Option<String>> {
+fn verify_sequence(
+    py: Python<'_>,
+    scenario: &str,
+    result: &Bound<'_, PyAny>,
+    text: bool,
+) -> PyResult<Option<String>> {
     guard(|| {
         let sc = load(scenario, text)?;
         let r = result_from_json(&py_to_json(result, "result")?)?;
@@ -187,6 +225,9 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(verify_sequence, m)?)?;
     m.add_function(wrap_pyfunction!(scenario_info, m)?)?;
     m.add("SCENARIO_NAMES", BUILTIN_SCENARIOS.map(|(n, _)| n).to_vec())?;
-    m.add("STRATEGY_NAMES", racingline::strategy::STRATEGY_NAMES.to_vec())?;
+    m.add(
+        "STRATEGY_NAMES",
+        racingline::strategy::STRATEGY_NAMES.to_vec(),
+    )?;
     Ok(())
 }

@@ -8,16 +8,22 @@ use numpy::{IntoPyArray, PyArray2};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use racingline::kinematics::Joints;
-use racingline::smoothed::{run_scenario, LawChoice, SmoothScenario, SmoothSettings, SMOOTH_SCENARIOS};
+use racingline::smoothed::{
+    run_scenario, LawChoice, SmoothScenario, SmoothSettings, SMOOTH_SCENARIOS,
+};
 
 fn rows<'py>(py: Python<'py>, r: &[Joints]) -> Bound<'py, PyArray2<f64>> {
     let flat: Vec<f64> = r.iter().flatten().copied().collect();
-    Array2::from_shape_vec((r.len(), 6), flat).expect("rows of 6").into_pyarray(py)
+    Array2::from_shape_vec((r.len(), 6), flat)
+        .expect("rows of 6")
+        .into_pyarray(py)
 }
 
 fn rows3<'py>(py: Python<'py>, r: &[[f64; 3]]) -> Bound<'py, PyArray2<f64>> {
     let flat: Vec<f64> = r.iter().flatten().copied().collect();
-    Array2::from_shape_vec((r.len(), 3), flat).expect("rows of 3").into_pyarray(py)
+    Array2::from_shape_vec((r.len(), 3), flat)
+        .expect("rows of 3")
+        .into_pyarray(py)
 }
 
 /// Runs the Smoothed RBA; returns a dict of numbers and numpy arrays (see `racingline.smooth`).
@@ -54,17 +60,35 @@ fn smooth_scenario<'py>(
                 });
             }
         };
-        let run = py.detach(|| run_scenario(&sc, choice, &settings, report)).map_err(CoreError::from)?;
+        let run = py
+            .detach(|| run_scenario(&sc, choice, &settings, report))
+            .map_err(CoreError::from)?;
         let r = &run.result;
         let d = PyDict::new(py);
         d.set_item("scenario", &sc.name)?;
         d.set_item("robot", sc.robot.name())?;
-        d.set_item("law", if run.law_opt.is_some() { "optimised" } else { run.law.name() })?;
-        d.set_item("unoptimised_initial_max_jerk", run.unoptimised_initial_max_jerk)?;
-        d.set_item("law_optimisation_seconds", run.law_opt.as_ref().map(|l| l.seconds))?;
+        d.set_item(
+            "law",
+            if run.law_opt.is_some() {
+                "optimised"
+            } else {
+                run.law.name()
+            },
+        )?;
+        d.set_item(
+            "unoptimised_initial_max_jerk",
+            run.unoptimised_initial_max_jerk,
+        )?;
+        d.set_item(
+            "law_optimisation_seconds",
+            run.law_opt.as_ref().map(|l| l.seconds),
+        )?;
         d.set_item("initial_max_jerk", r.initial_max_jerk)?;
         d.set_item("final_max_jerk", r.final_max_jerk)?;
-        d.set_item("final_max_jerk_double_frequency", r.final_max_jerk_double_frequency)?;
+        d.set_item(
+            "final_max_jerk_double_frequency",
+            r.final_max_jerk_double_frequency,
+        )?;
         d.set_item("iterations", r.iterations)?;
         d.set_item("evaluations", r.evaluations)?;
         d.set_item("seconds", r.seconds)?;
@@ -89,7 +113,10 @@ fn smooth_scenario<'py>(
                 [p.x, p.y, p.z]
             })
             .collect();
-        let nominal: Vec<[f64; 3]> = vias.iter().map(|v| [v.point.x, v.point.y, v.point.z]).collect();
+        let nominal: Vec<[f64; 3]> = vias
+            .iter()
+            .map(|v| [v.point.x, v.point.y, v.point.z])
+            .collect();
         let angles: Vec<[f64; 3]> = r.via_vars.iter().map(|x| [x[2], x[3], x[4]]).collect();
         d.set_item("via_points", rows3(py, &points))?;
         d.set_item("via_nominal_points", rows3(py, &nominal))?;
@@ -115,6 +142,9 @@ fn smooth_scenario<'py>(
 
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(smooth_scenario, m)?)?;
-    m.add("SMOOTH_SCENARIOS", SMOOTH_SCENARIOS.iter().map(|(n, _)| *n).collect::<Vec<_>>())?;
+    m.add(
+        "SMOOTH_SCENARIOS",
+        SMOOTH_SCENARIOS.iter().map(|(n, _)| *n).collect::<Vec<_>>(),
+    )?;
     Ok(())
 }

@@ -38,17 +38,26 @@ fn check_order(order: &[usize], n: usize) -> PyResult<()> {
 fn points_array<'py>(py: Python<'py>, points: &[Point], shapes: &[Shape]) -> Bound<'py, PyAny> {
     let dim = shapes.iter().map(|r| r.dim()).max().unwrap_or(2);
     let flat: Vec<f64> = points_to_rows(points, dim).into_iter().flatten().collect();
-    Array2::from_shape_vec((points.len(), dim), flat).expect("rows of dim coordinates").into_pyarray(py).into_any()
+    Array2::from_shape_vec((points.len(), dim), flat)
+        .expect("rows of dim coordinates")
+        .into_pyarray(py)
+        .into_any()
 }
 
 /// Exactly optimal points for visiting `regions` in `order` (a second-order cone program); `None` when a
 /// region is not convex. See `_core.pyi`.
 #[pyfunction]
-fn socp_placement<'py>(py: Python<'py>, regions: &Bound<'py, PyAny>, order: Vec<usize>) -> PyResult<Option<Bound<'py, PyDict>>> {
+fn socp_placement<'py>(
+    py: Python<'py>,
+    regions: &Bound<'py, PyAny>,
+    order: Vec<usize>,
+) -> PyResult<Option<Bound<'py, PyDict>>> {
     guard(|| {
         let shapes = regions_from_py(regions)?;
         check_order(&order, shapes.len())?;
-        let Some(r) = py.detach(|| socp::socp_placement(&shapes, &order)) else { return Ok(None) };
+        let Some(r) = py.detach(|| socp::socp_placement(&shapes, &order)) else {
+            return Ok(None);
+        };
         let d = PyDict::new(py);
         d.set_item("points", points_array(py, &r.points, &shapes))?;
         d.set_item("length", r.length)?;
@@ -66,7 +75,11 @@ fn socp_placement<'py>(py: Python<'py>, regions: &Bound<'py, PyAny>, order: Vec<
 
 /// RBA's points for `order` (RBA from the centres at the default accuracy, then a fine mRBA).
 #[pyfunction]
-fn rba_placement<'py>(py: Python<'py>, regions: &Bound<'py, PyAny>, order: Vec<usize>) -> PyResult<Bound<'py, PyDict>> {
+fn rba_placement<'py>(
+    py: Python<'py>,
+    regions: &Bound<'py, PyAny>,
+    order: Vec<usize>,
+) -> PyResult<Bound<'py, PyDict>> {
     guard(|| {
         let shapes = regions_from_py(regions)?;
         check_order(&order, shapes.len())?;
@@ -80,7 +93,10 @@ fn rba_placement<'py>(py: Python<'py>, regions: &Bound<'py, PyAny>, order: Vec<u
 
 /// The regions' centres (their representative points), shape (n, dim): the cities of a TSP→TPP peer.
 #[pyfunction]
-fn region_centres<'py>(py: Python<'py>, regions: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
+fn region_centres<'py>(
+    py: Python<'py>,
+    regions: &Bound<'py, PyAny>,
+) -> PyResult<Bound<'py, PyAny>> {
     guard(|| {
         let shapes = regions_from_py(regions)?;
         let centres: Vec<Point> = shapes.iter().map(|r| r.center()).collect();

@@ -4,8 +4,8 @@
 //! flag is set and the best tour so far is returned with status `"interrupted"`.
 
 use crate::conversions::{guard, points_to_rows, regions_from_py, rows_to_points};
-use crate::interrupt::run_interruptible;
 use crate::errors::CoreError;
+use crate::interrupt::run_interruptible;
 use numpy::ndarray::Array2;
 use numpy::IntoPyArray;
 use pyo3::prelude::*;
@@ -28,7 +28,11 @@ fn status_name(status: TspnStatus) -> String {
 
 /// Runs `solve_with_stop` on a Rust thread without the GIL. Returns the result and whether it was
 /// interrupted by Ctrl-C.
-fn solve_interruptible(py: Python<'_>, regions: &[Shape], settings: &SolveSettings) -> PyResult<(TspnResult, bool)> {
+fn solve_interruptible(
+    py: Python<'_>,
+    regions: &[Shape],
+    settings: &SolveSettings,
+) -> PyResult<(TspnResult, bool)> {
     let (r, interrupted) = run_interruptible(
         py,
         |stop, _: &dyn Fn(())| tspn::solve_with_stop(regions, settings, Some(stop)),
@@ -56,14 +60,29 @@ fn solve_tspn<'py>(
     guard(|| {
         let algorithm: Algorithm = algorithm.parse().map_err(CoreError::from)?;
         let shapes = regions_from_py(regions)?;
-        let settings = SolveSettings { algorithm, eps, mu, seed, time_limit, random_pick, trial_eps };
+        let settings = SolveSettings {
+            algorithm,
+            eps,
+            mu,
+            seed,
+            time_limit,
+            random_pick,
+            trial_eps,
+        };
         let (r, interrupted) = solve_interruptible(py, &shapes, &settings)?;
         let dim = instance_dim(&shapes);
-        let flat: Vec<f64> = points_to_rows(&r.points, dim).into_iter().flatten().collect();
+        let flat: Vec<f64> = points_to_rows(&r.points, dim)
+            .into_iter()
+            .flatten()
+            .collect();
         let points = Array2::from_shape_vec((r.points.len(), dim), flat)
             .expect("rows of dim coordinates")
             .into_pyarray(py);
-        let status = if interrupted { "interrupted".to_string() } else { status_name(r.status) };
+        let status = if interrupted {
+            "interrupted".to_string()
+        } else {
+            status_name(r.status)
+        };
         let counts = PyDict::new(py);
         counts.set_item("constrictions", r.counts.constrictions)?;
         counts.set_item("rba_sweeps", r.counts.rba_sweeps)?;
@@ -100,7 +119,12 @@ fn verify_tour(
 /// The canonical name of an algorithm (`"CIH+C3Opt"` → `"cih+c3opt"`); raises for an unknown name.
 #[pyfunction]
 fn algorithm_name(name: &str) -> PyResult<String> {
-    guard(|| Ok(name.parse::<Algorithm>().map_err(CoreError::from)?.to_string()))
+    guard(|| {
+        Ok(name
+            .parse::<Algorithm>()
+            .map_err(CoreError::from)?
+            .to_string())
+    })
 }
 
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {

@@ -14,7 +14,9 @@ fn random_configurations(n: usize) -> Vec<Joints> {
     let robot = preset("kr30l16").unwrap();
     let (lo, hi) = (robot.spec().min, robot.spec().max);
     let mut rng = ChaCha8Rng::seed_from_u64(7);
-    (0..n).map(|_| std::array::from_fn(|i| rng.random_range(lo[i]..=hi[i]))).collect()
+    (0..n)
+        .map(|_| std::array::from_fn(|i| rng.random_range(lo[i]..=hi[i])))
+        .collect()
 }
 
 fn kinematics(c: &mut Criterion) {
@@ -44,7 +46,10 @@ fn kinematics(c: &mut Criterion) {
         b.iter_batched(
             || qs.clone(),
             |qs| {
-                let t: f64 = qs.windows(2).map(|w| robot.metric(&Metric::PtpTime, &w[0], &w[1])).sum();
+                let t: f64 = qs
+                    .windows(2)
+                    .map(|w| robot.metric(&Metric::PtpTime, &w[0], &w[1]))
+                    .sum();
                 black_box(t)
             },
             BatchSize::SmallInput,

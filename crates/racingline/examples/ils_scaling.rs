@@ -11,7 +11,9 @@ use racingline::geometry::{Disk, Shape};
 use racingline::io::read_instance;
 use racingline::tpp::{mrba, Euclidean, RbaSettings, Tour};
 use racingline::tspn::ils::ils_single;
-use racingline::tspn::{instance_scale, nearest_neighbour_order, neighbour_lists, BoundingSpheres, Budget, IlsSettings};
+use racingline::tspn::{
+    instance_scale, nearest_neighbour_order, neighbour_lists, BoundingSpheres, Budget, IlsSettings,
+};
 use rand::{Rng, SeedableRng};
 use std::time::Instant;
 
@@ -20,7 +22,11 @@ fn measure(name: &str, regions: &[Shape]) {
     let step = Euclidean::new(regions);
     let scale = instance_scale(regions);
     let mut start = Tour::from_order(&step, nearest_neighbour_order(&step));
-    mrba(&step, &mut start, &RbaSettings::new(1e-4 * scale, 1e-4 * scale));
+    mrba(
+        &step,
+        &mut start,
+        &RbaSettings::new(1e-4 * scale, 1e-4 * scale),
+    );
     let t0 = Instant::now();
     let nb = neighbour_lists(regions, 10);
     let lb = BoundingSpheres::new(regions);
@@ -53,15 +59,36 @@ fn main() {
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(1);
         let side = 10.0 * (n as f64).sqrt();
         let regions: Vec<Shape> = (0..n)
-            .map(|_| Shape::Disk(Disk::new(rng.random_range(0.0..side), rng.random_range(0.0..side), 5.0)))
+            .map(|_| {
+                Shape::Disk(Disk::new(
+                    rng.random_range(0.0..side),
+                    rng.random_range(0.0..side),
+                    5.0,
+                ))
+            })
             .collect();
         measure(&format!("random{n}"), &regions);
     }
-    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../benchmarks/instances/mennell");
+    let root =
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../benchmarks/instances/mennell");
     for name in [
-        "team1_100", "bubbles3", "concentricCircles5", "bubbles4", "team2_200", "bubbles5", "team3_300",
-        "rotatingDiamonds4", "bubbles6", "team4_400", "bubbles7", "bubbles8", "team5_499", "team6_500", "bubbles9",
-        "rotatingDiamonds5", "bonus1000",
+        "team1_100",
+        "bubbles3",
+        "concentricCircles5",
+        "bubbles4",
+        "team2_200",
+        "bubbles5",
+        "team3_300",
+        "rotatingDiamonds4",
+        "bubbles6",
+        "team4_400",
+        "bubbles7",
+        "bubbles8",
+        "team5_499",
+        "team6_500",
+        "bubbles9",
+        "rotatingDiamonds5",
+        "bonus1000",
     ] {
         let inst = read_instance(&root.join(format!("{name}.cetsp"))).unwrap();
         measure(name, &inst.regions);

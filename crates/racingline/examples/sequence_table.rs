@@ -6,10 +6,16 @@ use racingline::task::Scenario;
 
 fn main() -> racingline::Result<()> {
     let args: Vec<String> = std::env::args().skip(1).collect();
-    let scenarios: Vec<String> =
-        if args.is_empty() { vec!["plastic-cover".into(), "dashboard-casing".into()] } else { vec![args[0].clone()] };
+    let scenarios: Vec<String> = if args.is_empty() {
+        vec!["plastic-cover".into(), "dashboard-casing".into()]
+    } else {
+        vec![args[0].clone()]
+    };
     let strategies: Vec<Strategy> = if args.len() > 1 {
-        args[1..].iter().map(|s| s.parse()).collect::<racingline::Result<_>>()?
+        args[1..]
+            .iter()
+            .map(|s| s.parse())
+            .collect::<racingline::Result<_>>()?
     } else {
         vec![Strategy::C1, Strategy::C1C2, Strategy::C1PlusC2]
     };

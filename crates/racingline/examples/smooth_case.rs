@@ -9,16 +9,27 @@ use racingline::smoothed::{run_scenario, LawChoice, SmoothScenario, SmoothSettin
 
 fn main() -> racingline::Result<()> {
     let args: Vec<String> = std::env::args().skip(1).collect();
-    let sc = SmoothScenario::load(args.first().map_or("plastic-cover/rectangle", |s| s.as_str()))?;
-    let mut st =
-        SmoothSettings { vias: sc.vias, frequency: sc.frequency, time_limit: 100.0, iterations: 200, ..Default::default() };
+    let sc = SmoothScenario::load(
+        args.first()
+            .map_or("plastic-cover/rectangle", |s| s.as_str()),
+    )?;
+    let mut st = SmoothSettings {
+        vias: sc.vias,
+        frequency: sc.frequency,
+        time_limit: 100.0,
+        iterations: 200,
+        ..Default::default()
+    };
     let mut law = LawChoice::Trapezoidal;
     let mut peaks = false;
     let mut floor = false;
     let mut i = 1;
     while i + 1 < args.len() {
         let v = &args[i + 1];
-        let num = || v.parse::<f64>().unwrap_or_else(|_| panic!("{}: {v}: not a number", args[i]));
+        let num = || {
+            v.parse::<f64>()
+                .unwrap_or_else(|_| panic!("{}: {v}: not a number", args[i]))
+        };
         match args[i].as_str() {
             "--law" => law = LawChoice::parse(v)?,
             "--iterations" => st.iterations = num() as usize,
@@ -63,7 +74,12 @@ fn main() -> racingline::Result<()> {
         for (what, tr) in [("initial", &r.initial_trajectory), ("final", &r.trajectory)] {
             let n = tr.qddd.len();
             let row: Vec<String> = (0..20)
-                .map(|b| tr.qddd[b * n / 20..(b + 1) * n / 20].iter().flatten().fold(0.0f64, |m, j| m.max(j.abs())))
+                .map(|b| {
+                    tr.qddd[b * n / 20..(b + 1) * n / 20]
+                        .iter()
+                        .flatten()
+                        .fold(0.0f64, |m, j| m.max(j.abs()))
+                })
                 .map(|m| format!("{m:.2}"))
                 .collect();
             eprintln!("{what} peaks per 1/20 of T: {}", row.join(" "));
@@ -131,7 +147,9 @@ fn ramp_floor(sc: &SmoothScenario, via_q: &[racingline::kinematics::Joints]) {
                 continue;
             }
             let pose = via.pose(&x);
-            let Some(q) = ik_nearest(&sc.robot, &pose, &via_q[j], 0.5) else { continue };
+            let Some(q) = ik_nearest(&sc.robot, &pose, &via_q[j], 0.5) else {
+                continue;
+            };
             let c = via.point;
             let r = pose.translation.vector - c;
             let rn = r.norm();
@@ -145,7 +163,10 @@ fn ramp_floor(sc: &SmoothScenario, via_q: &[racingline::kinematics::Joints]) {
                 } else {
                     let t = if dir == 1 { t1 } else { t2 };
                     let rot = UnitQuaternion::from_scaled_axis(rh.cross(&t) * (e / rn));
-                    Translation3::from(c) * Isometry3::from_parts(Translation3::identity(), rot) * Translation3::from(-c) * pose
+                    Translation3::from(c)
+                        * Isometry3::from_parts(Translation3::identity(), rot)
+                        * Translation3::from(-c)
+                        * pose
                 };
                 ik_nearest(&sc.robot, &pz, &q, 0.5)
             };
@@ -153,7 +174,9 @@ fn ramp_floor(sc: &SmoothScenario, via_q: &[racingline::kinematics::Joints]) {
             let mut ok = true;
             for (d, col) in a.iter_mut().enumerate() {
                 match (moved(d, eps), moved(d, -eps)) {
-                    (Some(qp), Some(qm)) => *col = std::array::from_fn(|k| (qp[k] - qm[k]) / (2.0 * eps)),
+                    (Some(qp), Some(qm)) => {
+                        *col = std::array::from_fn(|k| (qp[k] - qm[k]) / (2.0 * eps))
+                    }
                     _ => ok = false,
                 }
             }
@@ -164,7 +187,9 @@ fn ramp_floor(sc: &SmoothScenario, via_q: &[racingline::kinematics::Joints]) {
                 // Cross-check: the nominal path's own direction (the tangent Z_w) and length.
                 let tz = via.frame.column(2).into_owned();
                 let v = [tz.dot(&rh), tz.dot(&t1), tz.dot(&t2)];
-                let g = (0..6).map(|k| (a[0][k] * v[0] + a[1][k] * v[1] + a[2][k] * v[2]).abs()).fold(0.0, f64::max);
+                let g = (0..6)
+                    .map(|k| (a[0][k] * v[0] + a[1][k] * v[1] + a[2][k] * v[2]).abs())
+                    .fold(0.0, f64::max);
                 let l_nom = h.nominal_length * sweep;
                 eprintln!(
                     "nominal path at the {} via: max_k |dq/dx t| = {g:.3} rad/m, L = {l_nom:.3} m: linear term {:.3} rad/s^3",
@@ -179,7 +204,9 @@ fn ramp_floor(sc: &SmoothScenario, via_q: &[racingline::kinematics::Joints]) {
                 for ip in 0..np {
                     let ph = std::f64::consts::TAU * ip as f64 / np as f64;
                     let v = [th.sin() * ph.cos(), th.sin() * ph.sin(), th.cos()];
-                    let g = (0..6).map(|k| (a[0][k] * v[0] + a[1][k] * v[1] + a[2][k] * v[2]).abs()).fold(0.0, f64::max);
+                    let g = (0..6)
+                        .map(|k| (a[0][k] * v[0] + a[1][k] * v[1] + a[2][k] * v[2]).abs())
+                        .fold(0.0, f64::max);
                     mn = mn.min(g);
                 }
             }

@@ -21,7 +21,9 @@ fn main() {
     let only: Option<String> = take("--only");
     let set = args.first().cloned().unwrap_or_else(|| "gentilini".into());
     let mut algs: Vec<String> = args.iter().skip(1).cloned().collect();
-    let root = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../benchmarks/instances").join(&set);
+    let root = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("../../benchmarks/instances")
+        .join(&set);
     // (instance, reference values...)
     let mut rows: Vec<(String, Vec<f64>)> = Vec::new();
     let ext;
@@ -36,7 +38,10 @@ fn main() {
             (a.parse::<u32>().unwrap(), b.parse::<u32>().unwrap())
         });
         if algs.is_empty() {
-            algs = racingline::tspn::ALGORITHM_NAMES.iter().map(|s| s.to_string()).collect();
+            algs = racingline::tspn::ALGORITHM_NAMES
+                .iter()
+                .map(|s| s.to_string())
+                .collect();
         }
     } else {
         ext = "cetsp";
@@ -58,7 +63,14 @@ fn main() {
                 }
             }
             let inst = read_instance(&root.join(format!("{name}.{ext}"))).unwrap();
-            let s = SolveSettings { algorithm: alg.parse().unwrap(), time_limit, random_pick: std::env::var("RP").ok().map(|v| v == "1"), trial_eps: std::env::var("TE").ok().map(|v| v.parse().unwrap()), seed: std::env::var("SEED").ok().map_or(0, |v| v.parse().unwrap()), ..Default::default() };
+            let s = SolveSettings {
+                algorithm: alg.parse().unwrap(),
+                time_limit,
+                random_pick: std::env::var("RP").ok().map(|v| v == "1"),
+                trial_eps: std::env::var("TE").ok().map(|v| v.parse().unwrap()),
+                seed: std::env::var("SEED").ok().map_or(0, |v| v.parse().unwrap()),
+                ..Default::default()
+            };
             let mut res = None;
             let t0 = std::time::Instant::now();
             for _ in 0..reps {
@@ -69,7 +81,9 @@ fn main() {
             let feasible = verify_tour(&inst.regions, &r.order, &r.points, r.length);
             let d: Vec<f64> = refs.iter().map(|v| 100.0 * (r.length - v) / v).collect();
             let ds: Vec<String> = d.iter().map(|x| format!("{x:8.3}%")).collect();
-            if std::env::var("COUNTS").is_ok() { eprintln!("{:?}", r.counts); }
+            if std::env::var("COUNTS").is_ok() {
+                eprintln!("{:?}", r.counts);
+            }
             println!(
                 "{alg:14} {name:20} n={:4} len {:10.4} dev {} t {:12.6} s {:?} {}",
                 inst.regions.len(),
@@ -77,7 +91,11 @@ fn main() {
                 ds.join(" "),
                 t,
                 r.status,
-                if feasible.is_ok() { "feasible".to_string() } else { format!("INFEASIBLE {feasible:?}") }
+                if feasible.is_ok() {
+                    "feasible".to_string()
+                } else {
+                    format!("INFEASIBLE {feasible:?}")
+                }
             );
             devs.push(d);
             times.push(t);
@@ -88,6 +106,10 @@ fn main() {
             let max = devs.iter().map(|d| d[c]).fold(f64::NEG_INFINITY, f64::max);
             println!("== {alg} reference {c}: mean dev {mean:.4}% max {max:.4}%");
         }
-        println!("== {alg}: mean time {:.4} ms over {} instances", 1e3 * times.iter().sum::<f64>() / k, times.len());
+        println!(
+            "== {alg}: mean time {:.4} ms over {} instances",
+            1e3 * times.iter().sum::<f64>() / k,
+            times.len()
+        );
     }
 }

@@ -68,7 +68,12 @@ impl Error {
         value: impl fmt::Display,
         reason: impl Into<String>,
     ) -> Self {
-        Error::InvalidInput { field: field.into(), index, value: value.to_string(), reason: reason.into() }
+        Error::InvalidInput {
+            field: field.into(),
+            index,
+            value: value.to_string(),
+            reason: reason.into(),
+        }
     }
 
     /// Shorthand for [`Error::Parse`].
@@ -79,7 +84,13 @@ impl Error {
         value: impl fmt::Display,
         reason: impl Into<String>,
     ) -> Self {
-        Error::Parse { path: path.into(), line, field: field.into(), value: value.to_string(), reason: reason.into() }
+        Error::Parse {
+            path: path.into(),
+            line,
+            field: field.into(),
+            value: value.to_string(),
+            reason: reason.into(),
+        }
     }
 }
 

@@ -8,8 +8,8 @@
 use proptest::prelude::*;
 use proptest::test_runner::RngSeed;
 use racingline::geometry::{
-    detour, feasibility_tolerance, BoxRegion, Contour, Curve, Disk, Ellipse, Ellipsoid, Frame, Planar, PlaneRegion,
-    Point, Polygon, Region, Rotation, Shape, Sphere,
+    detour, feasibility_tolerance, BoxRegion, Contour, Curve, Disk, Ellipse, Ellipsoid, Frame,
+    Planar, PlaneRegion, Point, Polygon, Region, Rotation, Shape, Sphere,
 };
 use std::f64::consts::{PI, TAU};
 
@@ -17,7 +17,12 @@ use std::f64::consts::{PI, TAU};
 const CASES: u32 = 256;
 
 fn config(seed: u64) -> ProptestConfig {
-    ProptestConfig { cases: CASES, rng_seed: RngSeed::Fixed(seed), max_shrink_iters: 200, ..ProptestConfig::default() }
+    ProptestConfig {
+        cases: CASES,
+        rng_seed: RngSeed::Fixed(seed),
+        max_shrink_iters: 200,
+        ..ProptestConfig::default()
+    }
 }
 
 // ----- region strategies -----
@@ -37,8 +42,15 @@ fn frame() -> impl Strategy<Value = Frame> {
 
 /// Vertices on an ellipse at jittered, increasing angles: strictly convex, either orientation.
 fn convex_polygon() -> impl Strategy<Value = Polygon> {
-    (c2(), 0.3..5.0f64, 0.3..5.0f64, -PI..PI, prop::collection::vec(0.0..0.8f64, 3..10), any::<bool>()).prop_map(
-        |(c, ax, ay, rot, jitter, clockwise)| {
+    (
+        c2(),
+        0.3..5.0f64,
+        0.3..5.0f64,
+        -PI..PI,
+        prop::collection::vec(0.0..0.8f64, 3..10),
+        any::<bool>(),
+    )
+        .prop_map(|(c, ax, ay, rot, jitter, clockwise)| {
             let n = jitter.len() as f64;
             let (s, co) = rot.sin_cos();
             let mut v: Vec<[f64; 2]> = jitter
@@ -54,44 +66,58 @@ fn convex_polygon() -> impl Strategy<Value = Polygon> {
                 v.reverse();
             }
             Polygon::new(v)
-        },
-    )
+        })
 }
 
 /// A star-shaped (generally non-convex) closed polyline.
 fn star_polyline() -> impl Strategy<Value = Curve> {
-    (c2(), prop::collection::vec((0.0..0.8f64, 0.3..3.0f64), 3..12)).prop_map(|(c, pts)| {
-        let n = pts.len() as f64;
-        let vertices = pts
-            .iter()
-            .enumerate()
-            .map(|(i, (j, r))| {
-                let t = TAU * (i as f64 + j) / n;
-                [c[0] + r * t.cos(), c[1] + r * t.sin()]
-            })
-            .collect();
-        Curve::Polyline { vertices }
-    })
+    (
+        c2(),
+        prop::collection::vec((0.0..0.8f64, 0.3..3.0f64), 3..12),
+    )
+        .prop_map(|(c, pts)| {
+            let n = pts.len() as f64;
+            let vertices = pts
+                .iter()
+                .enumerate()
+                .map(|(i, (j, r))| {
+                    let t = TAU * (i as f64 + j) / n;
+                    [c[0] + r * t.cos(), c[1] + r * t.sin()]
+                })
+                .collect();
+            Curve::Polyline { vertices }
+        })
 }
 
 fn curve() -> impl Strategy<Value = Curve> {
     prop_oneof![
         star_polyline(),
         (c2(), 0.2..5.0f64).prop_map(|(center, radius)| Curve::Circle { center, radius }),
-        (c2(), 0.2..5.0f64, 0.2..5.0f64, 0.0..1.0f64, -PI..PI).prop_map(|(center, width, height, k, angle)| {
-            Curve::RoundedRectangle { center, width, height, corner_radius: 0.5 * k * width.min(height), angle }
-        }),
-        (c2(), 0.2..5.0f64, 0.2..5.0f64, -PI..PI).prop_map(|(center, length, width, angle)| Curve::Stadium {
-            center,
-            length,
-            width,
-            angle
+        (c2(), 0.2..5.0f64, 0.2..5.0f64, 0.0..1.0f64, -PI..PI).prop_map(
+            |(center, width, height, k, angle)| {
+                Curve::RoundedRectangle {
+                    center,
+                    width,
+                    height,
+                    corner_radius: 0.5 * k * width.min(height),
+                    angle,
+                }
+            }
+        ),
+        (c2(), 0.2..5.0f64, 0.2..5.0f64, -PI..PI).prop_map(|(center, length, width, angle)| {
+            Curve::Stadium {
+                center,
+                length,
+                width,
+                angle,
+            }
         }),
     ]
 }
 
 fn contour() -> impl Strategy<Value = Shape> {
-    (curve(), prop::option::of(frame())).prop_map(|(curve, frame)| Shape::Contour(Contour { curve, frame }))
+    (curve(), prop::option::of(frame()))
+        .prop_map(|(curve, frame)| Shape::Contour(Contour { curve, frame }))
 }
 
 fn plane_region() -> impl Strategy<Value = PlaneRegion> {
@@ -125,9 +151,14 @@ fn sphere_grid(n: usize) -> impl Iterator<Item = Point> {
 /// convex), or surface samples plus points inside for volumes.
 fn samples(shape: &Shape) -> Vec<Point> {
     let mut out: Vec<Point> = match shape {
-        Shape::Sphere(s) => sphere_grid(90).map(|u| Point::from(s.center) + u * s.radius).collect(),
+        Shape::Sphere(s) => sphere_grid(90)
+            .map(|u| Point::from(s.center) + u * s.radius)
+            .collect(),
         Shape::Ellipsoid(e) => sphere_grid(90)
-            .map(|u| Point::from(e.center) + e.rotation.matrix() * u.component_mul(&Point::from(e.semi_axes)))
+            .map(|u| {
+                Point::from(e.center)
+                    + e.rotation.matrix() * u.component_mul(&Point::from(e.semi_axes))
+            })
             .collect(),
         Shape::Box(b) => {
             let n = 50;
@@ -148,7 +179,9 @@ fn samples(shape: &Shape) -> Vec<Point> {
             }
             v
         }
-        _ => (0..4000).map(|k| shape.boundary_point(k as f64 / 4000.0).expect("a boundary")).collect(),
+        _ => (0..4000)
+            .map(|k| shape.boundary_point(k as f64 / 4000.0).expect("a boundary"))
+            .collect(),
     };
     let filled = !matches!(shape, Shape::Contour(_));
     if filled {
@@ -182,7 +215,13 @@ fn probe() -> impl Strategy<Value = Probe> {
         0u8..4,
         prop::array::uniform3(any::<usize>()),
     )
-        .prop_map(|(a, b, x, mode, pick)| Probe { a, b, x, mode, pick })
+        .prop_map(|(a, b, x, mode, pick)| Probe {
+            a,
+            b,
+            x,
+            mode,
+            pick,
+        })
 }
 
 fn check(shape: &Shape, probe: &Probe) -> Result<(), TestCaseError> {
@@ -216,13 +255,26 @@ fn check(shape: &Shape, probe: &Probe) -> Result<(), TestCaseError> {
 
     let q = shape.constrict(&a, &b, &current, mu);
     let tol = feasibility_tolerance(&q);
-    prop_assert!(shape.distance(&q) <= tol, "constrict left the region: {q:?} at {}", shape.distance(&q));
+    prop_assert!(
+        shape.distance(&q) <= tol,
+        "constrict left the region: {q:?} at {}",
+        shape.distance(&q)
+    );
     prop_assert!(shape.contains(&q, tol));
     let fq = detour(&a, &q, &b);
     let fc = detour(&a, &current, &b);
-    prop_assert!(fq <= fc * (1.0 + 1e-12) + 1e-12, "worse than current: {fq} > {fc}");
-    let fbest = pts.iter().map(|p| detour(&a, p, &b)).fold(f64::INFINITY, f64::min);
-    prop_assert!(fq <= fbest * (1.0 + 1e-6) + 1e-12, "worse than samples: {fq} > {fbest} (a {a:?}, b {b:?}, q {q:?})");
+    prop_assert!(
+        fq <= fc * (1.0 + 1e-12) + 1e-12,
+        "worse than current: {fq} > {fc}"
+    );
+    let fbest = pts
+        .iter()
+        .map(|p| detour(&a, p, &b))
+        .fold(f64::INFINITY, f64::min);
+    prop_assert!(
+        fq <= fbest * (1.0 + 1e-6) + 1e-12,
+        "worse than samples: {fq} > {fbest} (a {a:?}, b {b:?}, q {q:?})"
+    );
 
     let x = if probe.mode == 1 {
         pts[probe.pick[0] % pts.len()] + Point::from(probe.x) * (0.05 * scale)
@@ -230,10 +282,19 @@ fn check(shape: &Shape, probe: &Probe) -> Result<(), TestCaseError> {
         spread(&probe.x)
     };
     let c = shape.closest_point(&x);
-    prop_assert!(shape.distance(&c) <= feasibility_tolerance(&c), "closest point outside: {c:?}");
-    let dbest = pts.iter().map(|p| (x - p).norm()).fold(f64::INFINITY, f64::min);
+    prop_assert!(
+        shape.distance(&c) <= feasibility_tolerance(&c),
+        "closest point outside: {c:?}"
+    );
+    let dbest = pts
+        .iter()
+        .map(|p| (x - p).norm())
+        .fold(f64::INFINITY, f64::min);
     let dc = (x - c).norm();
-    prop_assert!(dc <= dbest + 1e-9 * scale, "closest point farther than a sample: {dc} > {dbest}");
+    prop_assert!(
+        dc <= dbest + 1e-9 * scale,
+        "closest point farther than a sample: {dc} > {dbest}"
+    );
     prop_assert!((shape.distance(&x) - dc).abs() <= 1e-9 * scale);
     prop_assert!(shape.contains(&shape.center(), feasibility_tolerance(&shape.center())));
     Ok(())
@@ -313,7 +374,15 @@ fn every_kind_round_trips_through_json() {
         r#"{"kind":"ellipsoid","center":[0,0,0],"semi_axes":[1,2,3],"rotation":{"rpy":[0.1,0.2,0.3]}}"#,
         r#"{"kind":"planar","region":{"kind":"polygon","vertices":[[0,0],[1,0],[0,1]]},"frame":{"origin":[1,1,1]}}"#,
     ];
-    let names = ["polygon", "contour", "contour", "sphere", "box", "ellipsoid", "planar"];
+    let names = [
+        "polygon",
+        "contour",
+        "contour",
+        "sphere",
+        "box",
+        "ellipsoid",
+        "planar",
+    ];
     let dims = [2, 2, 3, 3, 3, 3, 3];
     for ((json, name), dim) in kinds.iter().zip(names).zip(dims) {
         let s: Shape = serde_json::from_str(json).unwrap_or_else(|e| panic!("{json}: {e}"));
@@ -326,9 +395,13 @@ fn every_kind_round_trips_through_json() {
     }
     // The polygon was written clockwise and is stored counter-clockwise.
     let s: Shape = serde_json::from_str(kinds[0]).unwrap();
-    assert_eq!(serde_json::to_string(&s).unwrap(), r#"{"kind":"polygon","vertices":[[0.0,0.0],[1.0,0.0],[0.0,1.0]]}"#);
+    assert_eq!(
+        serde_json::to_string(&s).unwrap(),
+        r#"{"kind":"polygon","vertices":[[0.0,0.0],[1.0,0.0],[0.0,1.0]]}"#
+    );
     for s in ["sphere", "box", "ellipsoid"] {
-        let shape: Shape = serde_json::from_str(kinds[names.iter().position(|n| *n == s).unwrap()]).unwrap();
+        let shape: Shape =
+            serde_json::from_str(kinds[names.iter().position(|n| *n == s).unwrap()]).unwrap();
         assert_eq!(shape.boundary_point(0.5), None);
     }
 }
@@ -339,7 +412,13 @@ fn every_kind_round_trips_through_json() {
 /// Regression test for the multi-start (coarse boundary sample) in `Conic::constrict_boundary`.
 #[test]
 fn conic_boundary_search_local_minimum() {
-    let ellipse = Shape::Ellipse(Ellipse::rotated(0.0, 0.0, 0.2, 2.4187173560035276, 1.7575658234012852));
+    let ellipse = Shape::Ellipse(Ellipse::rotated(
+        0.0,
+        0.0,
+        0.2,
+        2.4187173560035276,
+        1.7575658234012852,
+    ));
     let probe = Probe {
         a: [0.41894792715091544, 0.8482598662242178, 0.0],
         b: [0.0, -1.4394594005010772, -1.1680130866883836],
@@ -348,11 +427,21 @@ fn conic_boundary_search_local_minimum() {
         pick: [0, 0, 7417122018150479275],
     };
     let first = check(&ellipse, &probe);
-    let frame = Frame::new([0.0; 3], Rotation::rpy(-0.15996336189600616, -1.5174781432009679, 3.034843452462887));
-    let disk = Shape::Planar(Planar::new(PlaneRegion::Disk(Disk::new(0.0, 0.0, 0.2)), frame));
+    let frame = Frame::new(
+        [0.0; 3],
+        Rotation::rpy(-0.15996336189600616, -1.5174781432009679, 3.034843452462887),
+    );
+    let disk = Shape::Planar(Planar::new(
+        PlaneRegion::Disk(Disk::new(0.0, 0.0, 0.2)),
+        frame,
+    ));
     let probe = Probe {
         a: [0.3059618876094543, 1.3207504452813208, -1.4680998666596579],
-        b: [-0.32687297392182413, -0.7539186521413134, 0.3201002173064116],
+        b: [
+            -0.32687297392182413,
+            -0.7539186521413134,
+            0.3201002173064116,
+        ],
         x: [0.0; 3],
         mode: 3,
         pick: [0, 0, 5050022892751804638],

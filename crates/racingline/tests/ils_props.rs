@@ -2,14 +2,23 @@
 //! never worse than its CIH start; exact SOCP placement is feasible and never longer than RBA's.
 
 use proptest::prelude::*;
-use racingline::geometry::{BoxRegion, Disk, Ellipse, Ellipsoid, PointRegion, Polygon, Region, Rotation, Shape, Sphere};
+use racingline::geometry::{
+    BoxRegion, Disk, Ellipse, Ellipsoid, PointRegion, Polygon, Region, Rotation, Shape, Sphere,
+};
 use racingline::tpp::socp::{rba_placement, socp_placement, SocpStatus};
 use racingline::tspn::{solve, verify_tour, Algorithm, SolveSettings};
 
 fn region() -> impl Strategy<Value = Shape> {
     prop_oneof![
-        (0.0..100.0f64, 0.0..100.0f64, 0.5..12.0f64).prop_map(|(x, y, r)| Shape::Disk(Disk::new(x, y, r))),
-        (0.0..100.0f64, 0.0..100.0f64, 0.5..12.0f64, 0.5..12.0f64, -3.2..3.2f64)
+        (0.0..100.0f64, 0.0..100.0f64, 0.5..12.0f64)
+            .prop_map(|(x, y, r)| Shape::Disk(Disk::new(x, y, r))),
+        (
+            0.0..100.0f64,
+            0.0..100.0f64,
+            0.5..12.0f64,
+            0.5..12.0f64,
+            -3.2..3.2f64
+        )
             .prop_map(|(x, y, a, b, t)| Shape::Ellipse(Ellipse::rotated(x, y, a, b, t))),
         (0.0..100.0f64, 0.0..100.0f64).prop_map(|(x, y)| Shape::Point(PointRegion::new_2d(x, y))),
     ]
@@ -36,18 +45,43 @@ fn convex_region(planar: bool) -> BoxedStrategy<Shape> {
         flat,
         (0.0..100.0f64, 0.0..100.0f64, -20.0..20.0f64, 0.5..10.0f64)
             .prop_map(|(x, y, z, r)| Shape::Sphere(Sphere::new(x, y, z, r))),
-        (0.0..100.0f64, 0.0..100.0f64, -20.0..20.0f64, 0.5..10.0f64, 0.5..10.0f64, 0.5..10.0f64)
-            .prop_map(|(x, y, z, a, b, c)| Shape::Box(BoxRegion::new([x, y, z], [x + a, y + b, z + c]))),
-        (0.0..100.0f64, 0.0..100.0f64, -20.0..20.0f64, 0.5..10.0f64, 0.5..10.0f64, -3.0..3.0f64)
+        (
+            0.0..100.0f64,
+            0.0..100.0f64,
+            -20.0..20.0f64,
+            0.5..10.0f64,
+            0.5..10.0f64,
+            0.5..10.0f64
+        )
+            .prop_map(|(x, y, z, a, b, c)| Shape::Box(BoxRegion::new(
+                [x, y, z],
+                [x + a, y + b, z + c]
+            ))),
+        (
+            0.0..100.0f64,
+            0.0..100.0f64,
+            -20.0..20.0f64,
+            0.5..10.0f64,
+            0.5..10.0f64,
+            -3.0..3.0f64
+        )
             .prop_map(|(x, y, z, a, b, t)| {
-                Shape::Ellipsoid(Ellipsoid::rotated([x, y, z], [a, b, 0.5 * (a + b)], Rotation::rpy(t, 0.3 * t, -t)))
+                Shape::Ellipsoid(Ellipsoid::rotated(
+                    [x, y, z],
+                    [a, b, 0.5 * (a + b)],
+                    Rotation::rpy(t, 0.3 * t, -t),
+                ))
             }),
     ]
     .boxed()
 }
 
 fn config() -> ProptestConfig {
-    ProptestConfig { cases: 32, failure_persistence: None, ..ProptestConfig::default() }
+    ProptestConfig {
+        cases: 32,
+        failure_persistence: None,
+        ..ProptestConfig::default()
+    }
 }
 
 proptest! {
@@ -85,13 +119,20 @@ proptest! {
 fn racingline_is_the_default_and_deterministic() {
     let d: Algorithm = racingline::tspn::DEFAULT_ALGORITHM.parse().unwrap();
     assert_eq!(d.to_string(), "racingline");
-    assert_eq!("cih+ils".parse::<Algorithm>().unwrap().to_string(), "racingline");
+    assert_eq!(
+        "cih+ils".parse::<Algorithm>().unwrap().to_string(),
+        "racingline"
+    );
     for name in ["cih+2impr", "cih+c3opt", "tsp-tpp+3impr", "rand+ils"] {
         assert_eq!(name.parse::<Algorithm>().unwrap().to_string(), name);
     }
-    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../benchmarks/instances/mennell");
+    let root =
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../benchmarks/instances/mennell");
     let inst = racingline::io::read_instance(&root.join("concentricCircles1.cetsp")).unwrap();
-    let s = SolveSettings { seed: 3, ..Default::default() };
+    let s = SolveSettings {
+        seed: 3,
+        ..Default::default()
+    };
     let a = solve(&inst.regions, &s).unwrap();
     let b = solve(&inst.regions, &s).unwrap();
     assert_eq!(a.order, b.order);
@@ -103,11 +144,17 @@ fn racingline_is_the_default_and_deterministic() {
 #[test]
 fn gentilini_16_1_reaches_the_optimum() {
     // The instance where the CIH tour is a local optimum of C3-Opt (cih+c3opt ends 3.97 % above).
-    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../benchmarks/instances/gentilini");
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../benchmarks/instances/gentilini");
     let optima = racingline::io::read_gentilini_optima(&root.join("optima.csv")).unwrap();
     let opt = optima["tspn2DE16_1"].optimal_length;
     let inst = racingline::io::read_instance(&root.join("tspn2DE16_1.dat")).unwrap();
     let r = solve(&inst.regions, &SolveSettings::default()).unwrap();
-    assert!(r.length <= opt * (1.0 + 1e-4), "{} vs optimum {}", r.length, opt);
+    assert!(
+        r.length <= opt * (1.0 + 1e-4),
+        "{} vs optimum {}",
+        r.length,
+        opt
+    );
     let _ = inst.regions[0].center();
 }

@@ -75,14 +75,20 @@ const TOKENS: &[&str] = &[
 ];
 
 fn instances(dir: &str, ext: &str, max_len: usize) -> Vec<Vec<u8>> {
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../benchmarks/instances").join(dir);
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../benchmarks/instances")
+        .join(dir);
     let mut files: Vec<_> = std::fs::read_dir(&dir)
         .unwrap()
         .map(|e| e.unwrap().path())
         .filter(|p| p.extension().is_some_and(|e| e == ext))
         .collect();
     files.sort();
-    files.into_iter().map(|p| std::fs::read(p).unwrap()).filter(|b| b.len() <= max_len).collect()
+    files
+        .into_iter()
+        .map(|p| std::fs::read(p).unwrap())
+        .filter(|b| b.len() <= max_len)
+        .collect()
 }
 
 fn mutate(rng: &mut ChaCha8Rng, seeds: &[Vec<u8>], input: &mut Vec<u8>) {
@@ -130,7 +136,10 @@ fn fuzz(readers: &[Reader], seeds: &[Vec<u8>], seed: u64) -> usize {
         for &r in readers {
             let outcome = std::panic::catch_unwind(|| check_text_reader(r, &input));
             if let Err(panic) = outcome {
-                eprintln!("{r:?}, iteration {i} of seed {seed}: input {:?}", String::from_utf8_lossy(&input));
+                eprintln!(
+                    "{r:?}, iteration {i} of seed {seed}: input {:?}",
+                    String::from_utf8_lossy(&input)
+                );
                 std::panic::resume_unwind(panic);
             }
         }
@@ -145,14 +154,23 @@ fn fuzz(readers: &[Reader], seeds: &[Vec<u8>], seed: u64) -> usize {
 /// Mutations must leave some inputs valid, or the test would only exercise the first error path.
 fn assert_mix(name: &str, accepted: usize) {
     eprintln!("{name}: {accepted} of {ITERATIONS} mutated inputs accepted");
-    assert!((ITERATIONS / 1000..ITERATIONS * 99 / 100).contains(&accepted), "{name}: {accepted} accepted");
+    assert!(
+        (ITERATIONS / 1000..ITERATIONS * 99 / 100).contains(&accepted),
+        "{name}: {accepted} accepted"
+    );
 }
 
 #[test]
 fn gentilini_reader_keeps_its_properties_on_mutated_input() {
     let mut seeds = instances("gentilini", "dat", usize::MAX);
     seeds.extend(
-        ["", "ellipse", "ellipse\n1 2 3 4", "ellipse\r\n\r\n-0 0 1e-300 1e300\r\n"].map(|s| s.as_bytes().to_vec()),
+        [
+            "",
+            "ellipse",
+            "ellipse\n1 2 3 4",
+            "ellipse\r\n\r\n-0 0 1e-300 1e300\r\n",
+        ]
+        .map(|s| s.as_bytes().to_vec()),
     );
     assert_mix("gentilini", fuzz(&[Reader::Gentilini], &seeds, 1));
 }
@@ -161,15 +179,20 @@ fn gentilini_reader_keeps_its_properties_on_mutated_input() {
 fn mennell_reader_keeps_its_properties_on_mutated_input() {
     let mut seeds = instances("mennell", "cetsp", 4_000);
     seeds.extend(
-        ["//Depot: 0, 0, 0\n1 2 3 4 5", "1 1 0 1 1\n//Depot is 1e300, -1e300, 0\n", "//depot:1,2,3\n0 0 0 1e-300 0"]
-            .map(|s| s.as_bytes().to_vec()),
+        [
+            "//Depot: 0, 0, 0\n1 2 3 4 5",
+            "1 1 0 1 1\n//Depot is 1e300, -1e300, 0\n",
+            "//depot:1,2,3\n0 0 0 1e-300 0",
+        ]
+        .map(|s| s.as_bytes().to_vec()),
     );
     assert_mix("mennell", fuzz(&[Reader::Mennell], &seeds, 2));
 }
 
 #[test]
 fn instance_readers_keep_their_properties_on_mutated_input() {
-    let examples = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../benchmarks/instances/examples");
+    let examples =
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("../../benchmarks/instances/examples");
     let yaml = std::fs::read(examples.join("mixed.yaml")).unwrap();
     let json = br#"{"name": "j", "dim": 3, "depot": 1, "reference": 2.5, "regions": [
   {"kind": "ellipse", "center": [0, 0], "a": 1, "b": 2, "angle": 0.5},
@@ -177,8 +200,12 @@ fn instance_readers_keep_their_properties_on_mutated_input() {
   {"kind": "disk", "center": [3, 0], "radius": 1}
 ]}"#
     .to_vec();
-    let small_yaml = b"name: y\ndim: 2\nregions:\n  - {kind: disk, center: [0, 0], radius: 1}\n".to_vec();
+    let small_yaml =
+        b"name: y\ndim: 2\nregions:\n  - {kind: disk, center: [0, 0], radius: 1}\n".to_vec();
     let json_seeds = [json.clone(), b"{}".to_vec()];
     assert_mix("json", fuzz(&[Reader::Json, Reader::Yaml], &json_seeds, 3));
-    assert_mix("yaml", fuzz(&[Reader::Yaml, Reader::Json], &[yaml, small_yaml, json], 4));
+    assert_mix(
+        "yaml",
+        fuzz(&[Reader::Yaml, Reader::Json], &[yaml, small_yaml, json], 4),
+    );
 }

@@ -8,7 +8,9 @@
 use std::f64::consts::{FRAC_PI_2, PI};
 
 use nalgebra::{Isometry3, Translation3, Unit, UnitQuaternion, Vector3};
-use racingline::kinematics::{preset, rotation_angle, Joints, Metric, Robot, RobotSpec, PRESET_NAMES};
+use racingline::kinematics::{
+    preset, rotation_angle, Joints, Metric, Robot, RobotSpec, PRESET_NAMES,
+};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
@@ -16,7 +18,10 @@ const POSE_TOL: f64 = 1e-9;
 const JOINT_TOL: f64 = 1e-7;
 
 fn pose_error(a: &Isometry3<f64>, b: &Isometry3<f64>) -> (f64, f64) {
-    ((a.translation.vector - b.translation.vector).norm(), rotation_angle(&a.rotation, &b.rotation))
+    (
+        (a.translation.vector - b.translation.vector).norm(),
+        rotation_angle(&a.rotation, &b.rotation),
+    )
 }
 
 fn random_q(robot: &Robot, rng: &mut ChaCha8Rng) -> Joints {
@@ -37,18 +42,38 @@ fn round_trip(robot: &Robot, n: usize, seed: u64) -> (f64, f64, f64) {
         let q = random_q(robot, &mut rng);
         let pose = robot.fk(&q);
         let sols = robot.ik(&pose);
-        assert!(!sols.is_empty(), "{}: no solution for case {k}, q = {q:?}", robot.name());
+        assert!(
+            !sols.is_empty(),
+            "{}: no solution for case {k}, q = {q:?}",
+            robot.name()
+        );
         for s in &sols {
-            assert!(robot.within_limits(&s.q), "{}: case {k}: {:?} outside the limits", robot.name(), s.q);
+            assert!(
+                robot.within_limits(&s.q),
+                "{}: case {k}: {:?} outside the limits",
+                robot.name(),
+                s.q
+            );
             let (dp, dr) = pose_error(&robot.fk(&s.q), &pose);
-            assert!(dp <= POSE_TOL && dr <= POSE_TOL, "{}: case {k}: error {dp} m, {dr} rad", robot.name());
+            assert!(
+                dp <= POSE_TOL && dr <= POSE_TOL,
+                "{}: case {k}: error {dp} m, {dr} rad",
+                robot.name()
+            );
             assert_eq!(s.branch, robot.branch(&s.q));
             worst_pos = worst_pos.max(dp);
             worst_rot = worst_rot.max(dr);
         }
-        let best = sols.iter().min_by(|a, b| max_abs_diff(&a.q, &q).total_cmp(&max_abs_diff(&b.q, &q))).unwrap();
+        let best = sols
+            .iter()
+            .min_by(|a, b| max_abs_diff(&a.q, &q).total_cmp(&max_abs_diff(&b.q, &q)))
+            .unwrap();
         let d = max_abs_diff(&best.q, &q);
-        assert!(d <= JOINT_TOL, "{}: case {k}: generating q {q:?} not found (closest {d} rad)", robot.name());
+        assert!(
+            d <= JOINT_TOL,
+            "{}: case {k}: generating q {q:?} not found (closest {d} rad)",
+            robot.name()
+        );
         assert_eq!(best.branch, robot.branch(&q));
         worst_q = worst_q.max(d);
     }
@@ -60,7 +85,9 @@ fn ik_round_trip_10000_random_configurations_per_preset() {
     for (seed, name) in PRESET_NAMES.iter().enumerate() {
         let robot = preset(name).unwrap();
         let (p, r, q) = round_trip(&robot, 10_000, seed as u64);
-        println!("{name}: worst FK(IK) error {p:.2e} m, {r:.2e} rad; generating q found to {q:.2e} rad");
+        println!(
+            "{name}: worst FK(IK) error {p:.2e} m, {r:.2e} rad; generating q found to {q:.2e} rad"
+        );
     }
 }
 
@@ -74,20 +101,35 @@ fn ik_round_trip_with_base_and_tool() {
         Translation3::new(0.05, 0.02, 0.25),
         UnitQuaternion::from_euler_angles(0.0, FRAC_PI_2, 0.3),
     );
-    let robot = preset("kr30l16").unwrap().with_base(base).unwrap().with_tool(tool).unwrap();
+    let robot = preset("kr30l16")
+        .unwrap()
+        .with_base(base)
+        .unwrap()
+        .with_tool(tool)
+        .unwrap();
     round_trip(&robot, 2000, 99);
     // The TCP is the flange composed with the tool.
     let q = [0.3, -1.2, 1.4, 0.5, 0.7, -0.2];
     let (dp, dr) = pose_error(&robot.fk(&q), &(robot.fk_flange(&q) * tool));
     assert!(dp < 1e-14 && dr < 1e-14);
-    assert!(robot.ik_flange(&robot.fk_flange(&q)).iter().any(|s| max_abs_diff(&s.q, &q) < JOINT_TOL));
+    assert!(robot
+        .ik_flange(&robot.fk_flange(&q))
+        .iter()
+        .any(|s| max_abs_diff(&s.q, &q) < JOINT_TOL));
 }
 
 /// Independent model of the KR 30 L16 (issue text): product of exponentials in the base frame, KUKA's
 /// flange frame, joint axes [−z, +y, +y, −x, +y, −x] at all-zero joints.
 fn poe_kr30l16_flange(q: &Joints) -> Isometry3<f64> {
     let (x, y, z) = (Vector3::x(), Vector3::y(), Vector3::z());
-    let offsets = [0.815 * z, 0.350 * x, 1.200 * x, 1.545 * x + 0.145 * z, Vector3::zeros(), Vector3::zeros()];
+    let offsets = [
+        0.815 * z,
+        0.350 * x,
+        1.200 * x,
+        1.545 * x + 0.145 * z,
+        Vector3::zeros(),
+        Vector3::zeros(),
+    ];
     let axes = [-z, y, y, -x, y, -x];
     let mut point = Vector3::zeros();
     let mut t = Isometry3::identity();
@@ -107,17 +149,28 @@ fn kr30l16_fk_agrees_with_product_of_exponentials() {
     let mut worst = (0.0f64, 0.0f64);
     for k in 0..10_000 {
         // within the limits for the first half, anywhere in [−2π, 2π] for the rest
-        let q = if k < 5000 { random_q(&robot, &mut rng) } else { std::array::from_fn(|_| rng.random_range(-2.0 * PI..2.0 * PI)) };
+        let q = if k < 5000 {
+            random_q(&robot, &mut rng)
+        } else {
+            std::array::from_fn(|_| rng.random_range(-2.0 * PI..2.0 * PI))
+        };
         let (dp, dr) = pose_error(&robot.fk_flange(&q), &poe_kr30l16_flange(&q));
         assert!(dp <= 1e-9 && dr <= 1e-9, "q = {q:?}: {dp} m, {dr} rad");
         worst = (worst.0.max(dp), worst.1.max(dr));
     }
-    println!("kr30l16 FK vs product of exponentials: worst {:.2e} m, {:.2e} rad", worst.0, worst.1);
+    println!(
+        "kr30l16 FK vs product of exponentials: worst {:.2e} m, {:.2e} rad",
+        worst.0, worst.1
+    );
     // The ROS-Industrial tool0 is the flange turned +90° about its y axis: z of tool0 = x of the flange.
-    let tool0 = robot.with_tool(Isometry3::rotation(Vector3::y() * FRAC_PI_2)).unwrap();
+    let tool0 = robot
+        .with_tool(Isometry3::rotation(Vector3::y() * FRAC_PI_2))
+        .unwrap();
     let q = [0.0, -FRAC_PI_2, FRAC_PI_2, 0.0, 0.0, 0.0];
     let tcp = tool0.fk(&q);
-    assert!((tcp.rotation * Vector3::z() - robot.fk_flange(&q).rotation * Vector3::x()).norm() < 1e-15);
+    assert!(
+        (tcp.rotation * Vector3::z() - robot.fk_flange(&q).rotation * Vector3::x()).norm() < 1e-15
+    );
 }
 
 #[derive(serde::Deserialize)]
@@ -141,30 +194,57 @@ struct GoldenPose {
 /// A preset without its limits (the golden configurations ignore them) and with TCP = ROS `tool0`.
 fn unlimited_tool0(name: &str) -> Robot {
     let r = preset(name).unwrap();
-    let spec = RobotSpec { min: [-PI; 6], max: [PI; 6], tool: r.spec().flange.in_tool0().inverse(), ..r.spec().clone() };
+    let spec = RobotSpec {
+        min: [-PI; 6],
+        max: [PI; 6],
+        tool: r.spec().flange.in_tool0().inverse(),
+        ..r.spec().clone()
+    };
     Robot::new(spec).unwrap()
 }
 
 #[test]
 fn golden_data_of_the_cpp_opw_kinematics() {
-    let text = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/opw_golden.yaml")).unwrap();
+    let text = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/tests/data/opw_golden.yaml"
+    ))
+    .unwrap();
     let golden: Golden = serde_norway::from_str(&text).unwrap();
     assert_eq!(golden.cases.len(), 24);
     for c in &golden.cases {
-        let robot = unlimited_tool0(if c.parameters == "Irb2400_10" { "irb2400" } else { "kr6r700sixx" });
+        let robot = unlimited_tool0(if c.parameters == "Irb2400_10" {
+            "irb2400"
+        } else {
+            "kr6r700sixx"
+        });
         let [x, y, z, w] = c.pose.quaternion;
         let pose = Isometry3::from_parts(
-            Translation3::new(c.pose.translation[0], c.pose.translation[1], c.pose.translation[2]),
+            Translation3::new(
+                c.pose.translation[0],
+                c.pose.translation[1],
+                c.pose.translation[2],
+            ),
             UnitQuaternion::from_quaternion(nalgebra::Quaternion::new(w, x, y, z)),
         );
         let (dp, dr) = pose_error(&robot.fk(&c.joints.map(f64::to_radians)), &pose);
-        assert!(dp < 1e-12 && dr < 1e-12, "case {}: FK differs by {dp} m, {dr} rad", c.id);
+        assert!(
+            dp < 1e-12 && dr < 1e-12,
+            "case {}: FK differs by {dp} m, {dr} rad",
+            c.id
+        );
         let sols = robot.ik(&pose);
         assert_eq!(sols.len(), 8, "case {}", c.id);
         for reference in &c.solutions {
             let reference = reference.map(f64::to_radians);
-            let found = sols.iter().any(|s| max_abs_diff(&s.q, &reference) < 2e-6_f64.to_radians());
-            assert!(found, "case {}: reference solution {reference:?} missing", c.id);
+            let found = sols
+                .iter()
+                .any(|s| max_abs_diff(&s.q, &reference) < 2e-6_f64.to_radians());
+            assert!(
+                found,
+                "case {}: reference solution {reference:?} missing",
+                c.id
+            );
         }
     }
 }
@@ -172,21 +252,49 @@ fn golden_data_of_the_cpp_opw_kinematics() {
 #[test]
 fn turn_variants_of_a4_and_a6_are_all_returned() {
     let robot = preset("kr30l16").unwrap();
-    let q = [0.2, -1.0, 1.2, 100f64.to_radians(), 0.6, (-200f64).to_radians()];
+    let q = [
+        0.2,
+        -1.0,
+        1.2,
+        100f64.to_radians(),
+        0.6,
+        (-200f64).to_radians(),
+    ];
     let sols = robot.ik(&robot.fk(&q));
-    let same_arm: Vec<_> = sols.iter().filter(|s| max_abs_diff(&s.q, &q).min(10.0) < 7.0 && (s.q[0] - q[0]).abs() < 1e-9 && (s.q[4] - q[4]).abs() < 1e-9).collect();
+    let same_arm: Vec<_> = sols
+        .iter()
+        .filter(|s| {
+            max_abs_diff(&s.q, &q).min(10.0) < 7.0
+                && (s.q[0] - q[0]).abs() < 1e-9
+                && (s.q[4] - q[4]).abs() < 1e-9
+        })
+        .collect();
     // A4 ∈ {100°, −260°}, A6 ∈ {−200°, 160°}: four joint vectors for this branch.
     assert_eq!(same_arm.len(), 4, "{same_arm:?}");
-    let deg = |s: &&racingline::kinematics::IkSolution| (s.q[3].to_degrees().round(), s.q[5].to_degrees().round());
+    let deg = |s: &&racingline::kinematics::IkSolution| {
+        (s.q[3].to_degrees().round(), s.q[5].to_degrees().round())
+    };
     let mut pairs: Vec<_> = same_arm.iter().map(deg).collect();
     pairs.sort_by(|a, b| a.partial_cmp(b).unwrap());
-    assert_eq!(pairs, vec![(-260.0, -200.0), (-260.0, 160.0), (100.0, -200.0), (100.0, 160.0)]);
+    assert_eq!(
+        pairs,
+        vec![
+            (-260.0, -200.0),
+            (-260.0, 160.0),
+            (100.0, -200.0),
+            (100.0, 160.0)
+        ]
+    );
 }
 
 fn assert_sane(robot: &Robot, pose: &Isometry3<f64>, what: &str) -> usize {
     let sols = robot.ik(pose);
     for s in &sols {
-        assert!(s.q.iter().all(|x| x.is_finite()), "{what}: NaN in {:?}", s.q);
+        assert!(
+            s.q.iter().all(|x| x.is_finite()),
+            "{what}: NaN in {:?}",
+            s.q
+        );
         assert!(robot.within_limits(&s.q), "{what}");
         let (dp, dr) = pose_error(&robot.fk(&s.q), pose);
         assert!(dp <= POSE_TOL && dr <= POSE_TOL, "{what}: {dp} m, {dr} rad");
@@ -206,7 +314,11 @@ fn wrist_singularity_a5_zero() {
             assert!(n > 0, "{name}: no solution at A5 = 0, q = {q:?}");
             // The arm joints of the generating configuration are among the solutions.
             let sols = robot.ik(&robot.fk(&q));
-            assert!(sols.iter().any(|s| (0..3).all(|i| (s.q[i] - q[i]).abs() < JOINT_TOL)), "{name}: {q:?}");
+            assert!(
+                sols.iter()
+                    .any(|s| (0..3).all(|i| (s.q[i] - q[i]).abs() < JOINT_TOL)),
+                "{name}: {q:?}"
+            );
         }
     }
 }
@@ -232,9 +344,15 @@ fn shoulder_singularity_wrist_centre_on_axis_1() {
         }
         let flange = robot.fk_flange(&q);
         let wrist = flange.translation.vector - flange.rotation * Vector3::x() * o.c4;
-        assert!(wrist.xy().norm() < 1e-12, "wrist centre {wrist:?} not on axis 1");
+        assert!(
+            wrist.xy().norm() < 1e-12,
+            "wrist centre {wrist:?} not on axis 1"
+        );
         found += 1;
-        assert!(assert_sane(&robot, &robot.fk(&q), "shoulder singularity") > 0, "{q:?}");
+        assert!(
+            assert_sane(&robot, &robot.fk(&q), "shoulder singularity") > 0,
+            "{q:?}"
+        );
     }
     assert!(found > 50, "only {found} shoulder-singular samples");
 }
@@ -256,8 +374,16 @@ fn unreachable_and_non_finite_poses_give_no_solution() {
     let mut rng = ChaCha8Rng::seed_from_u64(13);
     for _ in 0..2000 {
         let p: [f64; 3] = std::array::from_fn(|_| rng.random_range(-4.0..4.0));
-        let r = UnitQuaternion::from_euler_angles(rng.random_range(-PI..PI), rng.random_range(-1.5..1.5), rng.random_range(-PI..PI));
-        assert_sane(&robot, &Isometry3::from_parts(Translation3::new(p[0], p[1], p[2]), r), "random pose");
+        let r = UnitQuaternion::from_euler_angles(
+            rng.random_range(-PI..PI),
+            rng.random_range(-1.5..1.5),
+            rng.random_range(-PI..PI),
+        );
+        assert_sane(
+            &robot,
+            &Isometry3::from_parts(Translation3::new(p[0], p[1], p[2]), r),
+            "random pose",
+        );
     }
 }
 
@@ -272,7 +398,10 @@ fn ptp_time_hand_computed_cases() {
     // Both formulas meet at d = v²/a: 2 sqrt(v²/a²) = 2v/a = v/a + v/a.
     assert!((ptp_joint_time(0.25 + 1e-12, 1.0, 4.0) - 0.5).abs() < 1e-11);
     // The segment time is the slowest joint.
-    let (v, a) = ([2.0, 1.0, 1.0, 1.0, 1.0, 1.0], [4.0, 2.0, 1.0, 1.0, 1.0, 1.0]);
+    let (v, a) = (
+        [2.0, 1.0, 1.0, 1.0, 1.0, 1.0],
+        [4.0, 2.0, 1.0, 1.0, 1.0, 1.0],
+    );
     let q0 = [0.0; 6];
     assert_eq!(ptp_time(&q0, &[1.0, 3.0, 0.0, 0.0, 0.0, 0.0], &v, &a), 3.5);
     assert_eq!(ptp_time(&q0, &[1.0, 0.0, 0.0, 0.0, 0.0, 0.0], &v, &a), 1.0);
@@ -282,10 +411,16 @@ fn ptp_time_hand_computed_cases() {
     assert!((t - 0.677_285_5).abs() < 1e-7, "{t}");
     // A6 by 3 rad: v²/a = 4.34²/17.45 = 1.0794 < 3 → 3/4.34 + 4.34/17.45 = 0.691244 + 0.248711 = 0.939955...
     let t = robot.ptp_time(&q0, &[0.0, 0.0, 0.0, 0.0, 0.0, 3.0]);
-    assert!((t - (3.0 / 4.34 + 4.34 / 17.45)).abs() < 1e-15 && (t - 0.939_955_5).abs() < 1e-6, "{t}");
+    assert!(
+        (t - (3.0 / 4.34 + 4.34 / 17.45)).abs() < 1e-15 && (t - 0.939_955_5).abs() < 1e-6,
+        "{t}"
+    );
     // Synchronised: joint 1 d = 1, v = 1, a = 1 (alone: 2 s); joint 2 d = 1, v = 0.5, a = 10 (alone: 2.05 s).
     // Shared profile: V = min(1, 0.5) = 0.5, A = min(1, 10) = 1, V²/A = 0.25 < 1 → 1/0.5 + 0.5/1 = 2.5 s.
-    let (v, a) = ([1.0, 0.5, 1.0, 1.0, 1.0, 1.0], [1.0, 10.0, 1.0, 1.0, 1.0, 1.0]);
+    let (v, a) = (
+        [1.0, 0.5, 1.0, 1.0, 1.0, 1.0],
+        [1.0, 10.0, 1.0, 1.0, 1.0, 1.0],
+    );
     let q1 = [1.0, 1.0, 0.0, 0.0, 0.0, 0.0];
     assert!((ptp_time(&q0, &q1, &v, &a) - 2.05).abs() < 1e-15);
     assert_eq!(ptp_time_synchronised(&q0, &q1, &v, &a), 2.5);
@@ -320,7 +455,10 @@ fn metrics_are_symmetric_and_zero_on_identical_configurations() {
 /// and a moved base.
 #[test]
 fn link_points_agree_with_forward_kinematics() {
-    let base = Isometry3::from_parts(Translation3::new(0.4, -0.3, 0.2), UnitQuaternion::from_euler_angles(0.0, 0.0, 0.7));
+    let base = Isometry3::from_parts(
+        Translation3::new(0.4, -0.3, 0.2),
+        UnitQuaternion::from_euler_angles(0.0, 0.0, 0.7),
+    );
     for (seed, name) in PRESET_NAMES.iter().enumerate() {
         let robot = preset(name).unwrap().with_base(base).unwrap();
         let g = robot.spec().opw;
@@ -331,7 +469,12 @@ fn link_points_agree_with_forward_kinematics() {
             let tool0 = robot.fk_flange(&q) * robot.spec().flange.in_tool0().inverse();
             let axis6 = tool0.rotation * Vector3::z();
             let wrist = tool0.translation.vector - g.c4 * axis6;
-            assert!((p[5].coords - wrist).norm() < 1e-9, "{name}: wrist {:?} vs {:?}", p[5], wrist);
+            assert!(
+                (p[5].coords - wrist).norm() < 1e-9,
+                "{name}: wrist {:?} vs {:?}",
+                p[5],
+                wrist
+            );
             assert!((p[6].coords - robot.fk_flange(&q).translation.vector).norm() < 1e-12);
             assert!((p[7].coords - robot.fk(&q).translation.vector).norm() < 1e-12);
             assert!((p[0].coords - base.translation.vector).norm() < 1e-12);

@@ -2,7 +2,9 @@
 //! than its c1 baseline, and its pieces fit together.
 
 use racingline::kinematics::Metric;
-use racingline::plan::{plan, tool_robot, verify_plan, LawSpec, PlanSettings, SegmentKind, TaskMotion};
+use racingline::plan::{
+    plan, tool_robot, verify_plan, LawSpec, PlanSettings, SegmentKind, TaskMotion,
+};
 use racingline::strategy::Strategy;
 use racingline::task::Scenario;
 
@@ -11,7 +13,10 @@ use racingline::task::Scenario;
 /// corner, tilted) cannot do within A6's acceleration bound at any via density.
 fn cover() -> Scenario {
     let text = include_str!("../data/scenarios/plastic-cover.yaml");
-    let text = text.replace("width: 0.14, height: 0.08, corner_radius: 0.0}", "width: 0.14, height: 0.08, corner_radius: 0.01}");
+    let text = text.replace(
+        "width: 0.14, height: 0.08, corner_radius: 0.0}",
+        "width: 0.14, height: 0.08, corner_radius: 0.01}",
+    );
     assert!(text.contains("corner_radius: 0.01}"));
     Scenario::from_yaml(&text, "plastic-cover-rounded.yaml").unwrap()
 }
@@ -29,13 +34,27 @@ fn quick(strategy: Strategy, metric: Metric) -> PlanSettings {
 /// 0.05 m/s on the holes, 0.1 m/s on the border, 0.02 m/s on the slot and the sharp-cornered rectangle (the knife turns 90° about the normal at each
 /// corner: faster, the nominal path exceeds A6's acceleration bound).
 fn motion(name: &str) -> TaskMotion {
-    TaskMotion { speed: Some(if name.starts_with("rectangle") || name.starts_with("slot") { 0.02 } else if name == "border" { 0.1 } else { 0.05 }), ..Default::default() }
+    TaskMotion {
+        speed: Some(
+            if name.starts_with("rectangle") || name.starts_with("slot") {
+                0.02
+            } else if name == "border" {
+                0.1
+            } else {
+                0.05
+            },
+        ),
+        ..Default::default()
+    }
 }
 
 #[test]
 fn plastic_cover_plan_is_feasible_and_not_worse_than_c1() {
     let sc = cover();
-    for (strategy, metric) in [(Strategy::C1C2, Metric::PtpTime), (Strategy::C1, Metric::CSpaceDistance)] {
+    for (strategy, metric) in [
+        (Strategy::C1C2, Metric::PtpTime),
+        (Strategy::C1, Metric::CSpaceDistance),
+    ] {
         let settings = quick(strategy, metric.clone());
         let t0 = std::time::Instant::now();
         let p = plan(&sc, &settings, None, |_| {}).unwrap();
@@ -58,19 +77,38 @@ fn plastic_cover_plan_is_feasible_and_not_worse_than_c1() {
         assert!(p.cost.plan.cycle <= p.cost.c1.cycle + 1e-12);
         if strategy == Strategy::C1C2 {
             // With Component2's entry filter its entries have effective motions: the plan beats c1.
-            assert!(p.cost.plan.cycle < 0.95 * p.cost.c1.cycle, "{} vs {}", p.cost.plan.cycle, p.cost.c1.cycle);
+            assert!(
+                p.cost.plan.cycle < 0.95 * p.cost.c1.cycle,
+                "{} vs {}",
+                p.cost.plan.cycle,
+                p.cost.c1.cycle
+            );
         }
         assert!(p.cost.max_jerk <= p.cost.nominal_max_jerk + 1e-9);
         assert_eq!(p.tasks.len(), sc.tasks.len());
         // Two segments per task and the way home.
         assert_eq!(p.segments.len(), 2 * sc.tasks.len() + 1);
-        assert_eq!(p.segments.iter().filter(|s| s.kind == SegmentKind::Effective).count(), sc.tasks.len());
+        assert_eq!(
+            p.segments
+                .iter()
+                .filter(|s| s.kind == SegmentKind::Effective)
+                .count(),
+            sc.tasks.len()
+        );
         // Each effective segment lasts the task's length at 0.2 m/s rounded up to whole samples.
-        for seg in p.segments.iter().filter(|s| s.kind == SegmentKind::Effective) {
+        for seg in p
+            .segments
+            .iter()
+            .filter(|s| s.kind == SegmentKind::Effective)
+        {
             let t = &p.tasks[seg.task.unwrap()];
-            let want = (sc.tasks[t.task].length() / motion(&sc.tasks[t.task].name).speed.unwrap()).max(4.0 * p.trajectory.dt);
+            let want = (sc.tasks[t.task].length() / motion(&sc.tasks[t.task].name).speed.unwrap())
+                .max(4.0 * p.trajectory.dt);
             let got = (seg.end + 1 - seg.start) as f64 * p.trajectory.dt;
-            assert!(got >= want - 1e-9 && got < want + 2.0 * p.trajectory.dt, "{got} vs {want}");
+            assert!(
+                got >= want - 1e-9 && got < want + 2.0 * p.trajectory.dt,
+                "{got} vs {want}"
+            );
         }
     }
 }
@@ -85,7 +123,10 @@ fn a_broken_plan_fails_the_check() {
     let mut bad = p.clone();
     let k = bad.trajectory.len() / 2;
     bad.trajectory.q[k][0] += 0.05;
-    assert!(verify_plan(&sc, &bad).unwrap_err().contains("jumps"), "a jump is found");
+    assert!(
+        verify_plan(&sc, &bad).unwrap_err().contains("jumps"),
+        "a jump is found"
+    );
     let mut bad = p.clone();
     bad.tasks.pop();
     assert!(verify_plan(&sc, &bad).unwrap_err().contains("not visited"));
@@ -93,7 +134,9 @@ fn a_broken_plan_fails_the_check() {
     let r = tool_robot(&sc).unwrap();
     for t in &p.tasks {
         let tip = r.fk(&t.entry.q.unwrap()).translation.vector;
-        assert!(sc.tasks[t.task].distance(&tip.into()) <= sc.tasks[t.task].tolerance.radius() + 1e-6);
+        assert!(
+            sc.tasks[t.task].distance(&tip.into()) <= sc.tasks[t.task].tolerance.radius() + 1e-6
+        );
     }
 }
 
@@ -111,7 +154,15 @@ fn a_stop_request_gives_an_interrupted_but_feasible_plan() {
 fn a_too_fast_task_is_reported_with_its_name() {
     let sc = cover();
     let mut settings = quick(Strategy::C1, Metric::PtpTime);
-    settings.tasks = sc.tasks.iter().map(|_| TaskMotion { duration: Some(0.1), law: LawSpec::MinJerk, ..Default::default() }).collect();
+    settings.tasks = sc
+        .tasks
+        .iter()
+        .map(|_| TaskMotion {
+            duration: Some(0.1),
+            law: LawSpec::MinJerk,
+            ..Default::default()
+        })
+        .collect();
     let e = plan(&sc, &settings, None, |_| {}).unwrap_err().to_string();
     assert!(e.contains("too short") && e.contains("task "), "{e}");
 }
@@ -133,10 +184,23 @@ fn slow_down_lengthens_only_the_task_that_needs_it() {
         let got = (seg.end + 1 - seg.start) as f64 * p.trajectory.dt;
         let want = sc.tasks[t.task].length() / settings.tasks[t.task].speed.unwrap();
         if t.task == fast {
-            assert!(got > 1.2 * nominal && got <= 4.0 * nominal + 2.0 * p.trajectory.dt, "{got} vs {nominal}");
+            assert!(
+                got > 1.2 * nominal && got <= 4.0 * nominal + 2.0 * p.trajectory.dt,
+                "{got} vs {nominal}"
+            );
         } else {
-            assert!(got < want + 2.0 * p.trajectory.dt, "{}: {got} vs {want}", sc.tasks[t.task].name);
+            assert!(
+                got < want + 2.0 * p.trajectory.dt,
+                "{}: {got} vs {want}",
+                sc.tasks[t.task].name
+            );
         }
     }
-    assert!(p.notes.iter().any(|n| n.contains("hole-d80") && n.contains("lengthened")), "{:?}", p.notes);
+    assert!(
+        p.notes
+            .iter()
+            .any(|n| n.contains("hole-d80") && n.contains("lengthened")),
+        "{:?}",
+        p.notes
+    );
 }

@@ -23,13 +23,18 @@ fn scenario(holes: &[(f64, f64, f64, bool)]) -> Scenario {
             format!("{{type: circle, center: [{x}, {y}], radius: {r}}}")
         };
         let dir = ["ccw", "cw", "either"][i % 3];
-        text.push_str(&format!("  - name: h{i}\n    kind: contour\n    direction: {dir}\n    curve: {curve}\n"));
+        text.push_str(&format!(
+            "  - name: h{i}\n    kind: contour\n    direction: {dir}\n    curve: {curve}\n"
+        ));
     }
     Scenario::from_yaml(&text, "random.yaml").unwrap()
 }
 
 fn holes() -> impl Strategy_<Value = Vec<(f64, f64, f64, bool)>> {
-    prop::collection::vec((-0.4f64..0.4, -0.2f64..0.2, 0.01f64..0.06, any::<bool>()), 3..5)
+    prop::collection::vec(
+        (-0.4f64..0.4, -0.2f64..0.2, 0.01f64..0.06, any::<bool>()),
+        3..5,
+    )
 }
 
 use proptest::strategy::Strategy as Strategy_;
@@ -74,7 +79,9 @@ fn plastic_cover_c1_c2_improves_every_iteration_and_checks() {
     assert!(verify_sequence(&sc, &bad).unwrap_err().contains("q_exit"));
     let mut bad = r.clone();
     bad.costs.cspace_rad *= 0.9;
-    assert!(verify_sequence(&sc, &bad).unwrap_err().starts_with("costs:"));
+    assert!(verify_sequence(&sc, &bad)
+        .unwrap_err()
+        .starts_with("costs:"));
 }
 
 #[test]

@@ -10,7 +10,14 @@ use racingline::smoothed::{
     nominal_start, smooth, tip_offset, Evaluator, SmoothScenario, SmoothSettings, GUARD_MARGIN,
 };
 
-fn nominal(name: &str, frequency: f64) -> (SmoothScenario, racingline::motion::CspaceTrajectory, Vec<Joints>) {
+fn nominal(
+    name: &str,
+    frequency: f64,
+) -> (
+    SmoothScenario,
+    racingline::motion::CspaceTrajectory,
+    Vec<Joints>,
+) {
     let sc = SmoothScenario::load(name).unwrap();
     let mut ev = Evaluator::new(&sc.robot, tip_offset(&sc.task), &sc.law, frequency).unwrap();
     ev.set_guard(&sc.task, GUARD_MARGIN);
@@ -21,7 +28,11 @@ fn nominal(name: &str, frequency: f64) -> (SmoothScenario, racingline::motion::C
 
 /// Central differences of `x` lie within the range of `dx` over the window, up to `tol`.
 fn check_fd(x: &[Joints], dx: &[Joints], dt: f64, what: &str) {
-    let scale = dx.iter().flatten().fold(0.0f64, |m, v| m.max(v.abs())).max(1e-9);
+    let scale = dx
+        .iter()
+        .flatten()
+        .fold(0.0f64, |m, v| m.max(v.abs()))
+        .max(1e-9);
     for i in 1..x.len() - 1 {
         for k in 0..6 {
             let fd = (x[i + 1][k] - x[i - 1][k]) / (2.0 * dt);
@@ -43,7 +54,9 @@ fn derivatives_agree_with_finite_differences() {
         check_fd(&tr.q, &tr.qd, tr.dt, "velocity");
         check_fd(&tr.qd, &tr.qdd, tr.dt, "acceleration");
         check_fd(&tr.qdd, &tr.qddd, tr.dt, "jerk");
-        assert!(tr.check_limits(&SmoothScenario::load(name).unwrap().robot).is_none());
+        assert!(tr
+            .check_limits(&SmoothScenario::load(name).unwrap().robot)
+            .is_none());
     }
 }
 
@@ -52,7 +65,10 @@ fn max_jerk_does_not_grow_with_the_frequency() {
     for name in ["c-arm", "plastic-cover/circle", "plastic-cover/rectangle"] {
         let a = nominal(name, 500.0).1.max_jerk();
         let b = nominal(name, 1000.0).1.max_jerk();
-        assert!((b - a).abs() < 0.05 * a, "{name}: {a} at 500 Hz, {b} at 1000 Hz");
+        assert!(
+            (b - a).abs() < 0.05 * a,
+            "{name}: {a} at 500 Hz, {b} at 1000 Hz"
+        );
     }
 }
 
@@ -60,27 +76,41 @@ fn max_jerk_does_not_grow_with_the_frequency() {
 fn tool_speed_follows_the_motion_law() {
     let (sc, tr, _) = nominal("plastic-cover/circle", 200.0);
     let tip = tip_offset(&sc.task);
-    let pts: Vec<_> = tr.q.iter().map(|q| (sc.robot.fk(q) * nalgebra::Point3::from(tip)).coords).collect();
+    let pts: Vec<_> =
+        tr.q.iter()
+            .map(|q| (sc.robot.fk(q) * nalgebra::Point3::from(tip)).coords)
+            .collect();
     let length: f64 = pts.windows(2).map(|w| (w[1] - w[0]).norm()).sum();
     let cruise = sc.law.eval(0.5 * sc.law.duration()).v * length;
     for i in 1..pts.len() - 1 {
         let speed = (pts[i + 1] - pts[i - 1]).norm() / (2.0 * tr.dt);
         let want = sc.law.eval(i as f64 * tr.dt).v * length;
-        assert!((speed - want).abs() < 0.01 * cruise, "sample {i}: tool speed {speed} m/s, law {want} m/s");
+        assert!(
+            (speed - want).abs() < 0.01 * cruise,
+            "sample {i}: tool speed {speed} m/s, law {want} m/s"
+        );
     }
 }
 
 #[test]
 fn smoothed_rba_never_worsens_and_stays_inside() {
     let sc = SmoothScenario::load("c-arm").unwrap();
-    let st = SmoothSettings { vias: sc.vias, frequency: 100.0, iterations: 1, ..Default::default() };
+    let st = SmoothSettings {
+        vias: sc.vias,
+        frequency: 100.0,
+        iterations: 1,
+        ..Default::default()
+    };
     let r = smooth(&sc.robot, &sc.task, &sc.law, None, None, &st, |_, _| {}).unwrap();
     assert!(r.final_max_jerk <= r.initial_max_jerk * (1.0 + 1e-12));
     assert!(r.history.windows(2).all(|w| w[1] <= w[0]));
     assert!(r.trajectory.check_limits(&sc.robot).is_none());
     for q in &r.trajectory.q {
         let (dp, da) = sc.task.deviation(&sc.robot.fk(q));
-        assert!(dp == 0.0 && da == 0.0, "outside the relaxation by {dp} m, {da} rad");
+        assert!(
+            dp == 0.0 && da == 0.0,
+            "outside the relaxation by {dp} m, {da} rad"
+        );
     }
     assert_eq!(r.max_deviation, (0.0, 0.0));
 }
@@ -91,12 +121,24 @@ fn the_global_stage_goes_beyond_the_pattern_search() {
     // point (and run after the first sweep here) must lower the cost further, within every limit and
     // inside the relaxation at every output sample.
     let sc = SmoothScenario::load("c-arm").unwrap();
-    let base =
-        SmoothSettings { vias: sc.vias, frequency: 100.0, iterations: 200, time_limit: 30.0, ..Default::default() };
-    let alone = SmoothSettings { global_sigma: 0.0, ..base };
+    let base = SmoothSettings {
+        vias: sc.vias,
+        frequency: 100.0,
+        iterations: 200,
+        time_limit: 30.0,
+        ..Default::default()
+    };
+    let alone = SmoothSettings {
+        global_sigma: 0.0,
+        ..base
+    };
     let a = smooth(&sc.robot, &sc.task, &sc.law, None, None, &alone, |_, _| {}).unwrap();
     assert_eq!(a.status, racingline::smoothed::SmoothStatus::Converged);
-    let g = SmoothSettings { global_after: 0.0, time_limit: 15.0, ..base };
+    let g = SmoothSettings {
+        global_after: 0.0,
+        time_limit: 15.0,
+        ..base
+    };
     let r = smooth(&sc.robot, &sc.task, &sc.law, None, None, &g, |_, _| {}).unwrap();
     assert!(
         r.final_max_jerk < 0.95 * a.final_max_jerk,
@@ -108,25 +150,43 @@ fn the_global_stage_goes_beyond_the_pattern_search() {
     assert!(r.trajectory.check_limits(&sc.robot).is_none());
     for q in &r.trajectory.q {
         let (dp, da) = sc.task.deviation(&sc.robot.fk(q));
-        assert!(dp == 0.0 && da == 0.0, "outside the relaxation by {dp} m, {da} rad");
+        assert!(
+            dp == 0.0 && da == 0.0,
+            "outside the relaxation by {dp} m, {da} rad"
+        );
     }
     assert!((r.final_max_jerk_double_frequency - r.final_max_jerk).abs() < 0.05 * r.final_max_jerk);
 }
 
 #[test]
 fn bad_input_is_reported() {
-    let text = include_str!("../data/smooth/circle.yaml").replace("duration: 12.0", "duration: 1.0");
+    let text =
+        include_str!("../data/smooth/circle.yaml").replace("duration: 12.0", "duration: 1.0");
     let sc = SmoothScenario::parse(&text, "short.yaml").unwrap();
-    let st = SmoothSettings { vias: sc.vias, frequency: 100.0, iterations: 1, ..Default::default() };
-    let e = smooth(&sc.robot, &sc.task, &sc.law, None, None, &st, |_, _| {}).unwrap_err().to_string();
+    let st = SmoothSettings {
+        vias: sc.vias,
+        frequency: 100.0,
+        iterations: 1,
+        ..Default::default()
+    };
+    let e = smooth(&sc.robot, &sc.task, &sc.law, None, None, &st, |_, _| {})
+        .unwrap_err()
+        .to_string();
     // The search first tries to repair the path inside the relaxation, then says it could not.
-    assert!(e.starts_with("duration: 1 s: too short for the joint limits along the nominal path"), "{e}");
+    assert!(
+        e.starts_with("duration: 1 s: too short for the joint limits along the nominal path"),
+        "{e}"
+    );
     assert!(e.contains("did not repair it (joint"), "{e}");
     assert!(e.contains("try a duration of at least"), "{e}");
     let st = SmoothSettings { vias: 0, ..st };
-    let e = smooth(&sc.robot, &sc.task, &sc.law, None, None, &st, |_, _| {}).unwrap_err().to_string();
+    let e = smooth(&sc.robot, &sc.task, &sc.law, None, None, &st, |_, _| {})
+        .unwrap_err()
+        .to_string();
     assert_eq!(e, "vias: 0: at least 3 via intervals are needed");
-    let e = SmoothScenario::load("plastic-cover/hexagon").unwrap_err().to_string();
+    let e = SmoothScenario::load("plastic-cover/hexagon")
+        .unwrap_err()
+        .to_string();
     assert!(
         e.starts_with(
             "scenario: plastic-cover/hexagon: no such built-in scenario or file; built-in: plastic-cover/rectangle"
@@ -151,7 +211,9 @@ fn bad_input_is_reported() {
         "  nominal_deg: [90, 0, 0]",
     ]
     .join("\n");
-    let e = SmoothScenario::parse(&text, "empty.yaml").unwrap_err().to_string();
+    let e = SmoothScenario::parse(&text, "empty.yaml")
+        .unwrap_err()
+        .to_string();
     assert!(e.starts_with("empty.yaml:0: task = : "), "{e}");
 }
 
@@ -160,7 +222,11 @@ fn closed_contours_exit_one_turn_further() {
     for name in ["plastic-cover/circle", "plastic-cover/rectangle"] {
         let (_, _, q) = nominal(name, 100.0);
         let w = racingline::smoothed::winding(&q[0], &q[q.len() - 1]).expect("whole turns");
-        assert_eq!(w.iter().map(|x| x.abs()).sum::<i32>(), 1, "{name}: winding {w:?}");
+        assert_eq!(
+            w.iter().map(|x| x.abs()).sum::<i32>(),
+            1,
+            "{name}: winding {w:?}"
+        );
         assert_eq!(w[5].abs(), 1, "{name}: A6 turns once: {w:?}");
     }
 }
@@ -171,13 +237,26 @@ fn component2_entry_points_feed_the_smoothed_rba() {
     let i = sc.tasks.iter().position(|t| t.name == "hole-d120").unwrap();
     let ep = sc.reachable_entry(i).expect("a reachable entry");
     let law = racingline::motion::MotionLaw::trapezoidal(12.0, 0.1, 0.1, 0.5).unwrap();
-    let st = SmoothSettings { vias: 24, frequency: 100.0, iterations: 1, ..Default::default() };
-    let r = racingline::smoothed::smooth_entry(&sc.cell, &sc.tasks[i], &ep, &law, &st, None, |_, _| {}).unwrap();
+    let st = SmoothSettings {
+        vias: 24,
+        frequency: 100.0,
+        iterations: 1,
+        ..Default::default()
+    };
+    let r =
+        racingline::smoothed::smooth_entry(&sc.cell, &sc.tasks[i], &ep, &law, &st, None, |_, _| {})
+            .unwrap();
     let q0 = ep.q.unwrap();
-    assert!((0..6).all(|k| (r.trajectory.q[0][k] - q0[k]).abs() < 1e-9), "starts at the entry configuration");
+    assert!(
+        (0..6).all(|k| (r.trajectory.q[0][k] - q0[k]).abs() < 1e-9),
+        "starts at the entry configuration"
+    );
     let qe = ep.q_exit.unwrap();
     let last = r.trajectory.q[r.trajectory.len() - 1];
-    assert!((0..6).all(|k| (last[k] - qe[k]).abs() < 1e-6), "ends at the exit configuration");
+    assert!(
+        (0..6).all(|k| (last[k] - qe[k]).abs() < 1e-6),
+        "ends at the exit configuration"
+    );
     assert!(r.final_max_jerk <= r.initial_max_jerk);
 }
 
@@ -192,14 +271,27 @@ fn vias_spaced_in_the_laws_time_stay_inside() {
     let ks = racingline::smoothed::via_params_spaced(m, &sc.law, 0.5);
     assert_eq!((ks[0], ks[m]), (0.0, 1.0));
     assert!(ks.windows(2).all(|w| w[1] > w[0]));
-    assert!(ks[1] - ks[0] < 1.0 / m as f64, "the first interval is shorter than j / m: {}", ks[1]);
-    let st = SmoothSettings { vias: m, frequency: 100.0, iterations: 2, via_spacing: 0.5, ..Default::default() };
+    assert!(
+        ks[1] - ks[0] < 1.0 / m as f64,
+        "the first interval is shorter than j / m: {}",
+        ks[1]
+    );
+    let st = SmoothSettings {
+        vias: m,
+        frequency: 100.0,
+        iterations: 2,
+        via_spacing: 0.5,
+        ..Default::default()
+    };
     let r = smooth(&sc.robot, &sc.task, &sc.law, None, None, &st, |_, _| {}).unwrap();
     assert_eq!(r.via_k, ks);
     assert!(r.final_max_jerk <= r.initial_max_jerk * (1.0 + 1e-12));
     assert!(r.trajectory.check_limits(&sc.robot).is_none());
     for q in &r.trajectory.q {
         let (dp, da) = sc.task.deviation(&sc.robot.fk(q));
-        assert!(dp == 0.0 && da == 0.0, "outside the relaxation by {dp} m, {da} rad");
+        assert!(
+            dp == 0.0 && da == 0.0,
+            "outside the relaxation by {dp} m, {da} rad"
+        );
     }
 }

@@ -4,18 +4,31 @@
 use proptest::prelude::*;
 use racingline::geometry::{Disk, Ellipse, Point, Region, Shape};
 use racingline::tpp::{mrba, Euclidean, RbaSettings, Tour};
-use racingline::tspn::{c3opt, solve, verify_tour, Budget, C3OptSettings, Counts, SolveSettings, ALGORITHM_NAMES};
+use racingline::tspn::{
+    c3opt, solve, verify_tour, Budget, C3OptSettings, Counts, SolveSettings, ALGORITHM_NAMES,
+};
 
 fn region() -> impl Strategy<Value = Shape> {
     prop_oneof![
-        (0.0..100.0f64, 0.0..100.0f64, 0.5..12.0f64).prop_map(|(x, y, r)| Shape::Disk(Disk::new(x, y, r))),
-        (0.0..100.0f64, 0.0..100.0f64, 0.5..12.0f64, 0.5..12.0f64, -3.2..3.2f64)
+        (0.0..100.0f64, 0.0..100.0f64, 0.5..12.0f64)
+            .prop_map(|(x, y, r)| Shape::Disk(Disk::new(x, y, r))),
+        (
+            0.0..100.0f64,
+            0.0..100.0f64,
+            0.5..12.0f64,
+            0.5..12.0f64,
+            -3.2..3.2f64
+        )
             .prop_map(|(x, y, a, b, t)| Shape::Ellipse(Ellipse::rotated(x, y, a, b, t))),
     ]
 }
 
 fn config() -> ProptestConfig {
-    ProptestConfig { cases: 48, failure_persistence: None, ..ProptestConfig::default() }
+    ProptestConfig {
+        cases: 48,
+        failure_persistence: None,
+        ..ProptestConfig::default()
+    }
 }
 
 proptest! {
@@ -68,9 +81,13 @@ proptest! {
 #[test]
 fn cih_matches_the_optimum_on_a_small_gentilini_instance() {
     // tspn2DE5_1 (Gentilini et al. 2013): optimum 191.255 (Table 7.1); CIH finds it.
-    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../benchmarks/instances/gentilini");
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../benchmarks/instances/gentilini");
     let inst = racingline::io::read_instance(&root.join("tspn2DE5_1.dat")).unwrap();
-    let s = SolveSettings { algorithm: "cih".parse().unwrap(), ..Default::default() };
+    let s = SolveSettings {
+        algorithm: "cih".parse().unwrap(),
+        ..Default::default()
+    };
     let r = solve(&inst.regions, &s).unwrap();
     verify_tour(&inst.regions, &r.order, &r.points, r.length).unwrap();
     assert!((r.length - 191.255).abs() < 1e-3, "{}", r.length);
@@ -79,9 +96,26 @@ fn cih_matches_the_optimum_on_a_small_gentilini_instance() {
 #[test]
 fn bad_settings_are_named() {
     let regions = vec![Shape::Disk(Disk::new(0.0, 0.0, 1.0))];
-    let s = SolveSettings { eps: Some(-1.0), ..Default::default() };
-    assert_eq!(solve(&regions, &s).unwrap_err().to_string(), "eps: -1: must be a positive number");
-    let e = "foo+bar".parse::<racingline::tspn::Algorithm>().unwrap_err().to_string();
-    assert!(e.starts_with("algorithm: foo+bar: unknown algorithm"), "{e}");
-    assert_eq!(solve(&[], &SolveSettings::default()).unwrap_err().to_string(), "regions: 0: the instance has no regions");
+    let s = SolveSettings {
+        eps: Some(-1.0),
+        ..Default::default()
+    };
+    assert_eq!(
+        solve(&regions, &s).unwrap_err().to_string(),
+        "eps: -1: must be a positive number"
+    );
+    let e = "foo+bar"
+        .parse::<racingline::tspn::Algorithm>()
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.starts_with("algorithm: foo+bar: unknown algorithm"),
+        "{e}"
+    );
+    assert_eq!(
+        solve(&[], &SolveSettings::default())
+            .unwrap_err()
+            .to_string(),
+        "regions: 0: the instance has no regions"
+    );
 }

@@ -49,11 +49,17 @@ pub fn check_text_reader(reader: Reader, data: &[u8]) {
     match io::parse_instance(&text, path, reader.format()) {
         Ok(inst) => check_instance(reader, &inst),
         Err(Error::Parse { line, .. }) if line > text.split('\n').count() => {
-            panic!("{reader:?}: error line {line} past the end of a {}-line input", text.split('\n').count())
+            panic!(
+                "{reader:?}: error line {line} past the end of a {}-line input",
+                text.split('\n').count()
+            )
         }
         Err(e @ Error::Parse { .. }) => {
             let msg = e.to_string();
-            assert!(msg.starts_with(&format!("{path}:")), "{reader:?}: message does not name the file: {msg}");
+            assert!(
+                msg.starts_with(&format!("{path}:")),
+                "{reader:?}: message does not name the file: {msg}"
+            );
         }
         Err(e) => panic!("{reader:?}: not a parse error: {e:?}"),
     }
@@ -74,7 +80,14 @@ fn check_instance(reader: Reader, inst: &Instance) {
         Err(e) => panic!("{reader:?}: a valid instance does not write: {e}"),
     };
     match io::parse_instance_json(&json, "fuzz-roundtrip.json") {
-        Ok(back) => assert_eq!(back, Instance { format: Format::Json, ..inst.clone() }, "round trip of {json}"),
+        Ok(back) => assert_eq!(
+            back,
+            Instance {
+                format: Format::Json,
+                ..inst.clone()
+            },
+            "round trip of {json}"
+        ),
         Err(e) => panic!("{reader:?}: written JSON does not read back: {e}\n{json}"),
     }
 }

@@ -68,7 +68,11 @@ impl Arc {
 
     /// Unit tangent (direction of increasing `t`) at arc length `s`.
     pub(crate) fn tangent(&self, s: f64) -> Point {
-        let t = if self.r > 0.0 { self.t0 + s / self.r } else { self.t0 };
+        let t = if self.r > 0.0 {
+            self.t0 + s / self.r
+        } else {
+            self.t0
+        };
         let (sn, cs) = t.sin_cos();
         self.v * cs - self.u * sn
     }
@@ -131,7 +135,10 @@ impl Arc {
         let big_a = w.norm_squared() + self.r * self.r;
         let big_b = 2.0 * rho * self.r;
         let cstar = big_b / (big_a + ((big_a - big_b) * (big_a + big_b)).max(0.0).sqrt());
-        Some(Term { phi: y.atan2(x), cstar })
+        Some(Term {
+            phi: y.atan2(x),
+            cstar,
+        })
     }
 
     /// Offers the minimiser of the detour over the arc (to accuracy `mu` in placement) to `best`.
@@ -178,12 +185,17 @@ impl Arc {
             let mid = 0.5 * (tprev + t);
             let parts = if mixed(mid) { MIXED_SPLIT } else { 1 };
             for j in 1..=parts {
-                let s = if j == parts { t } else { tprev + (t - tprev) * (j as f64 / parts as f64) };
+                let s = if j == parts {
+                    t
+                } else {
+                    tprev + (t - tprev) * (j as f64 / parts as f64)
+                };
                 let lo = tprev + (t - tprev) * ((j - 1) as f64 / parts as f64);
                 let (p, f, d) = self.eval(a, b, s);
                 best.offer(p, f);
                 if dprev < 0.0 && d > 0.0 {
-                    let (lo, hi) = refine_sign_change(|t| self.eval(a, b, t).2, lo, dprev, s, d, tol);
+                    let (lo, hi) =
+                        refine_sign_change(|t| self.eval(a, b, t).2, lo, dprev, s, d, tol);
                     for x in [lo, hi] {
                         let (p, f, _) = self.eval(a, b, x);
                         best.offer(p, f);
@@ -201,7 +213,14 @@ mod tests {
     use super::*;
 
     fn circle(r: f64) -> Arc {
-        Arc { c: Point::zeros(), u: Point::x(), v: Point::y(), r, t0: 0.0, sweep: TAU }
+        Arc {
+            c: Point::zeros(),
+            u: Point::x(),
+            v: Point::y(),
+            r,
+            t0: 0.0,
+            sweep: TAU,
+        }
     }
 
     fn brute(arc: &Arc, a: &Point, b: &Point) -> f64 {
@@ -234,12 +253,23 @@ mod tests {
         let (a, b) = (Point::new(-3.0, 0.0, 0.0), Point::new(3.0, 0.0, 0.0));
         let mut best = Best::new(&Point::new(0.9, 0.1, 0.0));
         arc.offer_detour(&a, &b, 1e-12, &mut best);
-        assert!((best.p - Point::new(1.0, 0.0, 0.0)).norm() < 1e-9, "{:?}", best.p);
+        assert!(
+            (best.p - Point::new(1.0, 0.0, 0.0)).norm() < 1e-9,
+            "{:?}",
+            best.p
+        );
     }
 
     #[test]
     fn quarter_arc_endpoint_and_closest_point() {
-        let arc = Arc { c: Point::zeros(), u: Point::x(), v: Point::y(), r: 1.0, t0: 0.0, sweep: PI / 2.0 };
+        let arc = Arc {
+            c: Point::zeros(),
+            u: Point::x(),
+            v: Point::y(),
+            r: 1.0,
+            t0: 0.0,
+            sweep: PI / 2.0,
+        };
         let (a, b) = (Point::new(-3.0, -1.0, 0.0), Point::new(-3.0, -2.0, 0.0));
         let mut best = Best::new(&Point::zeros());
         arc.offer_detour(&a, &b, 1e-12, &mut best);

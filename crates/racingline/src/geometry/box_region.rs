@@ -88,8 +88,12 @@ impl Region for BoxRegion {
         let mut best = Best::new(current);
         for axis in 0..3 {
             let (j, k) = ((axis + 1) % 3, (axis + 2) % 3);
-            let inside =
-                |q: &Point| q[j] >= self.min[j] && q[j] <= self.max[j] && q[k] >= self.min[k] && q[k] <= self.max[k];
+            let inside = |q: &Point| {
+                q[j] >= self.min[j]
+                    && q[j] <= self.max[j]
+                    && q[k] >= self.min[k]
+                    && q[k] <= self.max[k]
+            };
             for level in [self.min[axis], self.max[axis]] {
                 if let Some(q) = plane_meet(a, b, axis, level) {
                     if inside(&q) {
@@ -164,10 +168,19 @@ mod tests {
 
     #[test]
     fn chord_case() {
-        let q =
-            unit().constrict(&Point::new(-1.0, 1.0, 1.0), &Point::new(2.0, 1.0, 1.0), &Point::new(0.9, 0.0, 0.0), 1e-9);
+        let q = unit().constrict(
+            &Point::new(-1.0, 1.0, 1.0),
+            &Point::new(2.0, 1.0, 1.0),
+            &Point::new(0.9, 0.0, 0.0),
+            1e-9,
+        );
         assert!((q - Point::new(0.5, 1.0, 1.0)).norm() < 1e-15, "{q:?}");
-        let q = unit().constrict(&Point::new(0.5, 0.5, 0.5), &Point::new(0.5, 0.5, 9.0), &Point::zeros(), 1e-9);
+        let q = unit().constrict(
+            &Point::new(0.5, 0.5, 0.5),
+            &Point::new(0.5, 0.5, 9.0),
+            &Point::zeros(),
+            1e-9,
+        );
         assert!((q - Point::new(0.5, 0.5, 1.75)).norm() < 1e-15, "{q:?}");
     }
 
@@ -183,16 +196,27 @@ mod tests {
         for (a, b) in cases {
             let q = bx.constrict(&a, &b, &bx.center(), 1e-12);
             assert!(bx.contains(&q, 1e-12), "{q:?}");
-            assert!(detour(&a, &q, &b) <= brute(&bx, &a, &b) + 1e-12, "{a:?} {b:?}");
+            assert!(
+                detour(&a, &q, &b) <= brute(&bx, &a, &b) + 1e-12,
+                "{a:?} {b:?}"
+            );
         }
-        let q = bx.constrict(&Point::new(0.5, 1.0, 5.0), &Point::new(0.5, 1.0, 4.0), &bx.center(), 1e-12);
+        let q = bx.constrict(
+            &Point::new(0.5, 1.0, 5.0),
+            &Point::new(0.5, 1.0, 4.0),
+            &bx.center(),
+            1e-12,
+        );
         assert_eq!(q, Point::new(0.5, 1.0, 3.0));
     }
 
     #[test]
     fn distance_and_closest_point() {
         let bx = unit();
-        assert_eq!(bx.closest_point(&Point::new(2.0, -1.0, 1.0)), Point::new(1.0, 0.0, 1.0));
+        assert_eq!(
+            bx.closest_point(&Point::new(2.0, -1.0, 1.0)),
+            Point::new(1.0, 0.0, 1.0)
+        );
         assert_eq!(bx.distance(&Point::new(2.0, -1.0, 1.0)), 2f64.sqrt());
         assert_eq!(bx.distance(&Point::new(0.5, 0.5, 0.5)), 0.0);
         assert_eq!(bx.center(), Point::new(0.5, 1.0, 1.5));
@@ -201,10 +225,24 @@ mod tests {
 
     #[test]
     fn invalid_parameters_are_named() {
-        let err = |min: [f64; 3], max: [f64; 3]| BoxRegion::new(min, max).validate().unwrap_err().to_string();
-        assert_eq!(err([0.0, 0.0, 0.0], [1.0, 0.0, 1.0]), "max.y: 0: must be greater than min.y (0)");
-        assert_eq!(err([0.0, 0.0, 2.0], [1.0, 1.0, 1.0]), "max.z: 1: must be greater than min.z (2)");
-        assert_eq!(err([f64::NAN, 0.0, 0.0], [1.0, 1.0, 1.0]), "min.x: NaN: must be a finite number");
-        assert_eq!(err([0.0, 0.0, 0.0], [1.0, f64::INFINITY, 1.0]), "max.y: inf: must be a finite number");
+        let err = |min: [f64; 3], max: [f64; 3]| {
+            BoxRegion::new(min, max).validate().unwrap_err().to_string()
+        };
+        assert_eq!(
+            err([0.0, 0.0, 0.0], [1.0, 0.0, 1.0]),
+            "max.y: 0: must be greater than min.y (0)"
+        );
+        assert_eq!(
+            err([0.0, 0.0, 2.0], [1.0, 1.0, 1.0]),
+            "max.z: 1: must be greater than min.z (2)"
+        );
+        assert_eq!(
+            err([f64::NAN, 0.0, 0.0], [1.0, 1.0, 1.0]),
+            "min.x: NaN: must be a finite number"
+        );
+        assert_eq!(
+            err([0.0, 0.0, 0.0], [1.0, f64::INFINITY, 1.0]),
+            "max.y: inf: must be a finite number"
+        );
     }
 }

@@ -33,7 +33,10 @@ impl Contour {
     }
     /// A contour placed by `frame`.
     pub fn placed(curve: Curve, frame: Frame) -> Self {
-        Contour { curve, frame: Some(frame) }
+        Contour {
+            curve,
+            frame: Some(frame),
+        }
     }
 
     #[inline]
@@ -190,11 +193,16 @@ mod tests {
     }
 
     fn circle() -> Contour {
-        Contour::planar(Curve::Circle { center: [1.0, 2.0], radius: 2.0 })
+        Contour::planar(Curve::Circle {
+            center: [1.0, 2.0],
+            radius: 2.0,
+        })
     }
 
     fn brute(c: &Contour, a: &Point, b: &Point) -> f64 {
-        (0..100_000).map(|k| detour(a, &c.point_at(k as f64 / 1e5), b)).fold(f64::INFINITY, f64::min)
+        (0..100_000)
+            .map(|k| detour(a, &c.point_at(k as f64 / 1e5), b))
+            .fold(f64::INFINITY, f64::min)
     }
 
     #[test]
@@ -216,14 +224,23 @@ mod tests {
         let (a, b) = (p(-5.0, 2.0, 0.0), p(7.0, 2.0, 0.0));
         let q = c.constrict(&a, &b, &p(-1.0, 2.5, 0.0), 1e-12);
         assert!((q - p(-1.0, 2.0, 0.0)).norm() < 1e-9, "{q:?}");
-        let sq = Contour::planar(Curve::Polyline { vertices: vec![[0.0, 0.0], [2.0, 0.0], [2.0, 2.0], [0.0, 2.0]] });
-        let q = sq.constrict(&p(1.0, 1.0, 0.0), &p(1.0, 5.0, 0.0), &p(0.0, 0.0, 0.0), 1e-12);
+        let sq = Contour::planar(Curve::Polyline {
+            vertices: vec![[0.0, 0.0], [2.0, 0.0], [2.0, 2.0], [0.0, 2.0]],
+        });
+        let q = sq.constrict(
+            &p(1.0, 1.0, 0.0),
+            &p(1.0, 5.0, 0.0),
+            &p(0.0, 0.0, 0.0),
+            1e-12,
+        );
         assert!((q - p(1.0, 2.0, 0.0)).norm() < 1e-15, "{q:?}");
     }
 
     #[test]
     fn parametrisation_is_by_arc_length() {
-        let sq = Contour::planar(Curve::Polyline { vertices: vec![[0.0, 0.0], [4.0, 0.0], [4.0, 2.0], [0.0, 2.0]] });
+        let sq = Contour::planar(Curve::Polyline {
+            vertices: vec![[0.0, 0.0], [4.0, 0.0], [4.0, 2.0], [0.0, 2.0]],
+        });
         assert_eq!(sq.length(), 12.0);
         assert_eq!(sq.point_at(0.25), p(3.0, 0.0, 0.0));
         assert_eq!(sq.point_at(1.25), p(3.0, 0.0, 0.0));
@@ -244,7 +261,13 @@ mod tests {
     fn tilted_contour_on_a_workpiece() {
         let f = Frame::new([0.0, 0.0, 1.0], Rotation::rpy(FRAC_PI_2, 0.0, 0.0));
         let c = Contour::placed(
-            Curve::RoundedRectangle { center: [0.0, 0.0], width: 2.0, height: 1.0, corner_radius: 0.25, angle: 0.0 },
+            Curve::RoundedRectangle {
+                center: [0.0, 0.0],
+                width: 2.0,
+                height: 1.0,
+                corner_radius: 0.25,
+                angle: 0.0,
+            },
             f,
         );
         c.validate().unwrap();
@@ -252,7 +275,10 @@ mod tests {
         // The local y axis points along global z: the top side lies at z = 1.5.
         assert!((c.point_at(0.0) - p(1.0, 0.0, 1.0)).norm() < 1e-15);
         let bb = c.bbox();
-        assert!((bb.min - p(-1.0, 0.0, 0.5)).norm() < 1e-15 && (bb.max - p(1.0, 0.0, 1.5)).norm() < 1e-15);
+        assert!(
+            (bb.min - p(-1.0, 0.0, 0.5)).norm() < 1e-15
+                && (bb.max - p(1.0, 0.0, 1.5)).norm() < 1e-15
+        );
         let (a, b) = (p(-3.0, 2.0, 4.0), p(3.0, -1.0, 3.0));
         let q = c.constrict(&a, &b, &c.center(), 1e-12);
         assert!(c.contains(&q, feasibility_tolerance(&q)));
@@ -263,12 +289,26 @@ mod tests {
     #[test]
     fn stadium_and_sharp_rectangle_constrictions_match_sampling() {
         let shapes = [
-            Curve::Stadium { center: [0.5, -1.0], length: 3.0, width: 1.0, angle: 0.4 },
-            Curve::RoundedRectangle { center: [0.0, 0.0], width: 3.0, height: 2.0, corner_radius: 0.0, angle: -0.2 },
+            Curve::Stadium {
+                center: [0.5, -1.0],
+                length: 3.0,
+                width: 1.0,
+                angle: 0.4,
+            },
+            Curve::RoundedRectangle {
+                center: [0.0, 0.0],
+                width: 3.0,
+                height: 2.0,
+                corner_radius: 0.0,
+                angle: -0.2,
+            },
         ];
         for curve in shapes {
             let c = Contour::planar(curve);
-            for (a, b) in [(p(4.0, 3.0, 0.0), p(-4.0, 2.0, 0.5)), (p(0.2, -0.9, 0.0), p(0.4, -1.1, 0.0))] {
+            for (a, b) in [
+                (p(4.0, 3.0, 0.0), p(-4.0, 2.0, 0.5)),
+                (p(0.2, -0.9, 0.0), p(0.4, -1.1, 0.0)),
+            ] {
                 let q = c.constrict(&a, &b, &c.center(), 1e-12);
                 assert!(c.contains(&q, 1e-12));
                 assert!(detour(&a, &q, &b) <= brute(&c, &a, &b) + 1e-12);
@@ -283,12 +323,14 @@ mod tests {
         assert_eq!(c.dim(), 3);
         let back: Contour = serde_json::from_str(&serde_json::to_string(&c).unwrap()).unwrap();
         assert_eq!(back, c);
-        assert!(
-            serde_json::from_str::<Contour>(r#"{"curve":{"type":"circle","center":[0,0],"radius":1,"r":2}}"#).is_err()
-        );
-        let c: Contour =
-            serde_json::from_str(r#"{"curve":{"type":"rounded_rectangle","center":[0,0],"width":2,"height":1}}"#)
-                .unwrap();
+        assert!(serde_json::from_str::<Contour>(
+            r#"{"curve":{"type":"circle","center":[0,0],"radius":1,"r":2}}"#
+        )
+        .is_err());
+        let c: Contour = serde_json::from_str(
+            r#"{"curve":{"type":"rounded_rectangle","center":[0,0],"width":2,"height":1}}"#,
+        )
+        .unwrap();
         assert_eq!(c.dim(), 2);
         assert!((c.length() - 6.0).abs() < 1e-15);
     }
@@ -296,11 +338,23 @@ mod tests {
     #[test]
     fn invalid_frame_is_named() {
         let c = Contour::placed(
-            Curve::Circle { center: [0.0, 0.0], radius: 1.0 },
+            Curve::Circle {
+                center: [0.0, 0.0],
+                radius: 1.0,
+            },
             Frame::new([0.0, 0.0, f64::NAN], Rotation::identity()),
         );
-        assert_eq!(c.validate().unwrap_err().to_string(), "frame.origin.z: NaN: must be a finite number");
-        let c = Contour::planar(Curve::Circle { center: [0.0, 0.0], radius: -1.0 });
-        assert_eq!(c.validate().unwrap_err().to_string(), "curve.radius: -1: must be positive");
+        assert_eq!(
+            c.validate().unwrap_err().to_string(),
+            "frame.origin.z: NaN: must be a finite number"
+        );
+        let c = Contour::planar(Curve::Circle {
+            center: [0.0, 0.0],
+            radius: -1.0,
+        });
+        assert_eq!(
+            c.validate().unwrap_err().to_string(),
+            "curve.radius: -1: must be positive"
+        );
     }
 }

@@ -132,7 +132,10 @@ impl Iterator for Pieces<'_> {
                 }
                 let (p, q) = (v[*i], v[(*i + 1) % v.len()]);
                 *i += 1;
-                Some(Piece::Seg(Point::new(p[0], p[1], 0.0), Point::new(q[0], q[1], 0.0)))
+                Some(Piece::Seg(
+                    Point::new(p[0], p[1], 0.0),
+                    Point::new(q[0], q[1], 0.0),
+                ))
             }
             Pieces::Fixed { arr, i } => {
                 while *i < arr.len() {
@@ -157,7 +160,14 @@ fn rounded(center: [f64; 2], w: f64, h: f64, rc: f64, angle: f64) -> [Option<Pie
     let (hx, hy) = (0.5 * w - rc, 0.5 * h - rc);
     let seg = |p: Point, q: Point| ((q - p).norm_squared() > 0.0).then_some(Piece::Seg(p, q));
     let arc = |cx: f64, cy: f64, t0: f64| {
-        (rc > 0.0).then_some(Piece::Arc(Arc { c: at(cx, cy), u, v, r: rc, t0, sweep: FRAC_PI_2 }))
+        (rc > 0.0).then_some(Piece::Arc(Arc {
+            c: at(cx, cy),
+            u,
+            v,
+            r: rc,
+            t0,
+            sweep: FRAC_PI_2,
+        }))
     };
     let (w2, h2) = (0.5 * w, 0.5 * h);
     [
@@ -180,9 +190,17 @@ fn segments_meet(p: &[f64; 2], q: &[f64; 2], r: &[f64; 2], s: &[f64; 2]) -> bool
         (x > 0.0) as i8 - (x < 0.0) as i8
     };
     let on = |a: &[f64; 2], b: &[f64; 2], c: &[f64; 2]| {
-        c[0] >= a[0].min(b[0]) && c[0] <= a[0].max(b[0]) && c[1] >= a[1].min(b[1]) && c[1] <= a[1].max(b[1])
+        c[0] >= a[0].min(b[0])
+            && c[0] <= a[0].max(b[0])
+            && c[1] >= a[1].min(b[1])
+            && c[1] <= a[1].max(b[1])
     };
-    let (o1, o2, o3, o4) = (orient(p, q, r), orient(p, q, s), orient(r, s, p), orient(r, s, q));
+    let (o1, o2, o3, o4) = (
+        orient(p, q, r),
+        orient(p, q, s),
+        orient(r, s, p),
+        orient(r, s, q),
+    );
     (o1 != o2 && o3 != o4)
         || (o1 == 0 && on(p, q, r))
         || (o2 == 0 && on(p, q, s))
@@ -207,12 +225,27 @@ impl Curve {
                 }));
                 Pieces::Fixed { arr, i: 0 }
             }
-            Curve::RoundedRectangle { center, width, height, corner_radius, angle } => {
-                Pieces::Fixed { arr: rounded(*center, *width, *height, *corner_radius, *angle), i: 0 }
-            }
-            Curve::Stadium { center, length, width, angle } => {
+            Curve::RoundedRectangle {
+                center,
+                width,
+                height,
+                corner_radius,
+                angle,
+            } => Pieces::Fixed {
+                arr: rounded(*center, *width, *height, *corner_radius, *angle),
+                i: 0,
+            },
+            Curve::Stadium {
+                center,
+                length,
+                width,
+                angle,
+            } => {
                 let rc = 0.5 * length.min(*width);
-                Pieces::Fixed { arr: rounded(*center, *length, *width, rc, *angle), i: 0 }
+                Pieces::Fixed {
+                    arr: rounded(*center, *length, *width, rc, *angle),
+                    i: 0,
+                }
             }
         }
     }
@@ -268,7 +301,13 @@ impl Curve {
                 center(c)?;
                 check_positive("curve.radius", None, *radius)
             }
-            Curve::RoundedRectangle { center: c, width, height, corner_radius, angle } => {
+            Curve::RoundedRectangle {
+                center: c,
+                width,
+                height,
+                corner_radius,
+                angle,
+            } => {
                 center(c)?;
                 check_positive("curve.width", None, *width)?;
                 check_positive("curve.height", None, *height)?;
@@ -292,7 +331,12 @@ impl Curve {
                 }
                 check_finite("curve.angle", None, *angle)
             }
-            Curve::Stadium { center: c, length, width, angle } => {
+            Curve::Stadium {
+                center: c,
+                length,
+                width,
+                angle,
+            } => {
                 center(c)?;
                 check_positive("curve.length", None, *length)?;
                 check_positive("curve.width", None, *width)?;
@@ -308,7 +352,13 @@ mod tests {
 
     #[test]
     fn rounded_rectangle_has_expected_length_and_pieces() {
-        let c = Curve::RoundedRectangle { center: [0.0, 0.0], width: 4.0, height: 2.0, corner_radius: 0.5, angle: 0.3 };
+        let c = Curve::RoundedRectangle {
+            center: [0.0, 0.0],
+            width: 4.0,
+            height: 2.0,
+            corner_radius: 0.5,
+            angle: 0.3,
+        };
         assert_eq!(c.pieces().count(), 9);
         assert!((c.length() - (2.0 * (3.0 + 1.0) + PI)).abs() < 1e-14);
         // Pieces join up.
@@ -317,26 +367,50 @@ mod tests {
             let (p, q) = (&pieces[k], &pieces[(k + 1) % pieces.len()]);
             assert!((p.at(p.length()) - q.at(0.0)).norm() < 1e-14, "piece {k}");
         }
-        let sharp =
-            Curve::RoundedRectangle { center: [0.0, 0.0], width: 4.0, height: 2.0, corner_radius: 0.0, angle: 0.0 };
+        let sharp = Curve::RoundedRectangle {
+            center: [0.0, 0.0],
+            width: 4.0,
+            height: 2.0,
+            corner_radius: 0.0,
+            angle: 0.0,
+        };
         assert_eq!(sharp.pieces().count(), 5);
     }
 
     #[test]
     fn stadium_of_equal_sides_is_a_circle() {
-        let s = Curve::Stadium { center: [1.0, 2.0], length: 2.0, width: 2.0, angle: 0.0 };
+        let s = Curve::Stadium {
+            center: [1.0, 2.0],
+            length: 2.0,
+            width: 2.0,
+            angle: 0.0,
+        };
         assert_eq!(s.pieces().count(), 4);
         assert!((s.length() - TAU).abs() < 1e-14);
-        let s = Curve::Stadium { center: [0.0, 0.0], length: 5.0, width: 2.0, angle: 0.0 };
+        let s = Curve::Stadium {
+            center: [0.0, 0.0],
+            length: 5.0,
+            width: 2.0,
+            angle: 0.0,
+        };
         assert!((s.length() - (6.0 + TAU)).abs() < 1e-14);
     }
 
     #[test]
     fn invalid_curves_are_named() {
         let err = |c: Curve| c.validate().unwrap_err().to_string();
-        assert_eq!(err(Curve::Circle { center: [0.0, 0.0], radius: 0.0 }), "curve.radius: 0: must be positive");
         assert_eq!(
-            err(Curve::Circle { center: [f64::NAN, 0.0], radius: 1.0 }),
+            err(Curve::Circle {
+                center: [0.0, 0.0],
+                radius: 0.0
+            }),
+            "curve.radius: 0: must be positive"
+        );
+        assert_eq!(
+            err(Curve::Circle {
+                center: [f64::NAN, 0.0],
+                radius: 1.0
+            }),
             "curve.center.x: NaN: must be a finite number"
         );
         let rr = |w: f64, h: f64, rc: f64, angle: f64| Curve::RoundedRectangle {
@@ -346,20 +420,43 @@ mod tests {
             corner_radius: rc,
             angle,
         };
-        assert_eq!(err(rr(0.0, 1.0, 0.0, 0.0)), "curve.width: 0: must be positive");
-        assert_eq!(err(rr(1.0, -2.0, 0.0, 0.0)), "curve.height: -2: must be positive");
-        assert_eq!(err(rr(1.0, 2.0, -0.1, 0.0)), "curve.corner_radius: -0.1: must not be negative");
+        assert_eq!(
+            err(rr(0.0, 1.0, 0.0, 0.0)),
+            "curve.width: 0: must be positive"
+        );
+        assert_eq!(
+            err(rr(1.0, -2.0, 0.0, 0.0)),
+            "curve.height: -2: must be positive"
+        );
+        assert_eq!(
+            err(rr(1.0, 2.0, -0.1, 0.0)),
+            "curve.corner_radius: -0.1: must not be negative"
+        );
         assert_eq!(
             err(rr(1.0, 2.0, 0.6, 0.0)),
             "curve.corner_radius: 0.6: must not exceed half the smaller side (0.5)"
         );
-        assert_eq!(err(rr(1.0, 2.0, f64::NAN, 0.0)), "curve.corner_radius: NaN: must be a finite number");
-        assert_eq!(err(rr(1.0, 2.0, 0.1, f64::INFINITY)), "curve.angle: inf: must be a finite number");
-        let st = |l: f64, w: f64| Curve::Stadium { center: [0.0, 0.0], length: l, width: w, angle: 0.0 };
+        assert_eq!(
+            err(rr(1.0, 2.0, f64::NAN, 0.0)),
+            "curve.corner_radius: NaN: must be a finite number"
+        );
+        assert_eq!(
+            err(rr(1.0, 2.0, 0.1, f64::INFINITY)),
+            "curve.angle: inf: must be a finite number"
+        );
+        let st = |l: f64, w: f64| Curve::Stadium {
+            center: [0.0, 0.0],
+            length: l,
+            width: w,
+            angle: 0.0,
+        };
         assert_eq!(err(st(-1.0, 1.0)), "curve.length: -1: must be positive");
         assert_eq!(err(st(1.0, 0.0)), "curve.width: 0: must be positive");
         let pl = |v: Vec<[f64; 2]>| Curve::Polyline { vertices: v };
-        assert_eq!(err(pl(vec![[0.0, 0.0], [1.0, 0.0]])), "curve.vertices: 2: need at least 3 vertices");
+        assert_eq!(
+            err(pl(vec![[0.0, 0.0], [1.0, 0.0]])),
+            "curve.vertices: 2: need at least 3 vertices"
+        );
         assert_eq!(
             err(pl(vec![[0.0, 0.0], [f64::INFINITY, 0.0], [0.0, 1.0]])),
             "curve.vertices[1].x: inf: must be a finite number"
@@ -377,6 +474,14 @@ mod tests {
             "curve.vertices[3]: [2, 2]: the edge from here crosses the edge from curve.vertices[1] (self-intersecting)"
         );
         // A non-convex but simple polyline is fine.
-        assert!(pl(vec![[0.0, 0.0], [2.0, 0.0], [1.0, 0.5], [2.0, 2.0], [0.0, 2.0]]).validate().is_ok());
+        assert!(pl(vec![
+            [0.0, 0.0],
+            [2.0, 0.0],
+            [1.0, 0.5],
+            [2.0, 2.0],
+            [0.0, 2.0]
+        ])
+        .validate()
+        .is_ok());
     }
 }

@@ -18,7 +18,10 @@ pub struct Disk {
 impl Disk {
     /// A disk around (cx, cy).
     pub fn new(cx: f64, cy: f64, radius: f64) -> Self {
-        Disk { center: [cx, cy], radius }
+        Disk {
+            center: [cx, cy],
+            radius,
+        }
     }
     fn conic(&self) -> Conic {
         Conic::new(self.center, self.radius, self.radius, 0.0)
@@ -39,7 +42,11 @@ impl Disk {
         let (dx, dy) = (bx - ax, by - ay);
         let dd = dx * dx + dy * dy;
         // Segment parameter of the point closest to the centre.
-        let s = if dd > 0.0 { (-(ax * dx + ay * dy) / dd).clamp(0.0, 1.0) } else { 0.0 };
+        let s = if dd > 0.0 {
+            (-(ax * dx + ay * dy) / dd).clamp(0.0, 1.0)
+        } else {
+            0.0
+        };
         let (qx, qy) = (ax + s * dx, ay + s * dy);
         if qx * qx + qy * qy <= r * r {
             if dd == 0.0 {
@@ -56,12 +63,19 @@ impl Disk {
         }
         let (na, nb) = ((ax * ax + ay * ay).sqrt(), (bx * bx + by * by).sqrt());
         let (ux, uy) = (ax / na + bx / nb, ay / na + by / nb);
-        let mut th = if ux * ux + uy * uy > 1e-24 { uy.atan2(ux) } else { qy.atan2(qx) };
+        let mut th = if ux * ux + uy * uy > 1e-24 {
+            uy.atan2(ux)
+        } else {
+            qy.atan2(qx)
+        };
         let tol = (mu / r).max(1e-15);
         for _ in 0..30 {
             let (sn, cs) = th.sin_cos();
             let (px, py) = (r * cs, r * sn);
-            let (da, db) = (((ax - px).powi(2) + (ay - py).powi(2)).sqrt(), ((bx - px).powi(2) + (by - py).powi(2)).sqrt());
+            let (da, db) = (
+                ((ax - px).powi(2) + (ay - py).powi(2)).sqrt(),
+                ((bx - px).powi(2) + (by - py).powi(2)).sqrt(),
+            );
             if da == 0.0 || db == 0.0 {
                 return None;
             }
@@ -69,7 +83,9 @@ impl Disk {
             let (aup, bup) = (-ax * sn + ay * cs, -bx * sn + by * cs);
             let (au, bu) = (ax * cs + ay * sn, bx * cs + by * sn);
             let g1 = -r * (aup / da + bup / db);
-            let g2 = -r * (-au / da + r * aup * aup / (da * da * da) - bu / db + r * bup * bup / (db * db * db));
+            let g2 = -r
+                * (-au / da + r * aup * aup / (da * da * da) - bu / db
+                    + r * bup * bup / (db * db * db));
             if g2.is_nan() || g2 <= 0.0 {
                 return None;
             }
@@ -84,7 +100,8 @@ impl Disk {
         }
         let (sn, cs) = th.sin_cos();
         let p = Point::new(cx + r * cs, cy + r * sn, 0.0);
-        let inside = (current.x - cx).powi(2) + (current.y - cy).powi(2) <= r * r && current.z == 0.0;
+        let inside =
+            (current.x - cx).powi(2) + (current.y - cy).powi(2) <= r * r && current.z == 0.0;
         if inside && detour(a, current, b) < detour(a, &p, b) {
             Some(*current)
         } else {
@@ -155,7 +172,12 @@ mod tests {
     #[test]
     fn fast_path_agrees_with_dense_sampling() {
         let d = Disk::new(2.0, -1.0, 1.5);
-        for (a, b) in [((8.0, 3.0), (-5.0, 4.0)), ((7.0, -1.0), (7.5, 0.5)), ((2.0, 9.0), (3.0, -9.5)), ((-4.0, -6.0), (9.0, -7.0))] {
+        for (a, b) in [
+            ((8.0, 3.0), (-5.0, 4.0)),
+            ((7.0, -1.0), (7.5, 0.5)),
+            ((2.0, 9.0), (3.0, -9.5)),
+            ((-4.0, -6.0), (9.0, -7.0)),
+        ] {
             let (a, b) = (Point::new(a.0, a.1, 0.0), Point::new(b.0, b.1, 0.0));
             let q = d.constrict(&a, &b, &d.center(), 1e-12);
             assert!(d.contains(&q, 1e-9));
@@ -164,7 +186,11 @@ mod tests {
                 .chain(std::iter::once(d.center()))
                 .map(|p| detour(&a, &p, &b))
                 .fold(f64::INFINITY, f64::min);
-            assert!(detour(&a, &q, &b) <= best + 1e-9, "{} vs {best}", detour(&a, &q, &b));
+            assert!(
+                detour(&a, &q, &b) <= best + 1e-9,
+                "{} vs {best}",
+                detour(&a, &q, &b)
+            );
         }
     }
 
@@ -178,6 +204,9 @@ mod tests {
 
     #[test]
     fn zero_radius_is_rejected() {
-        assert_eq!(Disk::new(0.0, 0.0, 0.0).validate().unwrap_err().to_string(), "radius: 0: must be positive");
+        assert_eq!(
+            Disk::new(0.0, 0.0, 0.0).validate().unwrap_err().to_string(),
+            "radius: 0: must be positive"
+        );
     }
 }

@@ -28,11 +28,21 @@ pub struct Ellipse {
 impl Ellipse {
     /// An axis-aligned ellipse.
     pub fn axis_aligned(cx: f64, cy: f64, a: f64, b: f64) -> Self {
-        Ellipse { center: [cx, cy], a, b, angle: 0.0 }
+        Ellipse {
+            center: [cx, cy],
+            a,
+            b,
+            angle: 0.0,
+        }
     }
     /// A rotated ellipse; `angle` in radians.
     pub fn rotated(cx: f64, cy: f64, a: f64, b: f64, angle: f64) -> Self {
-        Ellipse { center: [cx, cy], a, b, angle }
+        Ellipse {
+            center: [cx, cy],
+            a,
+            b,
+            angle,
+        }
     }
     pub(crate) fn conic(&self) -> Conic {
         Conic::new(self.center, self.a, self.b, self.angle)
@@ -98,20 +108,38 @@ impl Conic {
     pub(crate) fn new(center: [f64; 2], a: f64, b: f64, angle: f64) -> Self {
         // Axis-aligned ellipses (all of Gentilini's) skip the two trigonometric calls: this runs once per
         // constriction, the inner loop of RBA and C3-Opt.
-        let (sin, cos) = if angle == 0.0 { (0.0, 1.0) } else { angle.sin_cos() };
-        Conic { cx: center[0], cy: center[1], a, b, cos, sin }
+        let (sin, cos) = if angle == 0.0 {
+            (0.0, 1.0)
+        } else {
+            angle.sin_cos()
+        };
+        Conic {
+            cx: center[0],
+            cy: center[1],
+            a,
+            b,
+            cos,
+            sin,
+        }
     }
 
     /// Local (rotated, unscaled) coordinates of the projection of `p` onto the plane.
     #[inline]
     fn local(&self, p: &Point) -> (f64, f64) {
         let (dx, dy) = (p.x - self.cx, p.y - self.cy);
-        (self.cos * dx + self.sin * dy, -self.sin * dx + self.cos * dy)
+        (
+            self.cos * dx + self.sin * dy,
+            -self.sin * dx + self.cos * dy,
+        )
     }
 
     #[inline]
     fn global(&self, u: f64, v: f64) -> Point {
-        Point::new(self.cx + self.cos * u - self.sin * v, self.cy + self.sin * u + self.cos * v, 0.0)
+        Point::new(
+            self.cx + self.cos * u - self.sin * v,
+            self.cy + self.sin * u + self.cos * v,
+            0.0,
+        )
     }
 
     /// Boundary point at angle parameter `t`.
@@ -119,7 +147,6 @@ impl Conic {
     pub(crate) fn at(&self, t: f64) -> Point {
         self.global(self.a * t.cos(), self.b * t.sin())
     }
-
 
     /// Scaled coordinates: the ellipse becomes the unit disk.
     #[inline]
@@ -185,9 +212,14 @@ impl Conic {
     /// Point constriction: see the module documentation.
     pub(crate) fn constrict(&self, a: &Point, b: &Point, current: &Point, mu: f64) -> Point {
         // Reflect b through the plane when both neighbours lie on the same side of it.
-        let b_ref = if a.z * b.z > 0.0 { Point::new(b.x, b.y, -b.z) } else { *b };
+        let b_ref = if a.z * b.z > 0.0 {
+            Point::new(b.x, b.y, -b.z)
+        } else {
+            *b
+        };
         let dz = a.z - b_ref.z;
-        let on_plane = a.z.abs() <= 1e-12 * (1.0 + a.amax()) && b_ref.z.abs() <= 1e-12 * (1.0 + b_ref.amax());
+        let on_plane =
+            a.z.abs() <= 1e-12 * (1.0 + a.amax()) && b_ref.z.abs() <= 1e-12 * (1.0 + b_ref.amax());
         let near; // a point of the plane on the neighbours' line, giving the near side of the boundary
         if on_plane {
             let (sa, ta) = self.scaled(a);
@@ -266,7 +298,10 @@ impl Conic {
             let (tx, ty) = (self.cos * du - self.sin * dv, self.sin * du + self.cos * dv);
             let (ua, ub) = (p - a, p - b);
             let (na, nb) = (ua.norm().max(1e-300), ub.norm().max(1e-300));
-            (tx * (ua.x / na + ub.x / nb) + ty * (ua.y / na + ub.y / nb), p)
+            (
+                tx * (ua.x / na + ub.x / nb) + ty * (ua.y / na + ub.y / nb),
+                p,
+            )
         };
         let t_near = param(near).unwrap_or(0.0);
         let mut t0 = t_near;
@@ -358,7 +393,11 @@ impl Conic {
 fn bisect_root(r0: f64, z0: f64, z1: f64, g: f64) -> f64 {
     let n0 = r0 * z0;
     let mut s0 = z1 - 1.0;
-    let mut s1 = if g < 0.0 { 0.0 } else { (n0 * n0 + z1 * z1).sqrt() - 1.0 };
+    let mut s1 = if g < 0.0 {
+        0.0
+    } else {
+        (n0 * n0 + z1 * z1).sqrt() - 1.0
+    };
     let mut s = 0.0;
     for _ in 0..1100 {
         s = 0.5 * (s0 + s1);
@@ -406,7 +445,12 @@ mod tests {
         let best = (0..200_000)
             .map(|k| detour(&a, &e.conic().at(2.0 * PI * k as f64 / 200_000.0), &b))
             .fold(f64::INFINITY, f64::min);
-        assert!(detour(&a, &q, &b) <= best + 1e-9, "{} vs {}", detour(&a, &q, &b), best);
+        assert!(
+            detour(&a, &q, &b) <= best + 1e-9,
+            "{} vs {}",
+            detour(&a, &q, &b),
+            best
+        );
     }
 
     #[test]
@@ -433,6 +477,9 @@ mod tests {
     #[test]
     fn invalid_semi_axis_is_named() {
         let e = Ellipse::axis_aligned(0.0, 0.0, -1.0, 1.0);
-        assert_eq!(e.validate().unwrap_err().to_string(), "a: -1: must be positive");
+        assert_eq!(
+            e.validate().unwrap_err().to_string(),
+            "a: -1: must be positive"
+        );
     }
 }

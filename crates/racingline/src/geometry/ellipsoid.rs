@@ -34,11 +34,19 @@ const MAX_EVALS: usize = 4000;
 impl Ellipsoid {
     /// An axis-aligned ellipsoid.
     pub fn axis_aligned(center: [f64; 3], semi_axes: [f64; 3]) -> Self {
-        Ellipsoid { center, semi_axes, rotation: Rotation::identity() }
+        Ellipsoid {
+            center,
+            semi_axes,
+            rotation: Rotation::identity(),
+        }
     }
     /// A rotated ellipsoid.
     pub fn rotated(center: [f64; 3], semi_axes: [f64; 3], rotation: Rotation) -> Self {
-        Ellipsoid { center, semi_axes, rotation }
+        Ellipsoid {
+            center,
+            semi_axes,
+            rotation,
+        }
     }
     #[inline]
     fn c(&self) -> Point {
@@ -69,7 +77,12 @@ impl Ellipsoid {
     /// `t`; Eberly, "Distance from a point to an ellipse, an ellipsoid, or a hyperellipsoid").
     fn closest_local_outside(&self, y: &Point) -> Point {
         let e2 = self.e().component_mul(&self.e());
-        let g = |t: f64| (0..3).map(|i| (self.semi_axes[i] * y[i] / (t + e2[i])).powi(2)).sum::<f64>() - 1.0;
+        let g = |t: f64| {
+            (0..3)
+                .map(|i| (self.semi_axes[i] * y[i] / (t + e2[i])).powi(2))
+                .sum::<f64>()
+                - 1.0
+        };
         let (mut lo, mut hi) = (0.0, self.e().amax() * y.norm());
         for _ in 0..200 {
             let mid = 0.5 * (lo + hi);
@@ -100,7 +113,11 @@ impl Ellipsoid {
             let g = ga / ga.norm().max(1e-300) + gb / gb.norm().max(1e-300);
             let gu = self.rotation.matrix().tr_mul(&g).component_mul(&self.e());
             let gt = gu - u * gu.dot(&u);
-            let t1 = if gt.norm() > 1e-14 * gu.norm().max(1e-300) { -gt.normalize() } else { perpendicular(&u) };
+            let t1 = if gt.norm() > 1e-14 * gu.norm().max(1e-300) {
+                -gt.normalize()
+            } else {
+                perpendicular(&u)
+            };
             let t2 = u.cross(&t1);
             let mut moved = false;
             for (k, d) in [t1, t2, -t2, -t1].iter().enumerate() {
@@ -126,9 +143,13 @@ impl Ellipsoid {
 
 /// The 26 directions of the cube's faces, edges and corners (not normalised).
 fn cube_directions() -> impl Iterator<Item = Point> {
-    (0..27)
-        .filter(|&k| k != 13)
-        .map(|k| Point::new((k % 3) as f64 - 1.0, ((k / 3) % 3) as f64 - 1.0, (k / 9) as f64 - 1.0))
+    (0..27).filter(|&k| k != 13).map(|k| {
+        Point::new(
+            (k % 3) as f64 - 1.0,
+            ((k / 3) % 3) as f64 - 1.0,
+            (k / 9) as f64 - 1.0,
+        )
+    })
 }
 
 impl Region for Ellipsoid {
@@ -143,7 +164,12 @@ impl Region for Ellipsoid {
     }
     fn bbox(&self) -> Aabb {
         let m = self.rotation.matrix();
-        let h = Point::from_fn(|i, _| (0..3).map(|j| (m[(i, j)] * self.semi_axes[j]).powi(2)).sum::<f64>().sqrt());
+        let h = Point::from_fn(|i, _| {
+            (0..3)
+                .map(|j| (m[(i, j)] * self.semi_axes[j]).powi(2))
+                .sum::<f64>()
+                .sqrt()
+        });
         Aabb::new(self.c() - h, self.c() + h)
     }
     fn distance(&self, p: &Point) -> f64 {
@@ -181,17 +207,27 @@ impl Region for Ellipsoid {
         };
         offer(self.scaled(current));
         let d = sb - sa;
-        let s = if d.norm_squared() > 0.0 { (-sa.dot(&d) / d.norm_squared()).clamp(0.0, 1.0) } else { 0.0 };
+        let s = if d.norm_squared() > 0.0 {
+            (-sa.dot(&d) / d.norm_squared()).clamp(0.0, 1.0)
+        } else {
+            0.0
+        };
         offer(sa + d * s);
         cube_directions().for_each(&mut offer);
         let u = self.search(a, b, start.1, mu);
         keep_better(self, a, b, current, self.surface(&u))
     }
     fn validate(&self) -> crate::Result<()> {
-        for (name, x) in ["center.x", "center.y", "center.z"].iter().zip(&self.center) {
+        for (name, x) in ["center.x", "center.y", "center.z"]
+            .iter()
+            .zip(&self.center)
+        {
             check_finite(name, None, *x)?;
         }
-        for (name, x) in ["semi_axes.a", "semi_axes.b", "semi_axes.c"].iter().zip(&self.semi_axes) {
+        for (name, x) in ["semi_axes.a", "semi_axes.b", "semi_axes.c"]
+            .iter()
+            .zip(&self.semi_axes)
+        {
             check_positive(name, None, *x)?;
         }
         self.rotation.validate("rotation")
@@ -204,19 +240,30 @@ mod tests {
     use crate::geometry::sphere::tests::unit_sphere_grid;
 
     fn brute(e: &Ellipsoid, a: &Point, b: &Point) -> f64 {
-        unit_sphere_grid(500).map(|u| detour(a, &e.surface(&u), b)).fold(f64::INFINITY, f64::min)
+        unit_sphere_grid(500)
+            .map(|u| detour(a, &e.surface(&u), b))
+            .fold(f64::INFINITY, f64::min)
     }
 
     #[test]
     fn chord_case_returns_the_chord_midpoint() {
         let e = Ellipsoid::axis_aligned([0.0, 0.0, 0.0], [3.0, 1.0, 0.5]);
-        let q = e.constrict(&Point::new(-1.0, 0.0, 0.0), &Point::new(5.0, 0.0, 0.0), &Point::new(1.0, 0.3, 0.1), 1e-9);
+        let q = e.constrict(
+            &Point::new(-1.0, 0.0, 0.0),
+            &Point::new(5.0, 0.0, 0.0),
+            &Point::new(1.0, 0.3, 0.1),
+            1e-9,
+        );
         assert!((q - Point::new(1.0, 0.0, 0.0)).norm() < 1e-15, "{q:?}");
     }
 
     #[test]
     fn surface_case_matches_sampling() {
-        let e = Ellipsoid::rotated([1.0, 0.0, -1.0], [3.0, 1.0, 0.5], Rotation::rpy(0.3, -0.4, 1.1));
+        let e = Ellipsoid::rotated(
+            [1.0, 0.0, -1.0],
+            [3.0, 1.0, 0.5],
+            Rotation::rpy(0.3, -0.4, 1.1),
+        );
         e.validate().unwrap();
         let cases = [
             (Point::new(5.0, 4.0, 1.0), Point::new(-4.0, 3.0, 2.0)),
@@ -227,14 +274,21 @@ mod tests {
             let q = e.constrict(&a, &b, &e.c(), 1e-10);
             assert!(e.contains(&q, 1e-9), "{q:?}");
             let f = brute(&e, &a, &b);
-            assert!(detour(&a, &q, &b) <= f * (1.0 + 1e-9), "{} vs {f}", detour(&a, &q, &b));
+            assert!(
+                detour(&a, &q, &b) <= f * (1.0 + 1e-9),
+                "{} vs {f}",
+                detour(&a, &q, &b)
+            );
         }
     }
 
     #[test]
     fn closest_point_and_bbox() {
         let e = Ellipsoid::axis_aligned([0.0, 0.0, 0.0], [3.0, 2.0, 1.0]);
-        assert!((e.closest_point(&Point::new(0.0, 0.0, 4.0)) - Point::new(0.0, 0.0, 1.0)).norm() < 1e-12);
+        assert!(
+            (e.closest_point(&Point::new(0.0, 0.0, 4.0)) - Point::new(0.0, 0.0, 1.0)).norm()
+                < 1e-12
+        );
         assert!((e.distance(&Point::new(5.0, 0.0, 0.0)) - 2.0).abs() < 1e-12);
         assert_eq!(e.distance(&Point::new(1.0, 1.0, 0.1)), 0.0);
         let x = Point::new(2.0, 3.0, 1.5);
@@ -243,8 +297,11 @@ mod tests {
         // The difference is normal to the surface: parallel to the gradient q_i / e_i^2.
         let n = Point::new(q.x / 9.0, q.y / 4.0, q.z);
         assert!((x - q).cross(&n).norm() < 1e-9 * n.norm());
-        let r =
-            Ellipsoid::rotated([0.0, 0.0, 0.0], [3.0, 2.0, 1.0], Rotation::rpy(0.0, 0.0, std::f64::consts::FRAC_PI_2));
+        let r = Ellipsoid::rotated(
+            [0.0, 0.0, 0.0],
+            [3.0, 2.0, 1.0],
+            Rotation::rpy(0.0, 0.0, std::f64::consts::FRAC_PI_2),
+        );
         let bb = r.bbox();
         assert!((bb.max - Point::new(2.0, 3.0, 1.0)).norm() < 1e-12);
     }
@@ -252,14 +309,24 @@ mod tests {
     #[test]
     fn invalid_parameters_are_named() {
         let err = |e: Ellipsoid| e.validate().unwrap_err().to_string();
-        assert_eq!(err(Ellipsoid::axis_aligned([0.0; 3], [1.0, 0.0, 1.0])), "semi_axes.b: 0: must be positive");
-        assert_eq!(err(Ellipsoid::axis_aligned([0.0; 3], [1.0, 1.0, -2.0])), "semi_axes.c: -2: must be positive");
+        assert_eq!(
+            err(Ellipsoid::axis_aligned([0.0; 3], [1.0, 0.0, 1.0])),
+            "semi_axes.b: 0: must be positive"
+        );
+        assert_eq!(
+            err(Ellipsoid::axis_aligned([0.0; 3], [1.0, 1.0, -2.0])),
+            "semi_axes.c: -2: must be positive"
+        );
         assert_eq!(
             err(Ellipsoid::axis_aligned([f64::NAN, 0.0, 0.0], [1.0; 3])),
             "center.x: NaN: must be a finite number"
         );
         assert_eq!(
-            err(Ellipsoid::rotated([0.0; 3], [1.0; 3], Rotation::rpy(f64::NAN, 0.0, 0.0))),
+            err(Ellipsoid::rotated(
+                [0.0; 3],
+                [1.0; 3],
+                Rotation::rpy(f64::NAN, 0.0, 0.0)
+            )),
             "rotation.rpy.roll: NaN: must be a finite number"
         );
     }

@@ -215,7 +215,10 @@ mod tests {
         assert!((r.matrix()[(0, 1)] + 0.8).abs() < 1e-15);
         assert!((r.matrix().transpose() * r.matrix() - Matrix3::identity()).amax() < 1e-15);
         let json = serde_json::to_string(&r).unwrap();
-        assert_eq!(json, r#"{"matrix":[[0.6,-0.8000004,0.0],[0.8,0.6,0.0],[0.0,0.0,1.0]]}"#);
+        assert_eq!(
+            json,
+            r#"{"matrix":[[0.6,-0.8000004,0.0],[0.8,0.6,0.0],[0.0,0.0,1.0]]}"#
+        );
         let back: Rotation = serde_json::from_str(&json).unwrap();
         assert_eq!(back, r);
         let f: Frame = serde_json::from_str(r#"{"origin":[1,2,3]}"#).unwrap();
@@ -243,6 +246,9 @@ mod tests {
         let r = Rotation::from_rows([[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, -1.0]]);
         assert!(r.validate("rotation").is_err());
         let f = Frame::new([0.0, f64::NAN, 0.0], Rotation::identity());
-        assert_eq!(f.validate("frame").unwrap_err().to_string(), "frame.origin.y: NaN: must be a finite number");
+        assert_eq!(
+            f.validate("frame").unwrap_err().to_string(),
+            "frame.origin.y: NaN: must be a finite number"
+        );
     }
 }

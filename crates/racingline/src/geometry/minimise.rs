@@ -28,7 +28,12 @@ pub(crate) struct Best {
 impl Best {
     #[inline]
     pub(crate) fn new(current: &Point) -> Self {
-        Best { p: *current, f: f64::INFINITY, d2: f64::INFINITY, cur: *current }
+        Best {
+            p: *current,
+            f: f64::INFINITY,
+            d2: f64::INFINITY,
+            cur: *current,
+        }
     }
 
     /// Offers `p` with detour `f`.
@@ -36,11 +41,21 @@ impl Best {
     pub(crate) fn offer(&mut self, p: Point, f: f64) {
         let tie = 1e-13 * self.f;
         if f < self.f - tie {
-            *self = Best { p, f, d2: (p - self.cur).norm_squared(), cur: self.cur };
+            *self = Best {
+                p,
+                f,
+                d2: (p - self.cur).norm_squared(),
+                cur: self.cur,
+            };
         } else if f <= self.f + tie {
             let d2 = (p - self.cur).norm_squared();
             if d2 < self.d2 {
-                *self = Best { p, f, d2, cur: self.cur };
+                *self = Best {
+                    p,
+                    f,
+                    d2,
+                    cur: self.cur,
+                };
             }
         }
     }
@@ -83,14 +98,21 @@ pub(crate) fn segment_detour(a: &Point, b: &Point, p0: &Point, p1: &Point, best:
 pub(crate) fn segment_closest(p: &Point, v: &Point, w: &Point) -> (f64, Point) {
     let e = w - v;
     let l2 = e.norm_squared();
-    let s = if l2 > 0.0 { ((p - v).dot(&e) / l2).clamp(0.0, 1.0) } else { 0.0 };
+    let s = if l2 > 0.0 {
+        ((p - v).dot(&e) / l2).clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
     (s, v + e * s)
 }
 
 /// The candidate nearest `p` (`p` itself when there is none).
 #[inline]
 pub(crate) fn nearest(p: &Point, candidates: impl Iterator<Item = Point>) -> Point {
-    candidates.map(|c| ((p - c).norm_squared(), c)).fold((f64::INFINITY, *p), |m, x| if x.0 < m.0 { x } else { m }).1
+    candidates
+        .map(|c| ((p - c).norm_squared(), c))
+        .fold((f64::INFINITY, *p), |m, x| if x.0 < m.0 { x } else { m })
+        .1
 }
 
 /// The midpoint of the chord `a + s (b - a)`, `s` in `[s0, s1]`: the choice among its equally optimal
@@ -150,8 +172,16 @@ pub(crate) fn both_on_plane(a: &Point, b: &Point) -> bool {
 /// `p`, unless `current` is feasible and strictly better: constriction never returns a point worse than
 /// the current one.
 #[inline]
-pub(crate) fn keep_better<R: Region + ?Sized>(region: &R, a: &Point, b: &Point, current: &Point, p: Point) -> Point {
-    if detour(a, current, b) < detour(a, &p, b) && region.contains(current, feasibility_tolerance(current)) {
+pub(crate) fn keep_better<R: Region + ?Sized>(
+    region: &R,
+    a: &Point,
+    b: &Point,
+    current: &Point,
+    p: Point,
+) -> Point {
+    if detour(a, current, b) < detour(a, &p, b)
+        && region.contains(current, feasibility_tolerance(current))
+    {
         *current
     } else {
         p
@@ -222,7 +252,9 @@ mod tests {
     use super::*;
 
     fn brute_segment(a: &Point, b: &Point, p0: &Point, p1: &Point) -> f64 {
-        (0..=100_000).map(|k| detour(a, &(p0 + (p1 - p0) * (k as f64 / 1e5)), b)).fold(f64::INFINITY, f64::min)
+        (0..=100_000)
+            .map(|k| detour(a, &(p0 + (p1 - p0) * (k as f64 / 1e5)), b))
+            .fold(f64::INFINITY, f64::min)
     }
 
     #[test]
@@ -237,7 +269,11 @@ mod tests {
             let mut best = Best::new(&p0);
             segment_detour(&a, &b, &p0, &p1, &mut best);
             let brute = brute_segment(&a, &b, &p0, &p1);
-            assert!(best.f <= brute + 1e-12 && best.f >= brute - 1e-6, "{} vs {brute}", best.f);
+            assert!(
+                best.f <= brute + 1e-12 && best.f >= brute - 1e-6,
+                "{} vs {brute}",
+                best.f
+            );
             assert!((detour(&a, &best.p, &b) - best.f).abs() < 1e-12);
         }
     }
@@ -246,13 +282,31 @@ mod tests {
     fn collinear_neighbours_take_the_middle_of_the_overlap() {
         let (p0, p1) = (Point::new(0.0, 0.0, 0.0), Point::new(10.0, 0.0, 0.0));
         let mut best = Best::new(&Point::new(5.0, 3.0, 0.0));
-        segment_detour(&Point::new(2.0, 0.0, 0.0), &Point::new(6.0, 0.0, 0.0), &p0, &p1, &mut best);
+        segment_detour(
+            &Point::new(2.0, 0.0, 0.0),
+            &Point::new(6.0, 0.0, 0.0),
+            &p0,
+            &p1,
+            &mut best,
+        );
         assert_eq!((best.p, best.f), (Point::new(4.0, 0.0, 0.0), 4.0));
         let mut best = Best::new(&p0);
-        segment_detour(&Point::new(8.0, 0.0, 0.0), &Point::new(14.0, 0.0, 0.0), &p0, &p1, &mut best);
+        segment_detour(
+            &Point::new(8.0, 0.0, 0.0),
+            &Point::new(14.0, 0.0, 0.0),
+            &p0,
+            &p1,
+            &mut best,
+        );
         assert_eq!((best.p, best.f), (Point::new(9.0, 0.0, 0.0), 6.0));
         let mut best = Best::new(&p0);
-        segment_detour(&Point::new(12.0, 0.0, 0.0), &Point::new(14.0, 0.0, 0.0), &p0, &p1, &mut best);
+        segment_detour(
+            &Point::new(12.0, 0.0, 0.0),
+            &Point::new(14.0, 0.0, 0.0),
+            &p0,
+            &p1,
+            &mut best,
+        );
         assert_eq!(best.p, p1);
     }
 
@@ -269,20 +323,42 @@ mod tests {
 
     #[test]
     fn plane_meet_reflects_same_side_neighbours() {
-        let q = plane_meet(&Point::new(0.0, 0.0, 1.0), &Point::new(4.0, 0.0, 3.0), 2, 0.0).unwrap();
+        let q = plane_meet(
+            &Point::new(0.0, 0.0, 1.0),
+            &Point::new(4.0, 0.0, 3.0),
+            2,
+            0.0,
+        )
+        .unwrap();
         assert!((q - Point::new(1.0, 0.0, 0.0)).norm() < 1e-15);
-        let q = plane_meet(&Point::new(0.0, 2.0, 0.0), &Point::new(0.0, -2.0, 4.0), 1, 1.0).unwrap();
+        let q = plane_meet(
+            &Point::new(0.0, 2.0, 0.0),
+            &Point::new(0.0, -2.0, 4.0),
+            1,
+            1.0,
+        )
+        .unwrap();
         assert!((q - Point::new(0.0, 1.0, 1.0)).norm() < 1e-15);
-        assert!(plane_meet(&Point::new(0.0, 0.0, 0.0), &Point::new(1.0, 0.0, 0.0), 2, 0.0).is_none());
+        assert!(plane_meet(
+            &Point::new(0.0, 0.0, 0.0),
+            &Point::new(1.0, 0.0, 0.0),
+            2,
+            0.0
+        )
+        .is_none());
     }
 
     #[test]
     fn unit_ball_chord_clips_to_the_segment() {
-        let (s0, s1) = unit_ball_chord(&Point::new(-2.0, 0.0, 0.0), &Point::new(2.0, 0.0, 0.0)).unwrap();
+        let (s0, s1) =
+            unit_ball_chord(&Point::new(-2.0, 0.0, 0.0), &Point::new(2.0, 0.0, 0.0)).unwrap();
         assert!((s0 - 0.25).abs() < 1e-15 && (s1 - 0.75).abs() < 1e-15);
         assert!(unit_ball_chord(&Point::new(-2.0, 1.5, 0.0), &Point::new(2.0, 1.5, 0.0)).is_none());
         assert!(unit_ball_chord(&Point::new(2.0, 0.0, 0.0), &Point::new(3.0, 0.0, 0.0)).is_none());
-        assert_eq!(unit_ball_chord(&Point::new(0.1, 0.0, 0.0), &Point::new(0.1, 0.0, 0.0)), Some((0.0, 1.0)));
+        assert_eq!(
+            unit_ball_chord(&Point::new(0.1, 0.0, 0.0), &Point::new(0.1, 0.0, 0.0)),
+            Some((0.0, 1.0))
+        );
     }
 
     #[test]

@@ -28,7 +28,7 @@ pub use disk::Disk;
 pub use ellipse::Ellipse;
 pub use ellipsoid::Ellipsoid;
 pub use frame::{Frame, Rotation, RotationSpec};
-pub use planar::{PlaneRegion, Planar};
+pub use planar::{Planar, PlaneRegion};
 pub use point::PointRegion;
 pub use polygon::Polygon;
 pub use sphere::Sphere;
@@ -63,7 +63,10 @@ impl Aabb {
     }
     /// The smallest box containing both boxes.
     pub fn union(&self, other: &Aabb) -> Aabb {
-        Aabb { min: self.min.inf(&other.min), max: self.max.sup(&other.max) }
+        Aabb {
+            min: self.min.inf(&other.min),
+            max: self.max.sup(&other.max),
+        }
     }
     /// Length of the diagonal.
     pub fn diagonal(&self) -> f64 {
@@ -203,7 +206,12 @@ pub(crate) fn check_finite(field: &str, index: Option<usize>, x: f64) -> crate::
     if x.is_finite() {
         Ok(())
     } else {
-        Err(crate::Error::invalid(field, index, x, "must be a finite number"))
+        Err(crate::Error::invalid(
+            field,
+            index,
+            x,
+            "must be a finite number",
+        ))
     }
 }
 
@@ -221,9 +229,17 @@ pub(crate) fn check_positive(field: &str, index: Option<usize>, x: f64) -> crate
 pub fn validate_all(regions: &[Shape]) -> crate::Result<()> {
     for (i, r) in regions.iter().enumerate() {
         r.validate().map_err(|e| match e {
-            crate::Error::InvalidInput { field, value, reason, .. } => {
-                crate::Error::InvalidInput { field, index: Some(i), value, reason }
-            }
+            crate::Error::InvalidInput {
+                field,
+                value,
+                reason,
+                ..
+            } => crate::Error::InvalidInput {
+                field,
+                index: Some(i),
+                value,
+                reason,
+            },
             other => other,
         })?;
     }

@@ -79,7 +79,10 @@ impl Region for Planar {
             PlaneRegion::Ellipse(e) => self.conic_bbox(e.center, e.a, e.b, e.angle),
             PlaneRegion::Disk(d) => self.conic_bbox(d.center, d.radius, d.radius, 0.0),
             PlaneRegion::Polygon(p) => {
-                let mut it = p.vertices().iter().map(|v| self.frame.to_global(&Point::new(v[0], v[1], 0.0)));
+                let mut it = p
+                    .vertices()
+                    .iter()
+                    .map(|v| self.frame.to_global(&Point::new(v[0], v[1], 0.0)));
                 let first = it.next().expect("a polygon has vertices");
                 it.fold(Aabb::new(first, first), |b, q| b.union(&Aabb::new(q, q)))
             }
@@ -89,13 +92,17 @@ impl Region for Planar {
         self.region.region().distance(&self.frame.to_local(p))
     }
     fn closest_point(&self, p: &Point) -> Point {
-        self.frame.to_global(&self.region.region().closest_point(&self.frame.to_local(p)))
+        self.frame
+            .to_global(&self.region.region().closest_point(&self.frame.to_local(p)))
     }
     fn contains(&self, p: &Point, tol: f64) -> bool {
         self.region.region().contains(&self.frame.to_local(p), tol)
     }
     fn boundary_point(&self, t: f64) -> Option<Point> {
-        self.region.region().boundary_point(t).map(|q| self.frame.to_global(&q))
+        self.region
+            .region()
+            .boundary_point(t)
+            .map(|q| self.frame.to_global(&q))
     }
     fn constrict(&self, a: &Point, b: &Point, current: &Point, mu: f64) -> Point {
         let f = &self.frame;
@@ -106,9 +113,17 @@ impl Region for Planar {
     }
     fn validate(&self) -> crate::Result<()> {
         self.region.region().validate().map_err(|e| match e {
-            crate::Error::InvalidInput { field, index, value, reason } => {
-                crate::Error::InvalidInput { field: format!("region.{field}"), index, value, reason }
-            }
+            crate::Error::InvalidInput {
+                field,
+                index,
+                value,
+                reason,
+            } => crate::Error::InvalidInput {
+                field: format!("region.{field}"),
+                index,
+                value,
+                reason,
+            },
             other => other,
         })?;
         self.frame.validate("frame")
@@ -140,7 +155,10 @@ mod tests {
             let (a, b) = (f.to_global(&la), f.to_global(&lb));
             let q = pl.constrict(&a, &b, &pl.center(), 1e-12);
             assert!(pl.contains(&q, feasibility_tolerance(&q)), "{q:?}");
-            let local = pl.region.region().constrict(&la, &lb, &pl.region.region().center(), 1e-12);
+            let local = pl
+                .region
+                .region()
+                .constrict(&la, &lb, &pl.region.region().center(), 1e-12);
             assert!((detour(&a, &q, &b) - detour(&la, &local, &lb)).abs() < 1e-12);
             // The bounding box holds the boundary.
             let bb = pl.bbox();
@@ -162,7 +180,8 @@ mod tests {
 
     #[test]
     fn serde_and_invalid_parameters() {
-        let json = r#"{"region":{"kind":"disk","center":[0,0],"radius":1},"frame":{"origin":[0,0,1]}}"#;
+        let json =
+            r#"{"region":{"kind":"disk","center":[0,0],"radius":1},"frame":{"origin":[0,0,1]}}"#;
         let pl: Planar = serde_json::from_str(json).unwrap();
         assert_eq!(pl.center(), Point::new(0.0, 0.0, 1.0));
         assert!(serde_json::from_str::<Planar>(
@@ -170,11 +189,17 @@ mod tests {
         )
         .is_err());
         let bad = Planar::new(PlaneRegion::Disk(Disk::new(0.0, 0.0, 0.0)), tilted());
-        assert_eq!(bad.validate().unwrap_err().to_string(), "region.radius: 0: must be positive");
+        assert_eq!(
+            bad.validate().unwrap_err().to_string(),
+            "region.radius: 0: must be positive"
+        );
         let bad = Planar::new(
             PlaneRegion::Disk(Disk::new(0.0, 0.0, 1.0)),
             Frame::new([f64::INFINITY, 0.0, 0.0], Rotation::identity()),
         );
-        assert_eq!(bad.validate().unwrap_err().to_string(), "frame.origin.x: inf: must be a finite number");
+        assert_eq!(
+            bad.validate().unwrap_err().to_string(),
+            "frame.origin.x: inf: must be a finite number"
+        );
     }
 }

@@ -21,11 +21,17 @@ fn two() -> usize {
 impl PointRegion {
     /// A point in the plane z = 0.
     pub fn new_2d(x: f64, y: f64) -> Self {
-        PointRegion { at: [x, y, 0.0], dim: 2 }
+        PointRegion {
+            at: [x, y, 0.0],
+            dim: 2,
+        }
     }
     /// A point in 3-D.
     pub fn new_3d(x: f64, y: f64, z: f64) -> Self {
-        PointRegion { at: [x, y, z], dim: 3 }
+        PointRegion {
+            at: [x, y, z],
+            dim: 3,
+        }
     }
     fn p(&self) -> Point {
         Point::new(self.at[0], self.at[1], self.at[2])
@@ -62,7 +68,12 @@ impl Region for PointRegion {
             check_finite(["x", "y", "z"][k], None, *x)?;
         }
         if self.dim != 2 && self.dim != 3 {
-            return Err(crate::Error::invalid("dim", None, self.dim, "must be 2 or 3"));
+            return Err(crate::Error::invalid(
+                "dim",
+                None,
+                self.dim,
+                "must be 2 or 3",
+            ));
         }
         Ok(())
     }

@@ -8,7 +8,8 @@
 //! at the minimiser over the whole plane, which is the answer when it lies in the polygon.
 
 use super::minimise::{
-    both_on_plane, chord_midpoint, keep_better, nearest, plane_meet, segment_closest, segment_detour, Best,
+    both_on_plane, chord_midpoint, keep_better, nearest, plane_meet, segment_closest,
+    segment_detour, Best,
 };
 use super::{check_finite, Aabb, Point, Region};
 use serde::{Deserialize, Serialize};
@@ -51,7 +52,9 @@ fn cross(o: &[f64; 2], p: &[f64; 2], q: &[f64; 2]) -> f64 {
 /// Twice the signed area of the closed polygon (positive when counter-clockwise).
 pub(crate) fn signed_area2(v: &[[f64; 2]]) -> f64 {
     let n = v.len();
-    (0..n).map(|i| v[i][0] * v[(i + 1) % n][1] - v[(i + 1) % n][0] * v[i][1]).sum()
+    (0..n)
+        .map(|i| v[i][0] * v[(i + 1) % n][1] - v[(i + 1) % n][0] * v[i][1])
+        .sum()
 }
 
 /// `[x, y]` as written in an error message.
@@ -62,10 +65,19 @@ pub(crate) fn fmt_vertex(v: &[f64; 2]) -> String {
 /// The checks every closed vertex list shares: at least three vertices, finite coordinates, no zero-length
 /// edge (the closing edge included). `field` is the path of the list; `name(i)` maps a stored index to the
 /// index as written.
-pub(crate) fn check_vertices(field: &str, v: &[[f64; 2]], name: impl Fn(usize) -> usize) -> crate::Result<()> {
+pub(crate) fn check_vertices(
+    field: &str,
+    v: &[[f64; 2]],
+    name: impl Fn(usize) -> usize,
+) -> crate::Result<()> {
     let n = v.len();
     if n < 3 {
-        return Err(crate::Error::invalid(field, None, n, "need at least 3 vertices"));
+        return Err(crate::Error::invalid(
+            field,
+            None,
+            n,
+            "need at least 3 vertices",
+        ));
     }
     for (i, p) in v.iter().enumerate() {
         check_finite(&format!("{field}[{}].x", name(i)), None, p[0])?;
@@ -74,7 +86,11 @@ pub(crate) fn check_vertices(field: &str, v: &[[f64; 2]], name: impl Fn(usize) -
     for i in 0..n {
         let j = (i + 1) % n;
         if v[i] == v[j] {
-            let (first, second) = if name(i) < name(j) { (name(i), name(j)) } else { (name(j), name(i)) };
+            let (first, second) = if name(i) < name(j) {
+                (name(i), name(j))
+            } else {
+                (name(j), name(i))
+            };
             return Err(crate::Error::invalid(
                 format!("{field}[{second}]"),
                 None,
@@ -160,7 +176,11 @@ impl Polygon {
         if self.inside(&q) {
             return q;
         }
-        nearest(&q, (0..self.vertices.len()).map(|i| segment_closest(&q, &self.vertex(i), &self.vertex(i + 1)).1))
+        nearest(
+            &q,
+            (0..self.vertices.len())
+                .map(|i| segment_closest(&q, &self.vertex(i), &self.vertex(i + 1)).1),
+        )
     }
 }
 
@@ -215,7 +235,9 @@ impl Region for Polygon {
     /// Arc-length parametrisation of the boundary, starting at the first vertex, counter-clockwise.
     fn boundary_point(&self, t: f64) -> Option<Point> {
         let n = self.vertices.len();
-        let perimeter: f64 = (0..n).map(|i| (self.vertex(i + 1) - self.vertex(i)).norm()).sum();
+        let perimeter: f64 = (0..n)
+            .map(|i| (self.vertex(i + 1) - self.vertex(i)).norm())
+            .sum();
         let mut s = t.rem_euclid(1.0) * perimeter;
         for i in 0..n {
             let (v, w) = (self.vertex(i), self.vertex(i + 1));
@@ -250,7 +272,12 @@ impl Region for Polygon {
         let n = v.len();
         let scale = self.bbox().diagonal();
         if signed_area2(v) <= 1e-12 * scale * scale {
-            return Err(crate::Error::invalid("vertices", None, n, "the polygon has zero area (collinear vertices)"));
+            return Err(crate::Error::invalid(
+                "vertices",
+                None,
+                n,
+                "the polygon has zero area (collinear vertices)",
+            ));
         }
         let mut turning = 0.0;
         for i in 0..n {
@@ -295,7 +322,9 @@ mod tests {
     }
 
     fn brute(poly: &Polygon, a: &Point, b: &Point) -> f64 {
-        (0..100_000).map(|k| detour(a, &poly.boundary_point(k as f64 / 1e5).unwrap(), b)).fold(f64::INFINITY, f64::min)
+        (0..100_000)
+            .map(|k| detour(a, &poly.boundary_point(k as f64 / 1e5).unwrap(), b))
+            .fold(f64::INFINITY, f64::min)
     }
 
     #[test]
@@ -324,7 +353,11 @@ mod tests {
     #[test]
     fn boundary_case_is_exact() {
         let poly = Polygon::new(vec![[0.0, 0.0], [3.0, -1.0], [4.0, 2.0], [1.0, 3.0]]);
-        for (a, b) in [(p(-2.0, 5.0), p(6.0, 5.0)), (p(5.0, -2.0), p(6.0, 0.0)), (p(-1.0, -1.0), p(-1.0, -1.0))] {
+        for (a, b) in [
+            (p(-2.0, 5.0), p(6.0, 5.0)),
+            (p(5.0, -2.0), p(6.0, 0.0)),
+            (p(-1.0, -1.0), p(-1.0, -1.0)),
+        ] {
             let q = poly.constrict(&a, &b, &poly.center(), 1e-12);
             assert!(poly.contains(&q, 1e-12));
             assert!(detour(&a, &q, &b) <= brute(&poly, &a, &b) + 1e-12);
@@ -337,7 +370,12 @@ mod tests {
     #[test]
     fn off_plane_neighbours_use_reflection() {
         let sq = square();
-        let q = sq.constrict(&Point::new(0.5, 1.0, 1.0), &Point::new(1.5, 1.0, 3.0), &sq.center(), 1e-12);
+        let q = sq.constrict(
+            &Point::new(0.5, 1.0, 1.0),
+            &Point::new(1.5, 1.0, 3.0),
+            &sq.center(),
+            1e-12,
+        );
         assert!((q - p(0.75, 1.0)).norm() < 1e-15, "{q:?}");
         let (a, b) = (Point::new(-1.0, 1.0, 1.0), Point::new(-3.0, 1.5, 2.0));
         let q = sq.constrict(&a, &b, &sq.center(), 1e-12);
@@ -360,8 +398,14 @@ mod tests {
     #[test]
     fn invalid_polygons_are_named() {
         let err = |v: Vec<[f64; 2]>| Polygon::new(v).validate().unwrap_err().to_string();
-        assert_eq!(err(vec![[0.0, 0.0], [1.0, 0.0]]), "vertices: 2: need at least 3 vertices");
-        assert_eq!(err(vec![[0.0, 0.0], [1.0, f64::NAN], [0.0, 1.0]]), "vertices[1].y: NaN: must be a finite number");
+        assert_eq!(
+            err(vec![[0.0, 0.0], [1.0, 0.0]]),
+            "vertices: 2: need at least 3 vertices"
+        );
+        assert_eq!(
+            err(vec![[0.0, 0.0], [1.0, f64::NAN], [0.0, 1.0]]),
+            "vertices[1].y: NaN: must be a finite number"
+        );
         assert_eq!(
             err(vec![[0.0, 0.0], [1.0, 0.0], [1.0, 0.0], [0.0, 1.0]]),
             "vertices[2]: [1, 0]: coincides with vertices[1] (zero-length edge)"
@@ -371,12 +415,24 @@ mod tests {
             "vertices: 3: the polygon has zero area (collinear vertices)"
         );
         assert_eq!(
-            err(vec![[0.0, 0.0], [2.0, 0.0], [1.0, 0.5], [2.0, 2.0], [0.0, 2.0]]),
+            err(vec![
+                [0.0, 0.0],
+                [2.0, 0.0],
+                [1.0, 0.5],
+                [2.0, 2.0],
+                [0.0, 2.0]
+            ]),
             "vertices[2]: [1, 0.5]: the polygon is not convex at this vertex"
         );
         // Written clockwise: the message still names the vertex as written.
         assert_eq!(
-            err(vec![[0.0, 0.0], [0.0, 2.0], [2.0, 2.0], [1.0, 0.5], [2.0, 0.0]]),
+            err(vec![
+                [0.0, 0.0],
+                [0.0, 2.0],
+                [2.0, 2.0],
+                [1.0, 0.5],
+                [2.0, 0.0]
+            ]),
             "vertices[3]: [1, 0.5]: the polygon is not convex at this vertex"
         );
         let star: Vec<[f64; 2]> = (0..5)
@@ -385,6 +441,9 @@ mod tests {
                 [t.cos(), t.sin()]
             })
             .collect();
-        assert_eq!(err(star), "vertices: 5: the boundary winds around more than once (not a simple convex polygon)");
+        assert_eq!(
+            err(star),
+            "vertices: 5: the boundary winds around more than once (not a simple convex polygon)"
+        );
     }
 }

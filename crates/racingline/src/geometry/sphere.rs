@@ -25,7 +25,10 @@ pub struct Sphere {
 impl Sphere {
     /// A sphere around (cx, cy, cz).
     pub fn new(cx: f64, cy: f64, cz: f64, radius: f64) -> Self {
-        Sphere { center: [cx, cy, cz], radius }
+        Sphere {
+            center: [cx, cy, cz],
+            radius,
+        }
     }
     #[inline]
     fn c(&self) -> Point {
@@ -85,14 +88,28 @@ impl Region for Sphere {
         let along = wb.dot(&u);
         let perp = wb - u * along;
         let pn = perp.norm();
-        let v = if pn > 1e-12 * wb.norm() { perp / pn } else { perpendicular(&u) };
-        let arc = Arc { c, u, v, r, t0: 0.0, sweep: pn.atan2(along) };
+        let v = if pn > 1e-12 * wb.norm() {
+            perp / pn
+        } else {
+            perpendicular(&u)
+        };
+        let arc = Arc {
+            c,
+            u,
+            v,
+            r,
+            t0: 0.0,
+            sweep: pn.atan2(along),
+        };
         let mut best = Best::new(current);
         arc.offer_detour(a, b, mu, &mut best);
         keep_better(self, a, b, current, best.p)
     }
     fn validate(&self) -> crate::Result<()> {
-        for (name, x) in ["center.x", "center.y", "center.z"].iter().zip(&self.center) {
+        for (name, x) in ["center.x", "center.y", "center.z"]
+            .iter()
+            .zip(&self.center)
+        {
             check_finite(name, None, *x)?;
         }
         check_positive("radius", None, self.radius)
@@ -117,15 +134,27 @@ pub(crate) mod tests {
     }
 
     fn brute(s: &Sphere, a: &Point, b: &Point) -> f64 {
-        unit_sphere_grid(600).map(|d| detour(a, &(s.c() + d * s.radius), b)).fold(f64::INFINITY, f64::min)
+        unit_sphere_grid(600)
+            .map(|d| detour(a, &(s.c() + d * s.radius), b))
+            .fold(f64::INFINITY, f64::min)
     }
 
     #[test]
     fn chord_case_returns_the_chord_midpoint() {
         let s = Sphere::new(1.0, 0.0, 0.0, 1.0);
-        let q = s.constrict(&Point::new(-3.0, 0.0, 0.0), &Point::new(3.0, 0.0, 0.0), &Point::new(0.2, 0.5, 0.5), 1e-12);
+        let q = s.constrict(
+            &Point::new(-3.0, 0.0, 0.0),
+            &Point::new(3.0, 0.0, 0.0),
+            &Point::new(0.2, 0.5, 0.5),
+            1e-12,
+        );
         assert!((q - Point::new(1.0, 0.0, 0.0)).norm() < 1e-15, "{q:?}");
-        let q = s.constrict(&Point::new(1.5, 0.0, 0.0), &Point::new(5.0, 0.0, 0.0), &Point::zeros(), 1e-12);
+        let q = s.constrict(
+            &Point::new(1.5, 0.0, 0.0),
+            &Point::new(5.0, 0.0, 0.0),
+            &Point::zeros(),
+            1e-12,
+        );
         assert!((q - Point::new(1.75, 0.0, 0.0)).norm() < 1e-15, "{q:?}");
     }
 
@@ -140,10 +169,18 @@ pub(crate) mod tests {
         for (a, b) in cases {
             let q = s.constrict(&a, &b, &s.c(), 1e-12);
             assert!(s.contains(&q, 1e-12));
-            assert!(detour(&a, &q, &b) <= brute(&s, &a, &b) + 1e-12, "{a:?} {b:?}");
+            assert!(
+                detour(&a, &q, &b) <= brute(&s, &a, &b) + 1e-12,
+                "{a:?} {b:?}"
+            );
         }
         // Neighbours in the same direction: the pole facing them.
-        let q = s.constrict(&Point::new(1.0, 3.0, 2.0), &Point::new(1.0, 5.0, 2.0), &s.c(), 1e-12);
+        let q = s.constrict(
+            &Point::new(1.0, 3.0, 2.0),
+            &Point::new(1.0, 5.0, 2.0),
+            &s.c(),
+            1e-12,
+        );
         assert!((q - Point::new(1.0, 0.5, 2.0)).norm() < 1e-12);
     }
 
@@ -151,17 +188,32 @@ pub(crate) mod tests {
     fn distance_and_closest_point() {
         let s = Sphere::new(0.0, 0.0, 0.0, 2.0);
         assert_eq!(s.distance(&Point::new(0.0, 0.0, 5.0)), 3.0);
-        assert_eq!(s.closest_point(&Point::new(0.0, 0.0, 5.0)), Point::new(0.0, 0.0, 2.0));
-        assert_eq!(s.closest_point(&Point::new(0.5, 0.0, 0.0)), Point::new(0.5, 0.0, 0.0));
+        assert_eq!(
+            s.closest_point(&Point::new(0.0, 0.0, 5.0)),
+            Point::new(0.0, 0.0, 2.0)
+        );
+        assert_eq!(
+            s.closest_point(&Point::new(0.5, 0.0, 0.0)),
+            Point::new(0.5, 0.0, 0.0)
+        );
         assert_eq!(s.boundary_point(0.3), None);
         assert_eq!(s.bbox(), Aabb::new(Point::repeat(-2.0), Point::repeat(2.0)));
     }
 
     #[test]
     fn invalid_parameters_are_named() {
-        assert_eq!(Sphere::new(0.0, 0.0, 0.0, 0.0).validate().unwrap_err().to_string(), "radius: 0: must be positive");
         assert_eq!(
-            Sphere::new(0.0, 0.0, f64::NAN, 1.0).validate().unwrap_err().to_string(),
+            Sphere::new(0.0, 0.0, 0.0, 0.0)
+                .validate()
+                .unwrap_err()
+                .to_string(),
+            "radius: 0: must be positive"
+        );
+        assert_eq!(
+            Sphere::new(0.0, 0.0, f64::NAN, 1.0)
+                .validate()
+                .unwrap_err()
+                .to_string(),
             "center.z: NaN: must be a finite number"
         );
     }

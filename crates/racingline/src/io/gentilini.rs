@@ -24,7 +24,13 @@ const LAYOUT: &str = "`x y a b`";
 pub fn parse_gentilini(text: &str, path: &str) -> Result<Instance> {
     let mut lines = content_lines(text);
     let header = lines.next().ok_or_else(|| {
-        Error::parse(path, 0, "header", "(empty file)", format!("expected the word `{HEADER}` on the first line"))
+        Error::parse(
+            path,
+            0,
+            "header",
+            "(empty file)",
+            format!("expected the word `{HEADER}` on the first line"),
+        )
     })?;
     if header.text != HEADER {
         let first = header.text.split_whitespace().next().unwrap_or_default();
@@ -40,11 +46,22 @@ pub fn parse_gentilini(text: &str, path: &str) -> Result<Instance> {
     for line in lines {
         let c = Columns::read(path, line, &NAMES, LAYOUT)?;
         let (a, b) = (c.positive(path, 2)?, c.positive(path, 3)?);
-        regions.push(Shape::Ellipse(Ellipse::axis_aligned(c.values[0], c.values[1], a, b)));
+        regions.push(Shape::Ellipse(Ellipse::axis_aligned(
+            c.values[0],
+            c.values[1],
+            a,
+            b,
+        )));
         line_of.push(line.no);
     }
     if regions.is_empty() {
-        return Err(Error::parse(path, 0, "ellipses", 0, format!("no {LAYOUT} lines after the header")));
+        return Err(Error::parse(
+            path,
+            0,
+            "ellipses",
+            0,
+            format!("no {LAYOUT} lines after the header"),
+        ));
     }
     Instance::from_parsed(path, regions, &line_of, None, Format::Gentilini)
 }
@@ -66,7 +83,10 @@ pub struct GentiliniOptimum {
 }
 
 /// Parses the text of `optima.csv` (`instance,n_ellipses,optimal_length`), keyed by instance name.
-pub fn parse_gentilini_optima(text: &str, path: &str) -> Result<BTreeMap<String, GentiliniOptimum>> {
+pub fn parse_gentilini_optima(
+    text: &str,
+    path: &str,
+) -> Result<BTreeMap<String, GentiliniOptimum>> {
     let csv = Csv::parse(text, path, &["instance", "n_ellipses", "optimal_length"])?;
     let mut out = BTreeMap::new();
     for row in csv.rows() {
@@ -103,7 +123,10 @@ mod tests {
     fn parses_header_and_axis_aligned_ellipses() {
         let inst = parse_gentilini("ellipse\r\n1 2 3 4\r\n\r\n5.5 6 0.5 1e1", "dir/t.dat").unwrap();
         assert_eq!(inst.name, "t");
-        assert_eq!((inst.dim, inst.depot, inst.format, inst.reference), (2, None, Format::Gentilini, None));
+        assert_eq!(
+            (inst.dim, inst.depot, inst.format, inst.reference),
+            (2, None, Format::Gentilini, None)
+        );
         assert_eq!(
             inst.regions,
             vec![
@@ -142,16 +165,45 @@ mod tests {
 
     #[test]
     fn optima_table_is_keyed_by_instance() {
-        let t = parse_gentilini_optima("instance,n_ellipses,optimal_length\nA,5,191.255\nB,6,1\n", "o.csv").unwrap();
-        assert_eq!(t["A"], GentiliniOptimum { instance: "A".into(), n_ellipses: 5, optimal_length: 191.255 });
+        let t = parse_gentilini_optima(
+            "instance,n_ellipses,optimal_length\nA,5,191.255\nB,6,1\n",
+            "o.csv",
+        )
+        .unwrap();
+        assert_eq!(
+            t["A"],
+            GentiliniOptimum {
+                instance: "A".into(),
+                n_ellipses: 5,
+                optimal_length: 191.255
+            }
+        );
         let h = "instance,n_ellipses,optimal_length";
         let cases = [
-            ("instance,n\n".to_string(), "o.csv:1: header = instance,n: missing column `n_ellipses`"),
-            (format!("{h}\nA,5,x\n"), "o.csv:2: optimal_length = x: not a number"),
-            (format!("{h}\nA,-5,1\n"), "o.csv:2: n_ellipses = -5: not a non-negative integer"),
-            (format!("{h}\nA,5,-1\n"), "o.csv:2: optimal_length = -1: must not be negative"),
-            (format!("{h}\n,5,1\n"), "o.csv:2: instance = (empty): must not be empty"),
-            (format!("{h}\nA,5,1\nA,5,2\n"), "o.csv:3: instance = A: listed twice"),
+            (
+                "instance,n\n".to_string(),
+                "o.csv:1: header = instance,n: missing column `n_ellipses`",
+            ),
+            (
+                format!("{h}\nA,5,x\n"),
+                "o.csv:2: optimal_length = x: not a number",
+            ),
+            (
+                format!("{h}\nA,-5,1\n"),
+                "o.csv:2: n_ellipses = -5: not a non-negative integer",
+            ),
+            (
+                format!("{h}\nA,5,-1\n"),
+                "o.csv:2: optimal_length = -1: must not be negative",
+            ),
+            (
+                format!("{h}\n,5,1\n"),
+                "o.csv:2: instance = (empty): must not be empty",
+            ),
+            (
+                format!("{h}\nA,5,1\nA,5,2\n"),
+                "o.csv:3: instance = A: listed twice",
+            ),
         ];
         super::super::assert_errors(|t| parse_gentilini_optima(t, "o.csv"), &cases);
     }
@@ -159,21 +211,34 @@ mod tests {
     /// Every bundled instance parses, with as many ellipses as its name and `optima.csv` say.
     #[test]
     fn all_24_bundled_instances_parse() {
-        let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../benchmarks/instances/gentilini");
+        let dir =
+            Path::new(env!("CARGO_MANIFEST_DIR")).join("../../benchmarks/instances/gentilini");
         let optima = read_gentilini_optima(&dir.join("optima.csv")).unwrap();
         assert_eq!(optima.len(), 24);
         for n in 5..=16 {
             for k in 1..=2 {
                 let name = format!("tspn2DE{n}_{k}");
                 let inst = read_gentilini(&dir.join(format!("{name}.dat"))).unwrap();
-                assert_eq!((inst.name.as_str(), inst.regions.len(), inst.depot), (name.as_str(), n, None));
+                assert_eq!(
+                    (inst.name.as_str(), inst.regions.len(), inst.depot),
+                    (name.as_str(), n, None)
+                );
                 assert_eq!(optima[&name].n_ellipses, n);
-                assert!(inst.regions.iter().all(|r| r.kind() == "ellipse" && r.dim() == 2));
+                assert!(inst
+                    .regions
+                    .iter()
+                    .all(|r| r.kind() == "ellipse" && r.dim() == 2));
             }
         }
         let first = read_gentilini(&dir.join("tspn2DE5_1.dat")).unwrap();
-        assert_eq!(first.regions[0], Shape::Ellipse(Ellipse::axis_aligned(69.5, 76.0, 1.5, 11.0)));
-        assert_eq!(first.regions[4], Shape::Ellipse(Ellipse::axis_aligned(84.5, 80.5, 2.5, 4.5)));
+        assert_eq!(
+            first.regions[0],
+            Shape::Ellipse(Ellipse::axis_aligned(69.5, 76.0, 1.5, 11.0))
+        );
+        assert_eq!(
+            first.regions[4],
+            Shape::Ellipse(Ellipse::axis_aligned(84.5, 80.5, 2.5, 4.5))
+        );
         assert_eq!(optima["tspn2DE5_1"].optimal_length, 191.255);
     }
 }

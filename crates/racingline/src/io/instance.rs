@@ -57,7 +57,11 @@ struct Yaml;
 fn strip_position(message: String, line: usize, column: usize) -> String {
     let suffix = format!(" at line {line} column {column}");
     match message.find(&suffix) {
-        Some(k) => format!("{}{} (column {column})", &message[..k], &message[k + suffix.len()..]),
+        Some(k) => format!(
+            "{}{} (column {column})",
+            &message[..k],
+            &message[k + suffix.len()..]
+        ),
         None => message,
     }
 }
@@ -66,7 +70,12 @@ impl Syntax for Json {
     const FORMAT: Format = Format::Json;
     type Value = serde_json::Value;
     fn raw(text: &str) -> std::result::Result<Raw<Self::Value>, (usize, String)> {
-        serde_json::from_str(text).map_err(|e| (e.line(), strip_position(e.to_string(), e.line(), e.column())))
+        serde_json::from_str(text).map_err(|e| {
+            (
+                e.line(),
+                strip_position(e.to_string(), e.line(), e.column()),
+            )
+        })
     }
     fn shape(v: Self::Value) -> std::result::Result<Shape, String> {
         serde_json::from_value(v).map_err(|e| e.to_string())
@@ -84,7 +93,10 @@ impl Syntax for Yaml {
     type Value = serde_norway::Value;
     fn raw(text: &str) -> std::result::Result<Raw<Self::Value>, (usize, String)> {
         serde_norway::from_str(text).map_err(|e| match e.location() {
-            Some(l) => (l.line(), strip_position(e.to_string(), l.line(), l.column())),
+            Some(l) => (
+                l.line(),
+                strip_position(e.to_string(), l.line(), l.column()),
+            ),
             None => (0, e.to_string()),
         })
     }
@@ -106,7 +118,9 @@ fn excerpt(text: &str, line: usize) -> String {
     }
     let mut rest = text.split('\n').skip(line.wrapping_sub(1)).map(str::trim);
     match rest.next() {
-        Some(t) if t.chars().count() > 40 => format!("`{}...`", t.chars().take(40).collect::<String>()),
+        Some(t) if t.chars().count() > 40 => {
+            format!("`{}...`", t.chars().take(40).collect::<String>())
+        }
         Some("") if rest.any(|t| !t.is_empty()) => "(blank line)".into(),
         Some("") | None => "(end of file)".into(),
         Some(t) => format!("`{t}`"),
@@ -117,14 +131,22 @@ fn parse_with<S: Syntax>(text: &str, path: &str) -> Result<Instance> {
     let text = text.strip_prefix('\u{feff}').unwrap_or(text);
     // libyaml can place an error at the end of input one line past the last one: report the last line.
     let last = text.split('\n').count();
-    let raw =
-        S::raw(text).map_err(|(line, msg)| Error::parse(path, line.min(last), "line", excerpt(text, line), msg))?;
+    let raw = S::raw(text).map_err(|(line, msg)| {
+        Error::parse(path, line.min(last), "line", excerpt(text, line), msg)
+    })?;
     let line = |t: Target<'_>| S::line(text, t).unwrap_or(0).min(last);
     let mut regions = Vec::with_capacity(raw.regions.len());
     for (i, v) in raw.regions.into_iter().enumerate() {
         let kind = S::kind(&v).unwrap_or_else(|| "(no kind)".into());
-        let shape = S::shape(v)
-            .map_err(|msg| Error::parse(path, line(Target::Region(i)), format!("regions[{i}]"), kind, msg))?;
+        let shape = S::shape(v).map_err(|msg| {
+            Error::parse(
+                path,
+                line(Target::Region(i)),
+                format!("regions[{i}]"),
+                kind,
+                msg,
+            )
+        })?;
         regions.push(shape);
     }
     let inst = Instance {
@@ -136,16 +158,30 @@ fn parse_with<S: Syntax>(text: &str, path: &str) -> Result<Instance> {
         reference: raw.reference,
     };
     inst.validate().map_err(|e| match e {
-        Error::InvalidInput { field, index: Some(i), value, reason } => Error::Parse {
+        Error::InvalidInput {
+            field,
+            index: Some(i),
+            value,
+            reason,
+        } => Error::Parse {
             path: path.to_string(),
             line: line(Target::Region(i)),
             field: format!("regions[{i}].{field}"),
             value,
             reason,
         },
-        Error::InvalidInput { field, index: None, value, reason } => {
-            Error::Parse { path: path.to_string(), line: line(Target::Key(&field)), field, value, reason }
-        }
+        Error::InvalidInput {
+            field,
+            index: None,
+            value,
+            reason,
+        } => Error::Parse {
+            path: path.to_string(),
+            line: line(Target::Key(&field)),
+            field,
+            value,
+            reason,
+        },
         other => other,
     })?;
     Ok(inst)
@@ -165,7 +201,11 @@ pub fn parse_instance_yaml(text: &str, path: &str) -> Result<Instance> {
 /// line numbers in messages point at regions). The instance is validated first.
 pub fn instance_to_json(inst: &Instance) -> Result<String> {
     inst.validate()?;
-    let mut s = format!("{{\n  \"name\": {},\n  \"dim\": {},\n", one_line(&inst.name), inst.dim);
+    let mut s = format!(
+        "{{\n  \"name\": {},\n  \"dim\": {},\n",
+        one_line(&inst.name),
+        inst.dim
+    );
     if let Some(d) = inst.depot {
         s += &format!("  \"depot\": {d},\n");
     }
@@ -192,13 +232,22 @@ fn one_line<T: serde::Serialize + ?Sized>(v: &T) -> String {
 pub fn write_instance_json(path: &Path, inst: &Instance) -> Result<()> {
     let text = instance_to_json(inst)?;
     let shown = path.display().to_string();
-    let io = |source| Error::Io { path: shown.clone(), source };
+    let io = |source| Error::Io {
+        path: shown.clone(),
+        source,
+    };
     let dir = match path.parent() {
         Some(d) if !d.as_os_str().is_empty() => d,
         _ => Path::new("."),
     };
-    let file_name = path.file_name().ok_or_else(|| Error::parse(&shown, 0, "path", &shown, "names no file"))?;
-    let tmp = dir.join(format!(".{}.{}.tmp", file_name.to_string_lossy(), std::process::id()));
+    let file_name = path
+        .file_name()
+        .ok_or_else(|| Error::parse(&shown, 0, "path", &shown, "names no file"))?;
+    let tmp = dir.join(format!(
+        ".{}.{}.tmp",
+        file_name.to_string_lossy(),
+        std::process::id()
+    ));
     let result = (|| {
         let mut f = std::fs::File::create(&tmp)?;
         f.write_all(text.as_bytes())?;
@@ -245,13 +294,28 @@ regions:
     #[test]
     fn yaml_and_json_read_every_field() {
         let inst = parse_instance_yaml(YAML, "m.yaml").unwrap();
-        assert_eq!((inst.name.as_str(), inst.dim, inst.depot, inst.reference), ("mixed", 2, Some(2), Some(12.5)));
-        assert_eq!((inst.format, inst.regions.clone()), (Format::Yaml, regions()));
+        assert_eq!(
+            (inst.name.as_str(), inst.dim, inst.depot, inst.reference),
+            ("mixed", 2, Some(2), Some(12.5))
+        );
+        assert_eq!(
+            (inst.format, inst.regions.clone()),
+            (Format::Yaml, regions())
+        );
         let json = instance_to_json(&inst).unwrap();
         let back = parse_instance_json(&json, "m.json").unwrap();
-        assert_eq!(back, Instance { format: Format::Json, ..inst });
-        let min = parse_instance_json(r#"{"name":"p","dim":3,"regions":[{"kind":"point","at":[1,2,3],"dim":3}]}"#, "p")
-            .unwrap();
+        assert_eq!(
+            back,
+            Instance {
+                format: Format::Json,
+                ..inst
+            }
+        );
+        let min = parse_instance_json(
+            r#"{"name":"p","dim":3,"regions":[{"kind":"point","at":[1,2,3],"dim":3}]}"#,
+            "p",
+        )
+        .unwrap();
         assert_eq!(
             (min.depot, min.reference, min.regions[0].clone()),
             (None, None, Shape::Point(PointRegion::new_3d(1.0, 2.0, 3.0)))
@@ -270,7 +334,10 @@ regions:
              {\"kind\":\"point\",\"at\":[2.0,4.0,0.0],\"dim\":2}\n  ]\n}\n"
         );
         inst.regions.push(Shape::Disk(Disk::new(0.0, 0.0, -1.0)));
-        assert_eq!(instance_to_json(&inst).unwrap_err().to_string(), "radius of item 3: -1: must be positive");
+        assert_eq!(
+            instance_to_json(&inst).unwrap_err().to_string(),
+            "radius of item 3: -1: must be positive"
+        );
     }
 
     #[test]
@@ -283,7 +350,10 @@ regions:
         inst.reference = Some(0.1 + 0.2);
         write_instance_json(&p, &inst).unwrap();
         assert_eq!(super::super::read_instance(&p).unwrap(), inst);
-        let left: Vec<_> = std::fs::read_dir(&dir).unwrap().map(|e| e.unwrap().file_name()).collect();
+        let left: Vec<_> = std::fs::read_dir(&dir)
+            .unwrap()
+            .map(|e| e.unwrap().file_name())
+            .collect();
         assert_eq!(left, vec![std::ffi::OsString::from("out.json")]);
         let e = write_instance_json(&dir.join("no/such/dir.json"), &inst).unwrap_err();
         assert!(matches!(e, Error::Io { .. }), "{e}");
@@ -300,7 +370,9 @@ regions:
 
     /// serde's message for an unknown region kind; it lists every kind `Shape` has, which grows.
     fn unknown_kind(kind: &str) -> String {
-        serde_json::from_value::<Shape>(serde_json::json!({ "kind": kind })).unwrap_err().to_string()
+        serde_json::from_value::<Shape>(serde_json::json!({ "kind": kind }))
+            .unwrap_err()
+            .to_string()
     }
 
     #[test]
@@ -363,25 +435,43 @@ regions:
                 YAML.replace("kind: disk", "kind: blob"),
                 format!("m.yaml:7: regions[1] = blob: {}", unknown_kind("blob")),
             ),
-            (YAML.replace("kind: disk\n    ", ""), "m.yaml:7: regions[1] = (no kind): missing field `kind`".into()),
-            (YAML.replace("radius: 1", "radius: -1"), "m.yaml:7: regions[1].radius = -1: must be positive".into()),
-            (YAML.replace("b: 1,", "b: .nan,"), "m.yaml:6: regions[0].b = NaN: must be a finite number".into()),
+            (
+                YAML.replace("kind: disk\n    ", ""),
+                "m.yaml:7: regions[1] = (no kind): missing field `kind`".into(),
+            ),
+            (
+                YAML.replace("radius: 1", "radius: -1"),
+                "m.yaml:7: regions[1].radius = -1: must be positive".into(),
+            ),
+            (
+                YAML.replace("b: 1,", "b: .nan,"),
+                "m.yaml:6: regions[0].b = NaN: must be a finite number".into(),
+            ),
             (
                 YAML.replace("radius: 1", "radius: 1\n    r: 2"),
-                "m.yaml:7: regions[1] = disk: unknown field `r`, expected `center` or `radius`".into(),
+                "m.yaml:7: regions[1] = disk: unknown field `r`, expected `center` or `radius`"
+                    .into(),
             ),
             (
                 YAML.replace("[2, 4, 0]}", "[2, 4, 1], dim: 3}"),
-                "m.yaml:10: regions[2].kind = point: a 3-D region in a 2-D instance (set dim to 3)".into(),
+                "m.yaml:10: regions[2].kind = point: a 3-D region in a 2-D instance (set dim to 3)"
+                    .into(),
             ),
         ];
-        assert!(unknown_kind("blob").starts_with("unknown variant `blob`, expected one of `ellipse`, `disk`, `point`"));
+        assert!(unknown_kind("blob")
+            .starts_with("unknown variant `blob`, expected one of `ellipse`, `disk`, `point`"));
         assert_errors(yaml, &cases);
         let doc = "{\"name\": \"a\", \"dim\": 2, \"regions\": [\n  {\"kind\": \"disk\", \"center\": [0, 0], \"radius\": 1},\n  \
                    {\"kind\": \"ellipse\", \"center\": [0, 0], \"a\": 1}\n]}";
         let cases = [
-            (doc.to_string(), "m.json:3: regions[1] = ellipse: missing field `b`"),
-            (doc.replace("\"a\": 1}", "\"a\": 1, \"b\": 0}"), "m.json:3: regions[1].b = 0: must be positive"),
+            (
+                doc.to_string(),
+                "m.json:3: regions[1] = ellipse: missing field `b`",
+            ),
+            (
+                doc.replace("\"a\": 1}", "\"a\": 1, \"b\": 0}"),
+                "m.json:3: regions[1].b = 0: must be positive",
+            ),
         ];
         assert_errors(json, &cases);
     }
@@ -389,10 +479,18 @@ regions:
     /// The example of `docs/instance-format.md` reads, and its error examples are what the reader says.
     #[test]
     fn the_documented_example_and_its_errors() {
-        let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../benchmarks/instances/examples/mixed.yaml");
+        let path = Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("../../benchmarks/instances/examples/mixed.yaml");
         let inst = super::super::read_instance(&path).unwrap();
-        let kinds: Vec<_> = inst.regions.iter().map(|r| crate::geometry::Region::kind(r)).collect();
-        assert_eq!((inst.name.as_str(), inst.dim, inst.depot), ("mixed", 2, Some(4)));
+        let kinds: Vec<_> = inst
+            .regions
+            .iter()
+            .map(|r| crate::geometry::Region::kind(r))
+            .collect();
+        assert_eq!(
+            (inst.name.as_str(), inst.dim, inst.depot),
+            ("mixed", 2, Some(4))
+        );
         assert_eq!(kinds, ["ellipse", "ellipse", "disk", "disk", "point"]);
         let text = std::fs::read_to_string(&path).unwrap();
         let cases = [
@@ -410,19 +508,39 @@ regions:
             ),
         ];
         assert_errors(|t| parse_instance_yaml(t, "mixed.yaml"), &cases);
-        let doc = std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("../../docs/instance-format.md"))
-            .unwrap();
-        assert!(doc.contains("mixed.yaml:13: regions[3] = blob") && doc.contains("mixed.yaml:5: depot = 5"));
+        let doc = std::fs::read_to_string(
+            Path::new(env!("CARGO_MANIFEST_DIR")).join("../../docs/instance-format.md"),
+        )
+        .unwrap();
+        assert!(
+            doc.contains("mixed.yaml:13: regions[3] = blob")
+                && doc.contains("mixed.yaml:5: depot = 5")
+        );
     }
 
     #[test]
     fn top_level_checks_point_at_their_key() {
         let cases = [
-            (YAML.replace("depot: 2", "depot: 3"), "m.yaml:3: depot = 3: must be the index of a region (0 to 2)"),
-            (YAML.replace("dim: 2", "dim: 4"), "m.yaml:2: dim = 4: must be 2 or 3"),
-            (YAML.replace("12.5", "-1"), "m.yaml:4: reference = -1: must be a finite, non-negative tour length"),
-            (YAML.replace("name: mixed", "name: ''"), "m.yaml:1: name = \"\": must not be empty"),
-            ("name: a\ndim: 2\nregions: []\n".into(), "m.yaml:3: regions = []: an instance needs at least one region"),
+            (
+                YAML.replace("depot: 2", "depot: 3"),
+                "m.yaml:3: depot = 3: must be the index of a region (0 to 2)",
+            ),
+            (
+                YAML.replace("dim: 2", "dim: 4"),
+                "m.yaml:2: dim = 4: must be 2 or 3",
+            ),
+            (
+                YAML.replace("12.5", "-1"),
+                "m.yaml:4: reference = -1: must be a finite, non-negative tour length",
+            ),
+            (
+                YAML.replace("name: mixed", "name: ''"),
+                "m.yaml:1: name = \"\": must not be empty",
+            ),
+            (
+                "name: a\ndim: 2\nregions: []\n".into(),
+                "m.yaml:3: regions = []: an instance needs at least one region",
+            ),
         ];
         assert_errors(yaml, &cases);
     }

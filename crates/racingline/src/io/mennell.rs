@@ -46,10 +46,22 @@ pub fn parse_mennell(text: &str, path: &str) -> Result<Instance> {
         line_of.push(line.no);
     }
     if regions.is_empty() {
-        return Err(Error::parse(path, 0, "targets", 0, format!("no target lines {LAYOUT}")));
+        return Err(Error::parse(
+            path,
+            0,
+            "targets",
+            0,
+            format!("no target lines {LAYOUT}"),
+        ));
     }
     let Some(([x, y], depot_line)) = depot else {
-        return Err(Error::parse(path, 0, "depot", "(none)", format!("no depot comment {DEPOT_FORMS}")));
+        return Err(Error::parse(
+            path,
+            0,
+            "depot",
+            "(none)",
+            format!("no depot comment {DEPOT_FORMS}"),
+        ));
     };
     let n = regions.len();
     regions.push(Shape::Point(PointRegion::new_2d(x, y)));
@@ -61,17 +73,28 @@ pub fn parse_mennell(text: &str, path: &str) -> Result<Instance> {
 /// depot comment when its first word is `Depot` (any case); it must then have one of the two forms.
 fn depot_comment(path: &str, line: Line<'_>, comment: &str) -> Result<Option<[f64; 2]>> {
     let body = comment.trim();
-    let word_end = body.find(|c: char| !c.is_ascii_alphabetic()).unwrap_or(body.len());
+    let word_end = body
+        .find(|c: char| !c.is_ascii_alphabetic())
+        .unwrap_or(body.len());
     if !body[..word_end].eq_ignore_ascii_case("depot") {
         return Ok(None);
     }
     let rest = body[word_end..].trim_start();
     let coords = if let Some(c) = rest.strip_prefix(':') {
         c
-    } else if let Some(c) = rest.strip_prefix("is").filter(|c| c.starts_with(char::is_whitespace)) {
+    } else if let Some(c) = rest
+        .strip_prefix("is")
+        .filter(|c| c.starts_with(char::is_whitespace))
+    {
         c
     } else {
-        return Err(Error::parse(path, line.no, "depot", body, format!("expected {DEPOT_FORMS}")));
+        return Err(Error::parse(
+            path,
+            line.no,
+            "depot",
+            body,
+            format!("expected {DEPOT_FORMS}"),
+        ));
     };
     let parts: Vec<&str> = coords.split(',').map(str::trim).collect();
     let [x, y, z] = parts[..] else {
@@ -122,12 +145,20 @@ const BEST_KNOWN_COLUMNS: [&str; 8] = [
 ];
 
 /// Parses the text of `best_known.csv`, keyed by instance name.
-pub fn parse_mennell_best_known(text: &str, path: &str) -> Result<BTreeMap<String, MennellBestKnown>> {
+pub fn parse_mennell_best_known(
+    text: &str,
+    path: &str,
+) -> Result<BTreeMap<String, MennellBestKnown>> {
     let csv = Csv::parse(text, path, &BEST_KNOWN_COLUMNS)?;
     let mut out = BTreeMap::new();
     for row in csv.rows() {
         let r = row.text("radius");
-        let radius = number(path, row.line, "radius", r.strip_prefix("r =").unwrap_or(r).trim())?;
+        let radius = number(
+            path,
+            row.line,
+            "radius",
+            r.strip_prefix("r =").unwrap_or(r).trim(),
+        )?;
         let note = row.text("optimality_note");
         let rec = MennellBestKnown {
             instance: row.string("instance")?,
@@ -158,7 +189,10 @@ mod tests {
     fn depot_is_an_extra_point_placed_last_and_z_is_dropped() {
         let text = "1 2 7 3 12\n\n4.5 5 0 1 1\n//Depot is 100, 100, 0\n//Max demand = 12\n";
         let inst = parse_mennell(text, "sets/m.cetsp").unwrap();
-        assert_eq!((inst.name.as_str(), inst.dim, inst.depot, inst.format), ("m", 2, Some(2), Format::Mennell));
+        assert_eq!(
+            (inst.name.as_str(), inst.dim, inst.depot, inst.format),
+            ("m", 2, Some(2), Format::Mennell)
+        );
         assert_eq!(
             inst.regions,
             vec![
@@ -168,8 +202,16 @@ mod tests {
             ]
         );
         let inst = parse_mennell("//Depot: 19.5, -3, 4\n1 2 0 3 1\n", "m.cetsp").unwrap();
-        assert_eq!(inst.regions[1], Shape::Point(PointRegion::new_2d(19.5, -3.0)));
-        assert_eq!(parse_mennell("//depot : 1,2,3\n// Depots are nice\n1 2 0 3 1\n", "m").unwrap().depot, Some(1));
+        assert_eq!(
+            inst.regions[1],
+            Shape::Point(PointRegion::new_2d(19.5, -3.0))
+        );
+        assert_eq!(
+            parse_mennell("//depot : 1,2,3\n// Depots are nice\n1 2 0 3 1\n", "m")
+                .unwrap()
+                .depot,
+            Some(1)
+        );
     }
 
     #[test]
@@ -200,15 +242,31 @@ mod tests {
         let text = format!("{head}\nb1,36,r = 10.0,349.13,349.1349,Carrabs2020,349.1348,GutowChoset2024 Optimal\nb4,184,r = 10.0,829.8,802.974,LeiHao2024,,\n");
         let t = parse_mennell_best_known(&text, "b.csv").unwrap();
         assert_eq!(t["b1"].radius, 10.0);
-        assert_eq!(t["b1"].optimality_note.as_deref(), Some("GutowChoset2024 Optimal"));
         assert_eq!(
-            (t["b4"].n_targets, t["b4"].best_lower_bound, t["b4"].optimality_note.as_deref()),
+            t["b1"].optimality_note.as_deref(),
+            Some("GutowChoset2024 Optimal")
+        );
+        assert_eq!(
+            (
+                t["b4"].n_targets,
+                t["b4"].best_lower_bound,
+                t["b4"].optimality_note.as_deref()
+            ),
             (184, None, None)
         );
         let cases = [
-            (format!("{head}\nb1,36,r = ten,1,1,X,,\n"), "b.csv:2: radius = ten: not a number"),
-            (format!("{head}\nb1,36,10,1,1,,,\n"), "b.csv:2: best_known_source = (empty): must not be empty"),
-            (format!("{head}\nb1,36,10,1,1,X,,\nb1,36,10,1,1,X,,\n"), "b.csv:3: instance = b1: listed twice"),
+            (
+                format!("{head}\nb1,36,r = ten,1,1,X,,\n"),
+                "b.csv:2: radius = ten: not a number",
+            ),
+            (
+                format!("{head}\nb1,36,10,1,1,,,\n"),
+                "b.csv:2: best_known_source = (empty): must not be empty",
+            ),
+            (
+                format!("{head}\nb1,36,10,1,1,X,,\nb1,36,10,1,1,X,,\n"),
+                "b.csv:3: instance = b1: listed twice",
+            ),
         ];
         super::super::assert_errors(|t| parse_mennell_best_known(t, "b.csv"), &cases);
     }
@@ -251,18 +309,34 @@ mod tests {
         assert_eq!(best.len(), 27);
         for (name, n) in COUNTS {
             let inst = read_mennell(&dir.join(format!("{name}.cetsp"))).unwrap();
-            assert_eq!((inst.name.as_str(), inst.regions.len(), inst.depot), (name, n + 1, Some(n)), "{name}");
+            assert_eq!(
+                (inst.name.as_str(), inst.regions.len(), inst.depot),
+                (name, n + 1, Some(n)),
+                "{name}"
+            );
             assert_eq!(best[name].n_targets, n, "{name}");
             assert_eq!(inst.regions[n].kind(), "point");
             for r in &inst.regions[..n] {
-                assert!(matches!(r, Shape::Disk(d) if d.radius == best[name].radius), "{name}: {r:?}");
+                assert!(
+                    matches!(r, Shape::Disk(d) if d.radius == best[name].radius),
+                    "{name}: {r:?}"
+                );
             }
         }
         let b9 = read_mennell(&dir.join("bubbles9.cetsp")).unwrap();
         assert_eq!(b9.regions.len(), 595);
-        assert_eq!(b9.regions[594], Shape::Point(PointRegion::new_2d(100.0, 100.0)));
+        assert_eq!(
+            b9.regions[594],
+            Shape::Point(PointRegion::new_2d(100.0, 100.0))
+        );
         let t2 = read_mennell(&dir.join("team2_200.cetsp")).unwrap();
-        assert_eq!(t2.regions[0], Shape::Disk(Disk::new(70.55475, 53.342402, 20.0)));
-        assert_eq!(t2.regions[200], Shape::Point(PointRegion::new_2d(19.5535, 32.6157)));
+        assert_eq!(
+            t2.regions[0],
+            Shape::Disk(Disk::new(70.55475, 53.342402, 20.0))
+        );
+        assert_eq!(
+            t2.regions[200],
+            Shape::Point(PointRegion::new_2d(19.5535, 32.6157))
+        );
     }
 }

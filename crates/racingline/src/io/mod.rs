@@ -17,9 +17,17 @@ pub mod mennell;
 mod probe;
 mod text;
 
-pub use gentilini::{parse_gentilini, parse_gentilini_optima, read_gentilini, read_gentilini_optima, GentiliniOptimum};
-pub use instance::{instance_to_json, parse_instance_json, parse_instance_yaml, write_instance_json};
-pub use mennell::{parse_mennell, parse_mennell_best_known, read_mennell, read_mennell_best_known, MennellBestKnown};
+pub use gentilini::{
+    parse_gentilini, parse_gentilini_optima, read_gentilini, read_gentilini_optima,
+    GentiliniOptimum,
+};
+pub use instance::{
+    instance_to_json, parse_instance_json, parse_instance_yaml, write_instance_json,
+};
+pub use mennell::{
+    parse_mennell, parse_mennell_best_known, read_mennell, read_mennell_best_known,
+    MennellBestKnown,
+};
 
 use crate::geometry::{validate_all, Region, Shape};
 use crate::{Error, Result};
@@ -41,7 +49,8 @@ pub enum Format {
 }
 
 /// The accepted extensions with their formats, as listed in the unknown-extension message.
-const EXTENSIONS: &str = ".dat (Gentilini), .cetsp (Mennell), .json, .yaml, .yml (racingline instance)";
+const EXTENSIONS: &str =
+    ".dat (Gentilini), .cetsp (Mennell), .json, .yaml, .yml (racingline instance)";
 
 impl Format {
     /// The format of a file, by its extension (any case); `None` for an unknown one.
@@ -80,7 +89,14 @@ impl Instance {
     /// when there are none) and `format` is [`Format::Json`], the format [`write_instance_json`] writes.
     pub fn new(name: impl Into<String>, regions: Vec<Shape>) -> Self {
         let dim = regions.iter().map(|r| r.dim()).max().unwrap_or(2).max(2);
-        Instance { name: name.into(), regions, depot: None, dim, format: Format::Json, reference: None }
+        Instance {
+            name: name.into(),
+            regions,
+            depot: None,
+            dim,
+            format: Format::Json,
+            reference: None,
+        }
     }
 
     /// Checks the instance: at least one region, `dim` 2 or 3 and no region of higher dimension, the
@@ -94,21 +110,41 @@ impl Instance {
             return Err(Error::invalid("dim", None, self.dim, "must be 2 or 3"));
         }
         if self.regions.is_empty() {
-            return Err(Error::invalid("regions", None, "[]", "an instance needs at least one region"));
+            return Err(Error::invalid(
+                "regions",
+                None,
+                "[]",
+                "an instance needs at least one region",
+            ));
         }
         validate_all(&self.regions)?;
         if let Some(i) = self.regions.iter().position(|r| r.dim() > self.dim) {
-            let reason = format!("a {}-D region in a {}-D instance (set dim to 3)", self.regions[i].dim(), self.dim);
-            return Err(Error::invalid("kind", Some(i), self.regions[i].kind(), reason));
+            let reason = format!(
+                "a {}-D region in a {}-D instance (set dim to 3)",
+                self.regions[i].dim(),
+                self.dim
+            );
+            return Err(Error::invalid(
+                "kind",
+                Some(i),
+                self.regions[i].kind(),
+                reason,
+            ));
         }
         if let Some(d) = self.depot.filter(|&d| d >= self.regions.len()) {
-            let reason = format!("must be the index of a region (0 to {})", self.regions.len() - 1);
+            let reason = format!(
+                "must be the index of a region (0 to {})",
+                self.regions.len() - 1
+            );
             return Err(Error::invalid("depot", None, d, reason));
         }
         match self.reference {
-            Some(r) if !(r.is_finite() && r >= 0.0) => {
-                Err(Error::invalid("reference", None, r, "must be a finite, non-negative tour length"))
-            }
+            Some(r) if !(r.is_finite() && r >= 0.0) => Err(Error::invalid(
+                "reference",
+                None,
+                r,
+                "must be a finite, non-negative tour length",
+            )),
             _ => Ok(()),
         }
     }
@@ -122,15 +158,42 @@ impl Instance {
         depot: Option<usize>,
         format: Format,
     ) -> Result<Self> {
-        let name = Path::new(path).file_stem().map_or_else(|| path.to_string(), |s| s.to_string_lossy().into_owned());
-        let inst = Instance { name, regions, depot, dim: 2, format, reference: None };
+        let name = Path::new(path)
+            .file_stem()
+            .map_or_else(|| path.to_string(), |s| s.to_string_lossy().into_owned());
+        let inst = Instance {
+            name,
+            regions,
+            depot,
+            dim: 2,
+            format,
+            reference: None,
+        };
         inst.validate().map_err(|e| match e {
-            Error::InvalidInput { field, index: Some(i), value, reason } => {
-                Error::Parse { path: path.to_string(), line: line_of[i], field, value, reason }
-            }
-            Error::InvalidInput { field, index: None, value, reason } => {
-                Error::Parse { path: path.to_string(), line: 0, field, value, reason }
-            }
+            Error::InvalidInput {
+                field,
+                index: Some(i),
+                value,
+                reason,
+            } => Error::Parse {
+                path: path.to_string(),
+                line: line_of[i],
+                field,
+                value,
+                reason,
+            },
+            Error::InvalidInput {
+                field,
+                index: None,
+                value,
+                reason,
+            } => Error::Parse {
+                path: path.to_string(),
+                line: 0,
+                field,
+                value,
+                reason,
+            },
             other => other,
         })?;
         Ok(inst)
@@ -142,7 +205,10 @@ impl Instance {
 /// these.
 pub fn read_instance(path: &Path) -> Result<Instance> {
     let format = Format::from_path(path).ok_or_else(|| {
-        let ext = path.extension().map_or_else(|| "(none)".to_string(), |e| format!(".{}", e.to_string_lossy()));
+        let ext = path.extension().map_or_else(
+            || "(none)".to_string(),
+            |e| format!(".{}", e.to_string_lossy()),
+        );
         let reason = format!("unknown instance format; accepted extensions: {EXTENSIONS}");
         Error::parse(path.display().to_string(), 0, "extension", ext, reason)
     })?;
@@ -169,14 +235,23 @@ pub(crate) fn read_with<T>(path: &Path, parse: impl FnOnce(&str, &str) -> Result
 /// [`Error::Parse`] at the line of the first bad byte.
 fn read_text(path: &Path) -> Result<(String, String)> {
     let shown = path.display().to_string();
-    let bytes = std::fs::read(path).map_err(|source| Error::Io { path: shown.clone(), source })?;
+    let bytes = std::fs::read(path).map_err(|source| Error::Io {
+        path: shown.clone(),
+        source,
+    })?;
     match String::from_utf8(bytes) {
         Ok(text) => Ok((text, shown)),
         Err(e) => {
             let at = e.utf8_error().valid_up_to();
             let bytes = e.as_bytes();
             let line = 1 + bytes[..at].iter().filter(|&&b| b == b'\n').count();
-            Err(Error::parse(shown, line, "encoding", format!("byte 0x{:02x}", bytes[at]), "not valid UTF-8"))
+            Err(Error::parse(
+                shown,
+                line,
+                "encoding",
+                format!("byte 0x{:02x}", bytes[at]),
+                "not valid UTF-8",
+            ))
         }
     }
 }
@@ -212,7 +287,13 @@ pub(crate) fn assert_errors<T: std::fmt::Debug, S: AsRef<str>, W: AsRef<str>>(
                 .then(|| format!("input {input:?}\n  want {want}\n  got  {got:?}"))
         })
         .collect();
-    assert!(wrong.is_empty(), "{} of {} cases wrong:\n{}", wrong.len(), cases.len(), wrong.join("\n"));
+    assert!(
+        wrong.is_empty(),
+        "{} of {} cases wrong:\n{}",
+        wrong.len(),
+        cases.len(),
+        wrong.join("\n")
+    );
 }
 
 #[cfg(test)]
@@ -222,8 +303,14 @@ mod tests {
 
     #[test]
     fn format_follows_the_extension() {
-        assert_eq!(Format::from_path(Path::new("a/b.DAT")), Some(Format::Gentilini));
-        assert_eq!(Format::from_path(Path::new("b.cetsp")), Some(Format::Mennell));
+        assert_eq!(
+            Format::from_path(Path::new("a/b.DAT")),
+            Some(Format::Gentilini)
+        );
+        assert_eq!(
+            Format::from_path(Path::new("b.cetsp")),
+            Some(Format::Mennell)
+        );
         assert_eq!(Format::from_path(Path::new("b.json")), Some(Format::Json));
         assert_eq!(Format::from_path(Path::new("b.yml")), Some(Format::Yaml));
         assert_eq!(Format::from_path(Path::new("b.yaml")), Some(Format::Yaml));
@@ -232,22 +319,33 @@ mod tests {
 
     #[test]
     fn unknown_extension_lists_the_accepted_ones() {
-        let e = read_instance(Path::new("x/inst.txt")).unwrap_err().to_string();
+        let e = read_instance(Path::new("x/inst.txt"))
+            .unwrap_err()
+            .to_string();
         assert_eq!(e, "x/inst.txt:0: extension = .txt: unknown instance format; accepted extensions: .dat (Gentilini), .cetsp (Mennell), .json, .yaml, .yml (racingline instance)");
         let e = read_instance(Path::new("inst")).unwrap_err().to_string();
-        assert!(e.starts_with("inst:0: extension = (none): unknown instance format"), "{e}");
+        assert!(
+            e.starts_with("inst:0: extension = (none): unknown instance format"),
+            "{e}"
+        );
     }
 
     #[test]
     fn missing_file_and_bad_encoding() {
         let e = read_instance(Path::new("/nonexistent/q.dat")).unwrap_err();
-        assert!(matches!(&e, Error::Io { path, .. } if path == "/nonexistent/q.dat"), "{e}");
+        assert!(
+            matches!(&e, Error::Io { path, .. } if path == "/nonexistent/q.dat"),
+            "{e}"
+        );
         let dir = std::env::temp_dir().join(format!("racingline-io-{}", std::process::id()));
         std::fs::create_dir_all(&dir).unwrap();
         let p = dir.join("bad.dat");
         std::fs::write(&p, b"ellipse\n1 2 3 4\n1 \xff 3 4\n").unwrap();
         let e = read_instance(&p).unwrap_err().to_string();
-        assert_eq!(e, format!("{}:3: encoding = byte 0xff: not valid UTF-8", p.display()));
+        assert_eq!(
+            e,
+            format!("{}:3: encoding = byte 0xff: not valid UTF-8", p.display())
+        );
         std::fs::remove_dir_all(&dir).unwrap();
     }
 
@@ -260,18 +358,31 @@ mod tests {
         assert_eq!(e(&inst), "depot: 1: must be the index of a region (0 to 0)");
         inst.depot = None;
         inst.reference = Some(f64::NAN);
-        assert_eq!(e(&inst), "reference: NaN: must be a finite, non-negative tour length");
+        assert_eq!(
+            e(&inst),
+            "reference: NaN: must be a finite, non-negative tour length"
+        );
         inst.reference = None;
         inst.dim = 4;
         assert_eq!(e(&inst), "dim: 4: must be 2 or 3");
         inst.dim = 2;
-        inst.regions.push(Shape::Point(PointRegion::new_3d(0.0, 0.0, 1.0)));
-        assert_eq!(e(&inst), "kind of item 1: point: a 3-D region in a 2-D instance (set dim to 3)");
+        inst.regions
+            .push(Shape::Point(PointRegion::new_3d(0.0, 0.0, 1.0)));
+        assert_eq!(
+            e(&inst),
+            "kind of item 1: point: a 3-D region in a 2-D instance (set dim to 3)"
+        );
         assert_eq!(Instance::new("t", inst.regions.clone()).dim, 3);
         inst.regions = vec![Shape::Ellipse(Ellipse::axis_aligned(0.0, 0.0, 1.0, -1.0))];
         assert_eq!(e(&inst), "b of item 0: -1: must be positive");
         inst.regions.clear();
-        assert_eq!(e(&inst), "regions: []: an instance needs at least one region");
-        assert_eq!(e(&Instance::new("", vec![])), "name: \"\": must not be empty");
+        assert_eq!(
+            e(&inst),
+            "regions: []: an instance needs at least one region"
+        );
+        assert_eq!(
+            e(&Instance::new("", vec![])),
+            "name: \"\": must not be empty"
+        );
     }
 }

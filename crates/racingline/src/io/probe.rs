@@ -6,7 +6,9 @@
 //! that failure is the target's line. Only used on the error path, so the second pass costs nothing on
 //! valid input.
 
-use serde::de::{DeserializeSeed, Deserializer, Error as _, IgnoredAny, MapAccess, SeqAccess, Visitor};
+use serde::de::{
+    DeserializeSeed, Deserializer, Error as _, IgnoredAny, MapAccess, SeqAccess, Visitor,
+};
 use std::fmt;
 
 /// The part of the document whose line is wanted.
@@ -96,13 +98,20 @@ impl<'de> Visitor<'de> for Stop {
 /// The 1-based line of `target` in a JSON document, if found.
 pub(crate) fn json_line(text: &str, target: Target<'_>) -> Option<usize> {
     let mut d = serde_json::Deserializer::from_str(text);
-    probe(&mut d, target).err().map(|e| e.line()).filter(|&l| l > 0)
+    probe(&mut d, target)
+        .err()
+        .map(|e| e.line())
+        .filter(|&l| l > 0)
 }
 
 /// The 1-based line of `target` in a YAML document, if found.
 pub(crate) fn yaml_line(text: &str, target: Target<'_>) -> Option<usize> {
     let d = serde_norway::Deserializer::from_str(text);
-    probe(d, target).err().and_then(|e| e.location()).map(|l| l.line()).filter(|&l| l > 0)
+    probe(d, target)
+        .err()
+        .and_then(|e| e.location())
+        .map(|l| l.line())
+        .filter(|&l| l > 0)
 }
 
 #[cfg(test)]

@@ -15,7 +15,13 @@ pub(crate) struct Line<'a> {
 /// blank lines left out.
 pub(crate) fn content_lines(text: &str) -> impl Iterator<Item = Line<'_>> {
     let text = text.strip_prefix('\u{feff}').unwrap_or(text);
-    text.split('\n').enumerate().map(|(i, t)| Line { no: i + 1, text: t.trim() }).filter(|l| !l.text.is_empty())
+    text.split('\n')
+        .enumerate()
+        .map(|(i, t)| Line {
+            no: i + 1,
+            text: t.trim(),
+        })
+        .filter(|l| !l.text.is_empty())
 }
 
 /// `N` whitespace-separated finite numbers of one line, with the tokens they were read from.
@@ -29,16 +35,32 @@ pub(crate) struct Columns<'a, const N: usize> {
 impl<'a, const N: usize> Columns<'a, N> {
     /// Reads exactly `N` numbers named `names` (as the file format calls them) from `line`; `layout` is
     /// the expected layout quoted in the column-count message, e.g. `` `x y a b` ``.
-    pub fn read(path: &str, line: Line<'a>, names: &'static [&'static str; N], layout: &str) -> Result<Self> {
+    pub fn read(
+        path: &str,
+        line: Line<'a>,
+        names: &'static [&'static str; N],
+        layout: &str,
+    ) -> Result<Self> {
         let tokens: Vec<&str> = line.text.split_whitespace().collect();
         let tokens: [&str; N] = tokens.as_slice().try_into().map_err(|_| {
-            Error::parse(path, line.no, "columns", tokens.len(), format!("expected {N} columns {layout}"))
+            Error::parse(
+                path,
+                line.no,
+                "columns",
+                tokens.len(),
+                format!("expected {N} columns {layout}"),
+            )
         })?;
         let mut values = [0.0; N];
         for (k, (value, token)) in values.iter_mut().zip(tokens).enumerate() {
             *value = number(path, line.no, names[k], token)?;
         }
-        Ok(Columns { values, tokens, names, line: line.no })
+        Ok(Columns {
+            values,
+            tokens,
+            names,
+            line: line.no,
+        })
     }
 
     /// Checks that column `k` is strictly positive.
@@ -46,18 +68,32 @@ impl<'a, const N: usize> Columns<'a, N> {
         if self.values[k] > 0.0 {
             Ok(self.values[k])
         } else {
-            Err(Error::parse(path, self.line, self.names[k], self.tokens[k], "must be positive"))
+            Err(Error::parse(
+                path,
+                self.line,
+                self.names[k],
+                self.tokens[k],
+                "must be positive",
+            ))
         }
     }
 }
 
 /// A finite number read from `token`; errors name `field`.
 pub(crate) fn number(path: &str, line: usize, field: &str, token: &str) -> Result<f64> {
-    let x: f64 = token.parse().map_err(|_| Error::parse(path, line, field, token, "not a number"))?;
+    let x: f64 = token
+        .parse()
+        .map_err(|_| Error::parse(path, line, field, token, "not a number"))?;
     if x.is_finite() {
         Ok(x)
     } else {
-        Err(Error::parse(path, line, field, token, "must be a finite number"))
+        Err(Error::parse(
+            path,
+            line,
+            field,
+            token,
+            "must be a finite number",
+        ))
     }
 }
 
@@ -74,20 +110,41 @@ impl<'a> Csv<'a> {
     pub fn parse(text: &'a str, path: &'a str, required: &[&str]) -> Result<Self> {
         let mut lines = content_lines(text);
         let head = lines.next().ok_or_else(|| {
-            Error::parse(path, 0, "header", "(empty file)", format!("expected the columns {}", required.join(",")))
+            Error::parse(
+                path,
+                0,
+                "header",
+                "(empty file)",
+                format!("expected the columns {}", required.join(",")),
+            )
         })?;
         let header: Vec<&str> = head.text.split(',').map(str::trim).collect();
         if let Some(missing) = required.iter().find(|c| !header.contains(c)) {
-            return Err(Error::parse(path, head.no, "header", head.text, format!("missing column `{missing}`")));
+            return Err(Error::parse(
+                path,
+                head.no,
+                "header",
+                head.text,
+                format!("missing column `{missing}`"),
+            ));
         }
         let mut rows = Vec::new();
         for line in lines {
             if line.text.contains('"') {
-                return Err(Error::parse(path, line.no, "row", line.text, "quoted CSV fields are not supported"));
+                return Err(Error::parse(
+                    path,
+                    line.no,
+                    "row",
+                    line.text,
+                    "quoted CSV fields are not supported",
+                ));
             }
             let fields: Vec<&str> = line.text.split(',').map(str::trim).collect();
             if fields.len() != header.len() {
-                let reason = format!("expected {} comma-separated fields as in the header", header.len());
+                let reason = format!(
+                    "expected {} comma-separated fields as in the header",
+                    header.len()
+                );
                 return Err(Error::parse(path, line.no, "columns", fields.len(), reason));
             }
             rows.push((line.no, fields));
@@ -97,7 +154,11 @@ impl<'a> Csv<'a> {
 
     /// The rows: their line numbers and accessors.
     pub fn rows(&self) -> impl Iterator<Item = Row<'_>> {
-        self.rows.iter().map(move |(no, fields)| Row { csv: self, line: *no, fields })
+        self.rows.iter().map(move |(no, fields)| Row {
+            csv: self,
+            line: *no,
+            fields,
+        })
     }
 }
 
@@ -111,13 +172,24 @@ pub(crate) struct Row<'c> {
 impl Row<'_> {
     /// The text of column `name` (which the header was checked to have).
     pub fn text(&self, name: &str) -> &str {
-        let k = self.csv.header.iter().position(|c| *c == name).expect("column checked at parse time");
+        let k = self
+            .csv
+            .header
+            .iter()
+            .position(|c| *c == name)
+            .expect("column checked at parse time");
         self.fields[k]
     }
     /// Column `name` as a non-empty string.
     pub fn string(&self, name: &str) -> Result<String> {
         match self.text(name) {
-            "" => Err(Error::parse(self.csv.path, self.line, name, "(empty)", "must not be empty")),
+            "" => Err(Error::parse(
+                self.csv.path,
+                self.line,
+                name,
+                "(empty)",
+                "must not be empty",
+            )),
             s => Ok(s.to_string()),
         }
     }
@@ -136,7 +208,15 @@ impl Row<'_> {
     /// Column `name` as a count.
     pub fn usize(&self, name: &str) -> Result<usize> {
         let t = self.text(name);
-        t.parse().map_err(|_| Error::parse(self.csv.path, self.line, name, t, "not a non-negative integer"))
+        t.parse().map_err(|_| {
+            Error::parse(
+                self.csv.path,
+                self.line,
+                name,
+                t,
+                "not a non-negative integer",
+            )
+        })
     }
 }
 
@@ -146,7 +226,9 @@ mod tests {
 
     #[test]
     fn lines_are_numbered_trimmed_and_blank_ones_skipped() {
-        let ls: Vec<_> = content_lines("\u{feff}a\r\n\r\n  b  \nc").map(|l| (l.no, l.text)).collect();
+        let ls: Vec<_> = content_lines("\u{feff}a\r\n\r\n  b  \nc")
+            .map(|l| (l.no, l.text))
+            .collect();
         assert_eq!(ls, vec![(1, "a"), (3, "b"), (4, "c")]);
         assert_eq!(content_lines("").count(), 0);
     }
@@ -157,27 +239,59 @@ mod tests {
         let l = |text| Line { no: 7, text };
         let c = Columns::read("f", l("1 2.5"), &NAMES, "`x r`").unwrap();
         assert_eq!(c.values, [1.0, 2.5]);
-        let e = |text| Columns::read("f", l(text), &NAMES, "`x r`").err().unwrap().to_string();
+        let e = |text| {
+            Columns::read("f", l(text), &NAMES, "`x r`")
+                .err()
+                .unwrap()
+                .to_string()
+        };
         assert_eq!(e("1"), "f:7: columns = 1: expected 2 columns `x r`");
         assert_eq!(e("1 2 3"), "f:7: columns = 3: expected 2 columns `x r`");
         assert_eq!(e("1 two"), "f:7: r = two: not a number");
         assert_eq!(e("NaN 1"), "f:7: x = NaN: must be a finite number");
         assert_eq!(e("1 1e999"), "f:7: r = 1e999: must be a finite number");
         let c = Columns::read("f", l("1 -0.0"), &NAMES, "`x r`").unwrap();
-        assert_eq!(c.positive("f", 1).unwrap_err().to_string(), "f:7: r = -0.0: must be positive");
+        assert_eq!(
+            c.positive("f", 1).unwrap_err().to_string(),
+            "f:7: r = -0.0: must be positive"
+        );
     }
 
     #[test]
     fn csv_checks_header_and_field_counts() {
-        let e = |text| Csv::parse(text, "t.csv", &["a", "b"]).err().unwrap().to_string();
-        assert_eq!(e(""), "t.csv:0: header = (empty file): expected the columns a,b");
+        let e = |text| {
+            Csv::parse(text, "t.csv", &["a", "b"])
+                .err()
+                .unwrap()
+                .to_string()
+        };
+        assert_eq!(
+            e(""),
+            "t.csv:0: header = (empty file): expected the columns a,b"
+        );
         assert_eq!(e("a,c\n"), "t.csv:1: header = a,c: missing column `b`");
-        assert_eq!(e("a,b\n1,2,3\n"), "t.csv:2: columns = 3: expected 2 comma-separated fields as in the header");
-        assert_eq!(e("a,b\n\"1\",2\n"), "t.csv:2: row = \"1\",2: quoted CSV fields are not supported");
+        assert_eq!(
+            e("a,b\n1,2,3\n"),
+            "t.csv:2: columns = 3: expected 2 comma-separated fields as in the header"
+        );
+        assert_eq!(
+            e("a,b\n\"1\",2\n"),
+            "t.csv:2: row = \"1\",2: quoted CSV fields are not supported"
+        );
         let csv = Csv::parse("b,x,a\n2,,1\n", "t.csv", &["a", "b"]).unwrap();
         let row = csv.rows().next().unwrap();
-        assert_eq!((row.f64("a").unwrap(), row.usize("b").unwrap(), row.opt_f64("x").unwrap()), (1.0, 2, None));
-        assert_eq!(row.string("x").unwrap_err().to_string(), "t.csv:2: x = (empty): must not be empty");
+        assert_eq!(
+            (
+                row.f64("a").unwrap(),
+                row.usize("b").unwrap(),
+                row.opt_f64("x").unwrap()
+            ),
+            (1.0, 2, None)
+        );
+        assert_eq!(
+            row.string("x").unwrap_err().to_string(),
+            "t.csv:2: x = (empty): must not be empty"
+        );
         assert_eq!(row.usize("a").map_err(|e| e.to_string()), Ok(1));
     }
 }

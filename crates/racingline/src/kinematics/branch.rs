@@ -30,7 +30,12 @@ pub(crate) struct ArmShape {
 
 impl ArmShape {
     pub(crate) fn new(opw: &OpwParameters) -> Self {
-        ArmShape { a1: opw.a1, c2: opw.c2, psi3: opw.a2.atan2(opw.c3), kappa: opw.a2.hypot(opw.c3) }
+        ArmShape {
+            a1: opw.a1,
+            c2: opw.c2,
+            psi3: opw.a2.atan2(opw.c3),
+            kappa: opw.a2.hypot(opw.c3),
+        }
     }
 }
 
@@ -76,11 +81,24 @@ impl Branch {
     /// The branch of the model angles `theta` (radians) of an arm with geometry `arm`.
     pub(crate) fn of_model_angles(theta: &Joints, arm: &ArmShape) -> Branch {
         let psi3 = arm.psi3;
-        let reach = arm.c2 * theta[1].sin() + arm.kappa * (theta[1] + theta[2] + psi3).sin() + arm.a1;
+        let reach =
+            arm.c2 * theta[1].sin() + arm.kappa * (theta[1] + theta[2] + psi3).sin() + arm.a1;
         Branch {
-            shoulder: if reach >= 0.0 { Shoulder::Front } else { Shoulder::Back },
-            elbow: if (theta[2] + psi3).sin() >= 0.0 { Elbow::Up } else { Elbow::Down },
-            wrist: if theta[4].sin() >= 0.0 { Wrist::NoFlip } else { Wrist::Flip },
+            shoulder: if reach >= 0.0 {
+                Shoulder::Front
+            } else {
+                Shoulder::Back
+            },
+            elbow: if (theta[2] + psi3).sin() >= 0.0 {
+                Elbow::Up
+            } else {
+                Elbow::Down
+            },
+            wrist: if theta[4].sin() >= 0.0 {
+                Wrist::NoFlip
+            } else {
+                Wrist::Flip
+            },
         }
     }
 
@@ -94,9 +112,21 @@ impl Branch {
     /// The branch with number `index` (the inverse of [`Branch::index`]); `None` if `index >= 8`.
     pub fn from_index(index: usize) -> Option<Branch> {
         (index < 8).then_some(Branch {
-            shoulder: if index & 4 == 0 { Shoulder::Front } else { Shoulder::Back },
-            elbow: if index & 2 == 0 { Elbow::Up } else { Elbow::Down },
-            wrist: if index & 1 == 0 { Wrist::NoFlip } else { Wrist::Flip },
+            shoulder: if index & 4 == 0 {
+                Shoulder::Front
+            } else {
+                Shoulder::Back
+            },
+            elbow: if index & 2 == 0 {
+                Elbow::Up
+            } else {
+                Elbow::Down
+            },
+            wrist: if index & 1 == 0 {
+                Wrist::NoFlip
+            } else {
+                Wrist::Flip
+            },
         })
     }
 }
@@ -104,9 +134,21 @@ impl Branch {
 impl fmt::Display for Branch {
     /// `front/up/noflip`, `back/down/flip`, ...
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        let s = if self.shoulder == Shoulder::Front { "front" } else { "back" };
-        let e = if self.elbow == Elbow::Up { "up" } else { "down" };
-        let w = if self.wrist == Wrist::NoFlip { "noflip" } else { "flip" };
+        let s = if self.shoulder == Shoulder::Front {
+            "front"
+        } else {
+            "back"
+        };
+        let e = if self.elbow == Elbow::Up {
+            "up"
+        } else {
+            "down"
+        };
+        let w = if self.wrist == Wrist::NoFlip {
+            "noflip"
+        } else {
+            "flip"
+        };
         write!(f, "{s}/{e}/{w}")
     }
 }
@@ -125,6 +167,9 @@ mod tests {
         }
         assert_eq!(labels.len(), 8);
         assert!(Branch::from_index(8).is_none());
-        assert_eq!(Branch::from_index(0).unwrap().to_string(), "front/up/noflip");
+        assert_eq!(
+            Branch::from_index(0).unwrap().to_string(),
+            "front/up/noflip"
+        );
     }
 }

@@ -45,8 +45,17 @@ pub enum AngleUnit {
 }
 
 const KEYS: [&str; 11] = [
-    "name", "angle_unit", "opw", "offsets", "sign_corrections", "flange", "joint_limits", "max_velocity",
-    "max_acceleration", "base", "tool",
+    "name",
+    "angle_unit",
+    "opw",
+    "offsets",
+    "sign_corrections",
+    "flange",
+    "joint_limits",
+    "max_velocity",
+    "max_acceleration",
+    "base",
+    "tool",
 ];
 const ROS_KEY: &str = "opw_kinematics_geometric_parameters";
 const OPW_KEYS: [&str; 7] = ["a1", "a2", "b", "c1", "c2", "c3", "c4"];
@@ -56,8 +65,14 @@ impl Robot {
     pub fn from_file(path: impl AsRef<Path>) -> Result<Robot> {
         let path = path.as_ref();
         let shown = path.display().to_string();
-        let text = std::fs::read_to_string(path).map_err(|source| Error::Io { path: shown.clone(), source })?;
-        let stem = path.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
+        let text = std::fs::read_to_string(path).map_err(|source| Error::Io {
+            path: shown.clone(),
+            source,
+        })?;
+        let stem = path
+            .file_stem()
+            .map(|s| s.to_string_lossy().into_owned())
+            .unwrap_or_default();
         Robot::from_yaml_str(&text, &shown, &stem)
     }
 
@@ -69,10 +84,20 @@ impl Robot {
             Error::parse(path, line, "yaml", "", e.to_string())
         })?;
         let Value::Mapping(top) = &doc else {
-            return Err(Error::parse(path, 0, "(document)", "", "a robot file must be a YAML mapping"));
+            return Err(Error::parse(
+                path,
+                0,
+                "(document)",
+                "",
+                "a robot file must be a YAML mapping",
+            ));
         };
         let ros = ros_section(top);
-        let file = File { path, text, ros: ros.is_some() };
+        let file = File {
+            path,
+            text,
+            ros: ros.is_some(),
+        };
         let spec = match ros {
             Some((prefix, map)) => file.ros_spec(prefix, map, top, default_name)?,
             None => file.racingline_spec(top, default_name)?,
@@ -85,12 +110,27 @@ impl Robot {
         let s = self.spec();
         // Degrees are rounded to 1e-10 (≈ 2e-12 rad) so that -120° does not print as -119.99999999999999;
         // radians are written exactly. `+ 0.0` turns -0 into 0.
-        let a = |x: f64| if unit == AngleUnit::Deg { (x.to_degrees() * 1e10).round() / 1e10 + 0.0 } else { x + 0.0 };
-        let list = |v: &[f64]| v.iter().map(|x| format!("{x}")).collect::<Vec<_>>().join(", ");
+        let a = |x: f64| {
+            if unit == AngleUnit::Deg {
+                (x.to_degrees() * 1e10).round() / 1e10 + 0.0
+            } else {
+                x + 0.0
+            }
+        };
+        let list = |v: &[f64]| {
+            v.iter()
+                .map(|x| format!("{x}"))
+                .collect::<Vec<_>>()
+                .join(", ")
+        };
         let angles = |v: &Joints| list(&v.map(a));
         let frame = |iso: &Isometry3<f64>| {
             let (r, p, y) = iso.rotation.euler_angles();
-            format!("{{xyz: [{}], rpy: [{}]}}", list(iso.translation.vector.as_slice()), list(&[a(r), a(p), a(y)]))
+            format!(
+                "{{xyz: [{}], rpy: [{}]}}",
+                list(iso.translation.vector.as_slice()),
+                list(&[a(r), a(p), a(y)])
+            )
         };
         let o = &s.opw;
         format!(
@@ -119,7 +159,9 @@ fn ros_section(top: &Mapping) -> Option<(String, &Mapping)> {
         return Some((String::new(), top));
     }
     top.iter().find_map(|(k, v)| match (k, v) {
-        (Value::String(k), Value::Mapping(m)) if m.contains_key(ROS_KEY) => Some((format!("{k}."), m)),
+        (Value::String(k), Value::Mapping(m)) if m.contains_key(ROS_KEY) => {
+            Some((format!("{k}."), m))
+        }
         _ => None,
     })
 }
@@ -134,13 +176,19 @@ struct File<'a> {
 impl File<'_> {
     /// 1-based line of the field `path` (best effort: the deepest key found; 0 if none).
     fn line_of(&self, path: &[&str]) -> usize {
-        let lines: Vec<&str> = self.text.lines().map(|l| l.split('#').next().unwrap_or("")).collect();
+        let lines: Vec<&str> = self
+            .text
+            .lines()
+            .map(|l| l.split('#').next().unwrap_or(""))
+            .collect();
         let (mut start, mut found) = (0, 0);
         for key in path {
             let pat = format!("{}:", key.split('[').next().unwrap_or(key));
             let hit = lines.iter().enumerate().skip(start).find(|(_, l)| {
                 let t = l.trim_start().trim_start_matches("- ");
-                t.starts_with(&pat) || l.contains(&format!(" {pat}")) || l.contains(&format!("{{{pat}"))
+                t.starts_with(&pat)
+                    || l.contains(&format!(" {pat}"))
+                    || l.contains(&format!("{{{pat}"))
             });
             match hit {
                 Some((i, _)) => (start, found) = (i, i + 1),
@@ -150,23 +198,43 @@ impl File<'_> {
         found
     }
 
-    fn err(&self, path: &[&str], value: impl std::fmt::Display, reason: impl Into<String>) -> Error {
+    fn err(
+        &self,
+        path: &[&str],
+        value: impl std::fmt::Display,
+        reason: impl Into<String>,
+    ) -> Error {
         Error::parse(self.path, self.line_of(path), path.join("."), value, reason)
     }
 
     /// Gives a validation error of [`Robot::new`] the file's line, field path and value as written.
     fn locate(&self, e: Error, doc: &Value) -> Error {
-        let Error::InvalidInput { field, index, value, reason } = e else { return e };
+        let Error::InvalidInput {
+            field,
+            index,
+            value,
+            reason,
+        } = e
+        else {
+            return e;
+        };
         let parts: Vec<&str> = field.split('.').collect();
         let shown = match index {
             Some(i) if field == "joint_limits" => {
-                let get = |k: &str| lookup(doc, &["joint_limits", k]).and_then(|v| v.get(i)).map(show);
+                let get = |k: &str| {
+                    lookup(doc, &["joint_limits", k])
+                        .and_then(|v| v.get(i))
+                        .map(show)
+                };
                 match (get("min"), get("max")) {
                     (Some(lo), Some(hi)) => format!("[{lo}, {hi}]"),
                     _ => value,
                 }
             }
-            Some(i) => lookup(doc, &parts).and_then(|v| v.get(i)).map(show).unwrap_or(value),
+            Some(i) => lookup(doc, &parts)
+                .and_then(|v| v.get(i))
+                .map(show)
+                .unwrap_or(value),
             None => lookup(doc, &parts).map(show).unwrap_or(value),
         };
         let name = match index {
@@ -177,15 +245,17 @@ impl File<'_> {
     }
 
     fn get<'m>(&self, map: &'m Mapping, path: &[&str]) -> Result<&'m Value> {
-        map.get(path[path.len() - 1]).ok_or_else(|| self.err(path, "(missing)", "required field is missing"))
+        map.get(path[path.len() - 1])
+            .ok_or_else(|| self.err(path, "(missing)", "required field is missing"))
     }
 
     fn number(&self, v: &Value, path: &[&str]) -> Result<f64> {
         match v {
-            Value::Number(n) => n.as_f64().ok_or_else(|| self.err(path, show(v), "must be a number")),
-            Value::String(s) if self.ros => {
-                parse_angle_expr(s).ok_or_else(|| self.err(path, s, "must be a number, deg(x) or rad(x)"))
-            }
+            Value::Number(n) => n
+                .as_f64()
+                .ok_or_else(|| self.err(path, show(v), "must be a number")),
+            Value::String(s) if self.ros => parse_angle_expr(s)
+                .ok_or_else(|| self.err(path, s, "must be a number, deg(x) or rad(x)")),
             _ => Err(self.err(path, show(v), "must be a number")),
         }
     }
@@ -195,7 +265,11 @@ impl File<'_> {
             return Err(self.err(path, show(v), format!("must be a list of {N} numbers")));
         };
         if items.len() != N {
-            return Err(self.err(path, show(v), format!("must have {N} values, not {}", items.len())));
+            return Err(self.err(
+                path,
+                show(v),
+                format!("must have {N} values, not {}", items.len()),
+            ));
         }
         let mut out = [0.0; N];
         for (i, item) in items.iter().enumerate() {
@@ -212,7 +286,11 @@ impl File<'_> {
         let mut out = [1i8; 6];
         for i in 0..6 {
             if raw[i] != 1.0 && raw[i] != -1.0 {
-                return Err(self.err(path, show(v), format!("entry {i} is {}: each must be -1 or 1", raw[i])));
+                return Err(self.err(
+                    path,
+                    show(v),
+                    format!("entry {i} is {}: each must be -1 or 1", raw[i]),
+                ));
             }
             out[i] = raw[i] as i8;
         }
@@ -223,7 +301,11 @@ impl File<'_> {
         let mut path = prefix.to_vec();
         path.push(key);
         let Value::Mapping(m) = self.get(map, &path)? else {
-            return Err(self.err(&path, "", "must be a mapping with a1, a2, b, c1, c2, c3, c4"));
+            return Err(self.err(
+                &path,
+                "",
+                "must be a mapping with a1, a2, b, c1, c2, c3, c4",
+            ));
         };
         let mut v = [0.0; 7];
         for (i, k) in OPW_KEYS.iter().enumerate() {
@@ -232,10 +314,24 @@ impl File<'_> {
             v[i] = self.number(self.get(m, &p)?, &p)?;
         }
         let [a1, a2, b, c1, c2, c3, c4] = v;
-        Ok(OpwParameters { a1, a2, b, c1, c2, c3, c4 })
+        Ok(OpwParameters {
+            a1,
+            a2,
+            b,
+            c1,
+            c2,
+            c3,
+            c4,
+        })
     }
 
-    fn ros_spec(&self, prefix: String, map: &Mapping, top: &Mapping, default_name: &str) -> Result<RobotSpec> {
+    fn ros_spec(
+        &self,
+        prefix: String,
+        map: &Mapping,
+        top: &Mapping,
+        default_name: &str,
+    ) -> Result<RobotSpec> {
         let pre: Vec<&str> = prefix.strip_suffix('.').into_iter().collect();
         let at = |k: &'static str| -> Vec<&str> { pre.iter().copied().chain([k]).collect() };
         let opw = self.opw(map, ROS_KEY, &pre)?;
@@ -272,7 +368,11 @@ impl File<'_> {
         for k in top.keys() {
             let key = k.as_str().unwrap_or("");
             if !KEYS.contains(&key) {
-                return Err(self.err(&[key], show(k), format!("unknown field; expected one of {}", KEYS.join(", "))));
+                return Err(self.err(
+                    &[key],
+                    show(k),
+                    format!("unknown field; expected one of {}", KEYS.join(", ")),
+                ));
             }
         }
         let unit = match top.get("angle_unit").map(|v| (v, v.as_str())) {
@@ -280,8 +380,15 @@ impl File<'_> {
             Some((_, Some("rad"))) => AngleUnit::Rad,
             Some((v, _)) => return Err(self.err(&["angle_unit"], show(v), "must be deg or rad")),
         };
-        let ang = |x: f64| if unit == AngleUnit::Deg { x.to_radians() } else { x };
-        let angles = |key: &[&str], v: &Value| -> Result<Joints> { Ok(self.numbers::<6>(v, key)?.map(ang)) };
+        let ang = |x: f64| {
+            if unit == AngleUnit::Deg {
+                x.to_radians()
+            } else {
+                x
+            }
+        };
+        let angles =
+            |key: &[&str], v: &Value| -> Result<Joints> { Ok(self.numbers::<6>(v, key)?.map(ang)) };
         let name = match top.get("name") {
             None => default_name.to_string(),
             Some(Value::String(s)) => s.clone(),
@@ -305,10 +412,17 @@ impl File<'_> {
             name,
             opw: self.opw(top, "opw", &[])?,
             offsets: angles(&["offsets"], self.get(top, &["offsets"])?)?,
-            sign_corrections: self.signs(self.get(top, &["sign_corrections"])?, &["sign_corrections"])?,
+            sign_corrections: self
+                .signs(self.get(top, &["sign_corrections"])?, &["sign_corrections"])?,
             flange,
-            min: angles(&["joint_limits", "min"], self.get(limits, &["joint_limits", "min"])?)?,
-            max: angles(&["joint_limits", "max"], self.get(limits, &["joint_limits", "max"])?)?,
+            min: angles(
+                &["joint_limits", "min"],
+                self.get(limits, &["joint_limits", "min"])?,
+            )?,
+            max: angles(
+                &["joint_limits", "max"],
+                self.get(limits, &["joint_limits", "max"])?,
+            )?,
             max_velocity: angles(&["max_velocity"], self.get(top, &["max_velocity"])?)?,
             max_acceleration: angles(&["max_acceleration"], self.get(top, &["max_acceleration"])?)?,
             base: frame("base")?,
@@ -318,7 +432,11 @@ impl File<'_> {
 
     fn frame(&self, v: &Value, key: &str, ang: &dyn Fn(f64) -> f64) -> Result<Isometry3<f64>> {
         let Value::Mapping(m) = v else {
-            return Err(self.err(&[key], show(v), "must be a mapping {xyz: [x, y, z], rpy: [rx, ry, rz]}"));
+            return Err(self.err(
+                &[key],
+                show(v),
+                "must be a mapping {xyz: [x, y, z], rpy: [rx, ry, rz]}",
+            ));
         };
         for k in m.keys() {
             if !matches!(k.as_str(), Some("xyz" | "rpy" | "abc")) {
@@ -330,7 +448,9 @@ impl File<'_> {
             None => [0.0; 3],
         };
         let rotation = match (m.get("rpy"), m.get("abc")) {
-            (Some(_), Some(_)) => return Err(self.err(&[key], "rpy and abc", "give one rotation, not both")),
+            (Some(_), Some(_)) => {
+                return Err(self.err(&[key], "rpy and abc", "give one rotation, not both"))
+            }
             (Some(v), None) => {
                 let [r, p, y] = self.numbers::<3>(v, &[key, "rpy"])?.map(ang);
                 UnitQuaternion::from_euler_angles(r, p, y)
@@ -341,7 +461,10 @@ impl File<'_> {
             }
             (None, None) => UnitQuaternion::identity(),
         };
-        Ok(Isometry3::from_parts(Translation3::new(xyz[0], xyz[1], xyz[2]), rotation))
+        Ok(Isometry3::from_parts(
+            Translation3::new(xyz[0], xyz[1], xyz[2]),
+            rotation,
+        ))
     }
 }
 
@@ -356,9 +479,18 @@ fn show(v: &Value) -> String {
         Value::Bool(b) => b.to_string(),
         Value::Number(n) => n.to_string(),
         Value::String(s) => s.clone(),
-        Value::Sequence(items) => format!("[{}]", items.iter().map(show).collect::<Vec<_>>().join(", ")),
+        Value::Sequence(items) => format!(
+            "[{}]",
+            items.iter().map(show).collect::<Vec<_>>().join(", ")
+        ),
         Value::Mapping(m) => {
-            format!("{{{}}}", m.iter().map(|(k, v)| format!("{}: {}", show(k), show(v))).collect::<Vec<_>>().join(", "))
+            format!(
+                "{{{}}}",
+                m.iter()
+                    .map(|(k, v)| format!("{}: {}", show(k), show(v)))
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            )
         }
         Value::Tagged(t) => show(&t.value),
     }

@@ -15,7 +15,11 @@ fn err(text: &str) -> String {
 }
 
 fn same_fk(a: &Robot, b: &Robot, tol: f64) {
-    for q in [[0.0; 6], [0.3, -1.1, 1.2, -0.4, 0.8, 2.0], [-2.0, -0.3, 0.1, 3.0, -1.2, -5.0]] {
+    for q in [
+        [0.0; 6],
+        [0.3, -1.1, 1.2, -0.4, 0.8, 2.0],
+        [-2.0, -0.3, 0.1, 3.0, -1.2, -5.0],
+    ] {
         let (pa, pb) = (a.fk(&q), b.fk(&q));
         assert!((pa.translation.vector - pb.translation.vector).norm() < tol);
         assert!(rotation_angle(&pa.rotation, &pb.rotation) < tol);
@@ -37,9 +41,20 @@ fn racingline_file_matches_the_preset_geometry_and_limits() {
 
 #[test]
 fn writer_round_trips_in_both_units() {
-    let tool = Isometry3::from_parts(Translation3::new(0.0, 0.01, 0.2), UnitQuaternion::from_euler_angles(0.1, 1.2, -0.4));
-    let base = Isometry3::from_parts(Translation3::new(1.0, 2.0, 0.0), UnitQuaternion::from_euler_angles(0.0, 0.0, 0.5));
-    let robot = preset("kr30l16").unwrap().with_tool(tool).unwrap().with_base(base).unwrap();
+    let tool = Isometry3::from_parts(
+        Translation3::new(0.0, 0.01, 0.2),
+        UnitQuaternion::from_euler_angles(0.1, 1.2, -0.4),
+    );
+    let base = Isometry3::from_parts(
+        Translation3::new(1.0, 2.0, 0.0),
+        UnitQuaternion::from_euler_angles(0.0, 0.0, 0.5),
+    );
+    let robot = preset("kr30l16")
+        .unwrap()
+        .with_tool(tool)
+        .unwrap()
+        .with_base(base)
+        .unwrap();
     // Degrees are written rounded to 1e-10 (≈ 2e-12 rad), radians exactly.
     for (unit, tol) in [(AngleUnit::Deg, 1e-10), (AngleUnit::Rad, 1e-14)] {
         let back = parse(&robot.to_yaml(unit)).unwrap();
@@ -48,13 +63,22 @@ fn writer_round_trips_in_both_units() {
         assert_eq!(back.spec().flange, FlangeFrame::Kuka);
         assert!((back.spec().max_acceleration[5] - 17.45).abs() < 1e-12);
     }
-    assert_eq!(parse(&robot.to_yaml(AngleUnit::Rad)).unwrap().spec().max, robot.spec().max);
+    assert_eq!(
+        parse(&robot.to_yaml(AngleUnit::Rad)).unwrap().spec().max,
+        robot.spec().max
+    );
 }
 
 #[test]
 fn kuka_abc_and_rpy_describe_the_same_tool() {
-    let rpy = parse(&format!("{KR30}tool: {{xyz: [0, 0, 0.2], rpy: [10, 20, 30]}}\n")).unwrap();
-    let abc = parse(&format!("{KR30}tool: {{xyz: [0, 0, 0.2], abc: [30, 20, 10]}}\n")).unwrap();
+    let rpy = parse(&format!(
+        "{KR30}tool: {{xyz: [0, 0, 0.2], rpy: [10, 20, 30]}}\n"
+    ))
+    .unwrap();
+    let abc = parse(&format!(
+        "{KR30}tool: {{xyz: [0, 0, 0.2], abc: [30, 20, 10]}}\n"
+    ))
+    .unwrap();
     same_fk(&rpy, &abc, 1e-15);
 }
 
@@ -74,18 +98,30 @@ opw_kinematics_geometric_parameters:
 opw_kinematics_joint_offsets: [0.0, deg(-90.0), 0.0, 0.0, 0.0, 0.0]
 opw_kinematics_joint_sign_corrections: [-1, 1, 1, -1, 1, -1]
 ";
-    let r = Robot::from_yaml_str(ros, "opw_parameters_kr150r3100_2.yaml", "opw_parameters_kr150r3100_2").unwrap();
+    let r = Robot::from_yaml_str(
+        ros,
+        "opw_parameters_kr150r3100_2.yaml",
+        "opw_parameters_kr150r3100_2",
+    )
+    .unwrap();
     assert_eq!(r.name(), "opw_parameters_kr150r3100_2");
     assert_eq!(r.spec().flange, FlangeFrame::Ros);
     // tool0 of the ROS file = KUKA flange of the preset turned +90° about y.
     let kuka = preset("kr150r3100-2").unwrap();
-    let kuka_tool0 = kuka.with_tool(Isometry3::rotation(nalgebra::Vector3::y() * std::f64::consts::FRAC_PI_2)).unwrap();
+    let kuka_tool0 = kuka
+        .with_tool(Isometry3::rotation(
+            nalgebra::Vector3::y() * std::f64::consts::FRAC_PI_2,
+        ))
+        .unwrap();
     same_fk(&r, &kuka_tool0, 1e-14);
     // Nested one level (MoveIt kinematics.yaml style), offsets in plain radians.
     let nested = "manipulator:\n  kinematics_solver: opw\n  opw_kinematics_geometric_parameters: {a1: 0.33, a2: -0.115, b: 0, c1: 0.645, c2: 1.35, c3: 1.42, c4: 0.215}\n  opw_kinematics_joint_offsets: [0, -1.5707963267948966, 0, 0, 0, 0]\n  opw_kinematics_joint_sign_corrections: [-1, 1, 1, -1, 1, -1]\n";
     same_fk(&parse(nested).unwrap(), &r, 1e-14);
     let five = format!("{ros}dof: 5\n");
-    assert_eq!(err(&five), "kr.yaml:12: dof = 5: only 6-axis arms are supported");
+    assert_eq!(
+        err(&five),
+        "kr.yaml:12: dof = 5: only 6-axis arms are supported"
+    );
     assert_eq!(
         err(&ros.replace("deg(-90.0)", "deg(ninety)")),
         "kr.yaml:10: opw_kinematics_joint_offsets[1] = deg(ninety): must be a number, deg(x) or rad(x)"
@@ -99,7 +135,10 @@ fn missing_field() {
         "kr.yaml:3: opw.c4 = (missing): required field is missing"
     );
     assert_eq!(
-        err(&KR30.replace("max_velocity: [99.7, 79.6, 79.6, 229.8, 164.4, 248.7]\n", "")),
+        err(&KR30.replace(
+            "max_velocity: [99.7, 79.6, 79.6, 229.8, 164.4, 248.7]\n",
+            ""
+        )),
         "kr.yaml:0: max_velocity = (missing): required field is missing"
     );
     assert_eq!(
@@ -111,7 +150,10 @@ fn missing_field() {
 #[test]
 fn wrong_length() {
     assert_eq!(
-        err(&KR30.replace("offsets: [0, -90, 0, 0, 0, 0]", "offsets: [0, -90, 0, 0, 0]")),
+        err(&KR30.replace(
+            "offsets: [0, -90, 0, 0, 0, 0]",
+            "offsets: [0, -90, 0, 0, 0]"
+        )),
         "kr.yaml:4: offsets = [0, -90, 0, 0, 0]: must have 6 values, not 5"
     );
     assert_eq!(
@@ -142,19 +184,51 @@ fn non_positive_velocity_and_acceleration() {
 
 #[test]
 fn other_bad_values() {
-    assert_eq!(err(&KR30.replace("[-1, 1, 1, -1, 1, -1]", "[-1, 1, 2, -1, 1, -1]")), "kr.yaml:5: sign_corrections = [-1, 1, 2, -1, 1, -1]: entry 2 is 2: each must be -1 or 1");
-    assert_eq!(err(&KR30.replace("angle_unit: deg", "angle_unit: grad")), "kr.yaml:2: angle_unit = grad: must be deg or rad");
-    assert_eq!(err(&KR30.replace("flange: kuka", "flange: abb")), "kr.yaml:6: flange = abb: must be kuka or ros");
-    assert_eq!(err(&KR30.replace("c2: 1.200", "c2: long")), "kr.yaml:3: opw.c2 = long: must be a number");
-    assert_eq!(err(&KR30.replace("c2: 1.200", "c2: -1.2")), "kr.yaml:3: opw.c2 = -1.2: the lower-arm length must be positive");
-    assert_eq!(err(&KR30.replace("offsets: [0, -90,", "offsets: [0, -400,")), "kr.yaml:4: offsets[1] = -400: must be finite and within ±2π rad");
+    assert_eq!(
+        err(&KR30.replace("[-1, 1, 1, -1, 1, -1]", "[-1, 1, 2, -1, 1, -1]")),
+        "kr.yaml:5: sign_corrections = [-1, 1, 2, -1, 1, -1]: entry 2 is 2: each must be -1 or 1"
+    );
+    assert_eq!(
+        err(&KR30.replace("angle_unit: deg", "angle_unit: grad")),
+        "kr.yaml:2: angle_unit = grad: must be deg or rad"
+    );
+    assert_eq!(
+        err(&KR30.replace("flange: kuka", "flange: abb")),
+        "kr.yaml:6: flange = abb: must be kuka or ros"
+    );
+    assert_eq!(
+        err(&KR30.replace("c2: 1.200", "c2: long")),
+        "kr.yaml:3: opw.c2 = long: must be a number"
+    );
+    assert_eq!(
+        err(&KR30.replace("c2: 1.200", "c2: -1.2")),
+        "kr.yaml:3: opw.c2 = -1.2: the lower-arm length must be positive"
+    );
+    assert_eq!(
+        err(&KR30.replace("offsets: [0, -90,", "offsets: [0, -400,")),
+        "kr.yaml:4: offsets[1] = -400: must be finite and within ±2π rad"
+    );
     let e = err(&format!("{KR30}payload: 30\n"));
-    assert!(e.starts_with("kr.yaml:12: payload = payload: unknown field; expected one of name, "), "{e}");
+    assert!(
+        e.starts_with("kr.yaml:12: payload = payload: unknown field; expected one of name, "),
+        "{e}"
+    );
     let e = err(&format!("{KR30}tool: {{xyz: [0, 0], rpy: [0, 0, 0]}}\n"));
-    assert_eq!(e, "kr.yaml:12: tool.xyz = [0, 0]: must have 3 values, not 2");
+    assert_eq!(
+        e,
+        "kr.yaml:12: tool.xyz = [0, 0]: must have 3 values, not 2"
+    );
     let e = err("opw: [1, 2\n");
     assert!(e.starts_with("kr.yaml:2: yaml = : "), "{e}");
-    assert_eq!(err("- 1\n- 2\n"), "kr.yaml:0: (document) = : a robot file must be a YAML mapping");
-    let missing = Robot::from_file("/nonexistent/robot.yaml").unwrap_err().to_string();
-    assert!(missing.starts_with("/nonexistent/robot.yaml: "), "{missing}");
+    assert_eq!(
+        err("- 1\n- 2\n"),
+        "kr.yaml:0: (document) = : a robot file must be a YAML mapping"
+    );
+    let missing = Robot::from_file("/nonexistent/robot.yaml")
+        .unwrap_err()
+        .to_string();
+    assert!(
+        missing.starts_with("/nonexistent/robot.yaml: "),
+        "{missing}"
+    );
 }

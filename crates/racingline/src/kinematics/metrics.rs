@@ -43,31 +43,62 @@ impl Metric {
     /// Checks the weights of [`Metric::WeightedCSpaceDistance`] (finite, non-negative).
     pub fn validate(&self) -> Result<()> {
         if let Metric::WeightedCSpaceDistance(w) = self {
-            if let Some((i, v)) = w.iter().enumerate().find(|(_, v)| !(v.is_finite() && **v >= 0.0)) {
-                return Err(Error::invalid("weights", Some(i), v, "must be finite and non-negative"));
+            if let Some((i, v)) = w
+                .iter()
+                .enumerate()
+                .find(|(_, v)| !(v.is_finite() && **v >= 0.0))
+            {
+                return Err(Error::invalid(
+                    "weights",
+                    Some(i),
+                    v,
+                    "must be finite and non-negative",
+                ));
             }
         }
         Ok(())
     }
 
     /// The metric for each pair `(q0s[j], q1s[j])`.
-    pub fn eval_batch(&self, q0s: &[Joints], q1s: &[Joints], vmax: &Joints, amax: &Joints) -> Result<Vec<f64>> {
+    pub fn eval_batch(
+        &self,
+        q0s: &[Joints],
+        q1s: &[Joints],
+        vmax: &Joints,
+        amax: &Joints,
+    ) -> Result<Vec<f64>> {
         if q0s.len() != q1s.len() {
-            return Err(Error::invalid("q1", None, q1s.len(), format!("must have as many rows as q0 ({})", q0s.len())));
+            return Err(Error::invalid(
+                "q1",
+                None,
+                q1s.len(),
+                format!("must have as many rows as q0 ({})", q0s.len()),
+            ));
         }
-        Ok(q0s.iter().zip(q1s).map(|(a, b)| self.eval(a, b, vmax, amax)).collect())
+        Ok(q0s
+            .iter()
+            .zip(q1s)
+            .map(|(a, b)| self.eval(a, b, vmax, amax))
+            .collect())
     }
 
     /// The metric between every `a[i]` and `b[j]`, row-major (`a.len()` × `b.len()`).
     pub fn pairwise(&self, a: &[Joints], b: &[Joints], vmax: &Joints, amax: &Joints) -> Vec<f64> {
-        a.iter().flat_map(|x| b.iter().map(move |y| self.eval(x, y, vmax, amax))).collect()
+        a.iter()
+            .flat_map(|x| b.iter().map(move |y| self.eval(x, y, vmax, amax)))
+            .collect()
     }
 
     /// Sum over the consecutive segments of `tour`, plus the closing segment if `closed`.
     pub fn tour(&self, tour: &[Joints], closed: bool, vmax: &Joints, amax: &Joints) -> f64 {
-        let open: f64 = tour.windows(2).map(|w| self.eval(&w[0], &w[1], vmax, amax)).sum();
+        let open: f64 = tour
+            .windows(2)
+            .map(|w| self.eval(&w[0], &w[1], vmax, amax))
+            .sum();
         match (closed, tour.first(), tour.last()) {
-            (true, Some(first), Some(last)) if tour.len() > 1 => open + self.eval(last, first, vmax, amax),
+            (true, Some(first), Some(last)) if tour.len() > 1 => {
+                open + self.eval(last, first, vmax, amax)
+            }
             _ => open,
         }
     }
@@ -75,12 +106,19 @@ impl Metric {
 
 /// Euclidean norm of `q1 − q0`, rad.
 pub fn cspace_distance(q0: &Joints, q1: &Joints) -> f64 {
-    q0.iter().zip(q1).map(|(a, b)| (b - a) * (b - a)).sum::<f64>().sqrt()
+    q0.iter()
+        .zip(q1)
+        .map(|(a, b)| (b - a) * (b - a))
+        .sum::<f64>()
+        .sqrt()
 }
 
 /// `sqrt(Σ (w_i·(q1_i − q0_i))²)`.
 pub fn cspace_distance_weighted(q0: &Joints, q1: &Joints, weights: &Joints) -> f64 {
-    (0..6).map(|i| (weights[i] * (q1[i] - q0[i])).powi(2)).sum::<f64>().sqrt()
+    (0..6)
+        .map(|i| (weights[i] * (q1[i] - q0[i])).powi(2))
+        .sum::<f64>()
+        .sqrt()
 }
 
 /// Rest-to-rest time (s) of one joint moving `d` rad (sign ignored) with speed bound `v` and acceleration
@@ -96,7 +134,9 @@ pub fn ptp_joint_time(d: f64, v: f64, a: f64) -> f64 {
 
 /// PTP time (s) of the segment `q0 → q1`: the slowest joint's [`ptp_joint_time`].
 pub fn ptp_time(q0: &Joints, q1: &Joints, vmax: &Joints, amax: &Joints) -> f64 {
-    (0..6).map(|i| ptp_joint_time(q1[i] - q0[i], vmax[i], amax[i])).fold(0.0, f64::max)
+    (0..6)
+        .map(|i| ptp_joint_time(q1[i] - q0[i], vmax[i], amax[i]))
+        .fold(0.0, f64::max)
 }
 
 /// PTP time (s) with all joints on one shared trapezoid (see the module documentation).
@@ -122,15 +162,22 @@ mod tests {
 
     #[test]
     fn weights_are_validated() {
-        let e = Metric::WeightedCSpaceDistance([1.0, 1.0, -2.0, 1.0, 1.0, 1.0]).validate().unwrap_err();
-        assert_eq!(e.to_string(), "weights of item 2: -2: must be finite and non-negative");
+        let e = Metric::WeightedCSpaceDistance([1.0, 1.0, -2.0, 1.0, 1.0, 1.0])
+            .validate()
+            .unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            "weights of item 2: -2: must be finite and non-negative"
+        );
         assert!(Metric::PtpTime.validate().is_ok());
     }
 
     #[test]
     fn batch_length_mismatch_is_an_error() {
         let z = [0.0; 6];
-        let e = Metric::CSpaceDistance.eval_batch(&[z, z], &[z], &[1.0; 6], &[1.0; 6]).unwrap_err();
+        let e = Metric::CSpaceDistance
+            .eval_batch(&[z, z], &[z], &[1.0; 6], &[1.0; 6])
+            .unwrap_err();
         assert_eq!(e.to_string(), "q1: 1: must have as many rows as q0 (2)");
     }
 

@@ -57,8 +57,8 @@ pub use file::AngleUnit;
 pub use metrics::Metric;
 pub use presets::{preset, PRESET_NAMES};
 pub use robot::{
-    rotation_angle, FlangeFrame, IkSolution, OpwParameters, Robot, RobotSpec, IK_POSITION_TOLERANCE,
-    IK_ROTATION_TOLERANCE, LIMIT_TOLERANCE,
+    rotation_angle, FlangeFrame, IkSolution, OpwParameters, Robot, RobotSpec,
+    IK_POSITION_TOLERANCE, IK_ROTATION_TOLERANCE, LIMIT_TOLERANCE,
 };
 
 /// Six joint values (rad, or rad/s, rad/s² for bounds), axis 1 first.

@@ -36,7 +36,9 @@ impl OpwSolver {
             sign_corrections: *signs,
             dof: 6,
         };
-        OpwSolver { inner: OPWKinematics::new(parameters) }
+        OpwSolver {
+            inner: OPWKinematics::new(parameters),
+        }
     }
 
     /// Pose of `tool0` in the robot base frame; `None` when the joint values are not finite.
@@ -45,7 +47,10 @@ impl OpwSolver {
         if !q.iter().all(|x| x.is_finite()) {
             return None;
         }
-        self.inner.try_forward(q).ok().map(|pose| to_isometry(&pose))
+        self.inner
+            .try_forward(q)
+            .ok()
+            .map(|pose| to_isometry(&pose))
     }
 
     /// Every solution for a `tool0` pose in the robot base frame, each joint wrapped to (−π, π]; empty for
@@ -72,5 +77,9 @@ fn to_isometry(pose: &Pose) -> Isometry3<f64> {
 fn from_isometry(iso: &Isometry3<f64>) -> Option<Pose> {
     let t = iso.translation.vector;
     let q = iso.rotation.quaternion();
-    Pose::try_from_parts(DVec3::new(t.x, t.y, t.z), DQuat::from_xyzw(q.i, q.j, q.k, q.w)).ok()
+    Pose::try_from_parts(
+        DVec3::new(t.x, t.y, t.z),
+        DQuat::from_xyzw(q.i, q.j, q.k, q.w),
+    )
+    .ok()
 }

@@ -27,32 +27,63 @@ use super::{FlangeFrame, Joints, OpwParameters, Robot, RobotSpec};
 use crate::{Error, Result};
 
 /// Names accepted by [`preset`] (case, spaces, `-`, `_` and `/` are ignored when matching).
-pub const PRESET_NAMES: [&str; 5] = ["kr30l16", "kr6r700sixx", "kr10r1420", "kr150r3100-2", "irb2400"];
+pub const PRESET_NAMES: [&str; 5] = [
+    "kr30l16",
+    "kr6r700sixx",
+    "kr10r1420",
+    "kr150r3100-2",
+    "irb2400",
+];
 
 const KUKA_OFFSETS: Joints = [0.0, -FRAC_PI_2, 0.0, 0.0, 0.0, 0.0];
 const KUKA_SIGNS: [i8; 6] = [-1, 1, 1, -1, 1, -1];
 
 /// The built-in robot `name` (see [`PRESET_NAMES`]).
 pub fn preset(name: &str) -> Result<Robot> {
-    let key: String = name.chars().filter(|c| c.is_alphanumeric()).flat_map(char::to_lowercase).collect();
+    let key: String = name
+        .chars()
+        .filter(|c| c.is_alphanumeric())
+        .flat_map(char::to_lowercase)
+        .collect();
     let spec = match key.as_str() {
         "kr30l16" => kr30l16(),
         "kr6r700sixx" => kuka(
             "KUKA KR 6 R700 sixx",
             [0.025, -0.035, 0.0, 0.400, 0.315, 0.365, 0.080],
-            [(-170.0, 170.0), (-190.0, 45.0), (-120.0, 156.0), (-185.0, 185.0), (-120.0, 120.0), (-350.0, 350.0)],
+            [
+                (-170.0, 170.0),
+                (-190.0, 45.0),
+                (-120.0, 156.0),
+                (-185.0, 185.0),
+                (-120.0, 120.0),
+                (-350.0, 350.0),
+            ],
             [360.0, 300.0, 360.0, 381.0, 388.0, 615.0],
         ),
         "kr10r1420" => kuka(
             "KUKA KR 10 R1420",
             [0.150, -0.020, 0.0, 0.450, 0.610, 0.660, 0.080],
-            [(-170.0, 170.0), (-185.0, 65.0), (-137.0, 163.0), (-185.0, 185.0), (-120.0, 120.0), (-350.0, 350.0)],
+            [
+                (-170.0, 170.0),
+                (-185.0, 65.0),
+                (-137.0, 163.0),
+                (-185.0, 185.0),
+                (-120.0, 120.0),
+                (-350.0, 350.0),
+            ],
             [220.0, 210.0, 270.0, 381.0, 311.0, 492.0],
         ),
         "kr150r31002" => kuka(
             "KUKA KR 150 R3100-2",
             [0.330, -0.115, 0.0, 0.645, 1.350, 1.420, 0.215],
-            [(-185.0, 185.0), (-140.0, -5.0), (-120.0, 168.0), (-350.0, 350.0), (-125.0, 125.0), (-350.0, 350.0)],
+            [
+                (-185.0, 185.0),
+                (-140.0, -5.0),
+                (-120.0, 168.0),
+                (-350.0, 350.0),
+                (-125.0, 125.0),
+                (-350.0, 350.0),
+            ],
             [105.0, 107.0, 114.0, 190.0, 180.0, 260.0],
         ),
         "irb2400" | "irb240010" => spec_deg(
@@ -61,7 +92,14 @@ pub fn preset(name: &str) -> Result<Robot> {
             [0.0, 0.0, -FRAC_PI_2, 0.0, 0.0, 0.0],
             [1; 6],
             FlangeFrame::Ros,
-            [(-180.0, 180.0), (-100.0, 110.0), (-60.0, 65.0), (-200.0, 200.0), (-120.0, 120.0), (-400.0, 400.0)],
+            [
+                (-180.0, 180.0),
+                (-100.0, 110.0),
+                (-60.0, 65.0),
+                (-200.0, 200.0),
+                (-120.0, 120.0),
+                (-400.0, 400.0),
+            ],
             [150.0, 150.0, 150.0, 360.0, 360.0, 450.0],
         ),
         _ => {
@@ -69,7 +107,10 @@ pub fn preset(name: &str) -> Result<Robot> {
                 "robot",
                 None,
                 name,
-                format!("unknown preset; known: {}, or give a robot file (.yaml)", PRESET_NAMES.join(", ")),
+                format!(
+                    "unknown preset; known: {}, or give a robot file (.yaml)",
+                    PRESET_NAMES.join(", ")
+                ),
             ))
         }
     };
@@ -82,12 +123,34 @@ fn kr30l16() -> RobotSpec {
     let deg = |d: f64| d.to_radians();
     RobotSpec {
         name: "KUKA KR 30 L16".into(),
-        opw: OpwParameters { a1: 0.350, a2: -0.145, b: 0.0, c1: 0.815, c2: 1.200, c3: 1.545, c4: 0.158 },
+        opw: OpwParameters {
+            a1: 0.350,
+            a2: -0.145,
+            b: 0.0,
+            c1: 0.815,
+            c2: 1.200,
+            c3: 1.545,
+            c4: 0.158,
+        },
         offsets: KUKA_OFFSETS,
         sign_corrections: KUKA_SIGNS,
         flange: FlangeFrame::Kuka,
-        min: [deg(-185.0), deg(-135.0), deg(-120.0), deg(-350.0), deg(-130.0), deg(-350.0)],
-        max: [deg(185.0), deg(35.0), deg(158.0), deg(350.0), deg(130.0), deg(350.0)],
+        min: [
+            deg(-185.0),
+            deg(-135.0),
+            deg(-120.0),
+            deg(-350.0),
+            deg(-130.0),
+            deg(-350.0),
+        ],
+        max: [
+            deg(185.0),
+            deg(35.0),
+            deg(158.0),
+            deg(350.0),
+            deg(130.0),
+            deg(350.0),
+        ],
         max_velocity: [1.74, 1.39, 1.39, 4.01, 2.87, 4.34],
         max_acceleration: [4.36, 4.36, 4.36, 8.72, 8.72, 17.45],
         base: Isometry3::identity(),
@@ -96,7 +159,15 @@ fn kr30l16() -> RobotSpec {
 }
 
 fn kuka(name: &str, opw: [f64; 7], limits_deg: [(f64, f64); 6], velocity_deg: Joints) -> RobotSpec {
-    spec_deg(name, opw, KUKA_OFFSETS, KUKA_SIGNS, FlangeFrame::Kuka, limits_deg, velocity_deg)
+    spec_deg(
+        name,
+        opw,
+        KUKA_OFFSETS,
+        KUKA_SIGNS,
+        FlangeFrame::Kuka,
+        limits_deg,
+        velocity_deg,
+    )
 }
 
 fn spec_deg(
@@ -112,7 +183,15 @@ fn spec_deg(
     let max_velocity = velocity_deg.map(f64::to_radians);
     RobotSpec {
         name: name.into(),
-        opw: OpwParameters { a1, a2, b, c1, c2, c3, c4 },
+        opw: OpwParameters {
+            a1,
+            a2,
+            b,
+            c1,
+            c2,
+            c3,
+            c4,
+        },
         offsets,
         sign_corrections,
         flange,
@@ -135,21 +214,33 @@ mod tests {
             assert!(preset(name).is_ok(), "{name}");
         }
         assert_eq!(preset("KR 30 L16").unwrap().name(), "KUKA KR 30 L16");
-        assert_eq!(preset("KR150_R3100-2").unwrap().name(), "KUKA KR 150 R3100-2");
+        assert_eq!(
+            preset("KR150_R3100-2").unwrap().name(),
+            "KUKA KR 150 R3100-2"
+        );
     }
 
     #[test]
     fn unknown_preset_lists_the_known_ones() {
         let e = preset("kr1000").unwrap_err().to_string();
-        assert!(e.starts_with("robot: kr1000: unknown preset; known: kr30l16, "), "{e}");
+        assert!(
+            e.starts_with("robot: kr1000: unknown preset; known: kr30l16, "),
+            "{e}"
+        );
     }
 
     #[test]
     fn kr30l16_has_the_issue_parameters() {
         let r = preset("kr30l16").unwrap();
         let s = r.spec();
-        assert_eq!((s.opw.a1, s.opw.a2, s.opw.c3, s.opw.c4), (0.350, -0.145, 1.545, 0.158));
+        assert_eq!(
+            (s.opw.a1, s.opw.a2, s.opw.c3, s.opw.c4),
+            (0.350, -0.145, 1.545, 0.158)
+        );
         assert_eq!(s.max_acceleration[5], 17.45);
-        assert!((s.min[1].to_degrees() + 135.0).abs() < 1e-12 && (s.max[2].to_degrees() - 158.0).abs() < 1e-12);
+        assert!(
+            (s.min[1].to_degrees() + 135.0).abs() < 1e-12
+                && (s.max[2].to_degrees() - 158.0).abs() < 1e-12
+        );
     }
 }

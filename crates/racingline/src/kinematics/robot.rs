@@ -134,17 +134,25 @@ impl Robot {
 
     /// The same robot with another tool (TCP in the flange frame).
     pub fn with_tool(&self, tool: Isometry3<f64>) -> Result<Robot> {
-        Robot::new(RobotSpec { tool, ..self.spec.clone() })
+        Robot::new(RobotSpec {
+            tool,
+            ..self.spec.clone()
+        })
     }
 
     /// The same robot on another base (base frame in the world frame).
     pub fn with_base(&self, base: Isometry3<f64>) -> Result<Robot> {
-        Robot::new(RobotSpec { base, ..self.spec.clone() })
+        Robot::new(RobotSpec {
+            base,
+            ..self.spec.clone()
+        })
     }
 
     /// Whether every joint is within its limits (inclusive, up to [`LIMIT_TOLERANCE`]).
     pub fn within_limits(&self, q: &Joints) -> bool {
-        (0..6).all(|i| q[i] >= self.spec.min[i] - LIMIT_TOLERANCE && q[i] <= self.spec.max[i] + LIMIT_TOLERANCE)
+        (0..6).all(|i| {
+            q[i] >= self.spec.min[i] - LIMIT_TOLERANCE && q[i] <= self.spec.max[i] + LIMIT_TOLERANCE
+        })
     }
 
     /// Flange pose in the world frame. Joint limits are not checked; non-finite joints give a NaN pose.
@@ -172,8 +180,9 @@ impl Robot {
     /// (checked in the tests against the solver's FK).
     pub fn link_points(&self, q: &Joints) -> [Point3<f64>; 8] {
         let g = &self.spec.opw;
-        let th: [f64; 6] =
-            std::array::from_fn(|i| q[i] * f64::from(self.spec.sign_corrections[i]) - self.spec.offsets[i]);
+        let th: [f64; 6] = std::array::from_fn(|i| {
+            q[i] * f64::from(self.spec.sign_corrections[i]) - self.spec.offsets[i]
+        });
         let (s1, c1) = th[0].sin_cos();
         let (s2, c2) = th[1].sin_cos();
         let (sx, cx) = (th[1] + th[2]).sin_cos();
@@ -219,7 +228,9 @@ impl Robot {
         let mut out = Vec::with_capacity(16);
         for q in self.solver.inverse(tool0) {
             // The crate accepts solutions up to 1e-6 of the robot size; keep only exact ones.
-            let Some(check) = self.solver.forward(&q) else { continue };
+            let Some(check) = self.solver.forward(&q) else {
+                continue;
+            };
             if (check.translation.vector - tool0.translation.vector).norm() > IK_POSITION_TOLERANCE
                 || rotation_angle(&check.rotation, &tool0.rotation) > IK_ROTATION_TOLERANCE
             {
@@ -228,7 +239,11 @@ impl Robot {
             let branch = self.branch(&q);
             self.push_turn_variants(q, branch, &mut out);
         }
-        out.sort_by(|a, b| a.branch.cmp(&b.branch).then_with(|| a.q.partial_cmp(&b.q).unwrap()));
+        out.sort_by(|a, b| {
+            a.branch
+                .cmp(&b.branch)
+                .then_with(|| a.q.partial_cmp(&b.q).unwrap())
+        });
         out
     }
 
@@ -236,7 +251,10 @@ impl Robot {
     fn push_turn_variants(&self, q: Joints, branch: Branch, out: &mut Vec<IkSolution>) {
         let mut choices: [([f64; 5], usize); 6] = [([0.0; 5], 0); 6];
         for i in 0..6 {
-            let (lo, hi) = (self.spec.min[i] - LIMIT_TOLERANCE, self.spec.max[i] + LIMIT_TOLERANCE);
+            let (lo, hi) = (
+                self.spec.min[i] - LIMIT_TOLERANCE,
+                self.spec.max[i] + LIMIT_TOLERANCE,
+            );
             let k_lo = ((lo - q[i]) / TAU).ceil() as i64;
             let k_hi = ((hi - q[i]) / TAU).floor() as i64;
             for k in k_lo..=k_hi {
@@ -252,7 +270,10 @@ impl Robot {
         }
         let mut idx = [0usize; 6];
         loop {
-            out.push(IkSolution { q: std::array::from_fn(|i| choices[i].0[idx[i]]), branch });
+            out.push(IkSolution {
+                q: std::array::from_fn(|i| choices[i].0[idx[i]]),
+                branch,
+            });
             let mut i = 0;
             loop {
                 idx[i] += 1;
@@ -304,37 +325,82 @@ pub fn rotation_angle(a: &UnitQuaternion<f64>, b: &UnitQuaternion<f64>) -> f64 {
 
 fn nan_isometry() -> Isometry3<f64> {
     let n = f64::NAN;
-    Isometry3::from_parts(Translation3::new(n, n, n), UnitQuaternion::new_unchecked(Quaternion::new(n, n, n, n)))
+    Isometry3::from_parts(
+        Translation3::new(n, n, n),
+        UnitQuaternion::new_unchecked(Quaternion::new(n, n, n, n)),
+    )
 }
 
 fn isometry_is_finite(iso: &Isometry3<f64>) -> bool {
-    iso.translation.vector.iter().chain(iso.rotation.coords.iter()).all(|x| x.is_finite())
+    iso.translation
+        .vector
+        .iter()
+        .chain(iso.rotation.coords.iter())
+        .all(|x| x.is_finite())
 }
 
 fn validate(s: &RobotSpec) -> Result<()> {
     let o = &s.opw;
-    for (field, v) in [("a1", o.a1), ("a2", o.a2), ("b", o.b), ("c1", o.c1), ("c2", o.c2), ("c3", o.c3), ("c4", o.c4)] {
+    for (field, v) in [
+        ("a1", o.a1),
+        ("a2", o.a2),
+        ("b", o.b),
+        ("c1", o.c1),
+        ("c2", o.c2),
+        ("c3", o.c3),
+        ("c4", o.c4),
+    ] {
         if !v.is_finite() {
-            return Err(Error::invalid(format!("opw.{field}"), None, v, "must be a finite length in m"));
+            return Err(Error::invalid(
+                format!("opw.{field}"),
+                None,
+                v,
+                "must be a finite length in m",
+            ));
         }
     }
     if o.c2 <= 0.0 {
-        return Err(Error::invalid("opw.c2", None, o.c2, "the lower-arm length must be positive"));
+        return Err(Error::invalid(
+            "opw.c2",
+            None,
+            o.c2,
+            "the lower-arm length must be positive",
+        ));
     }
     if o.a2 == 0.0 && o.c3 == 0.0 {
-        return Err(Error::invalid("opw.c3", None, o.c3, "a2 and c3 must not both be zero"));
+        return Err(Error::invalid(
+            "opw.c3",
+            None,
+            o.c3,
+            "a2 and c3 must not both be zero",
+        ));
     }
     for i in 0..6 {
         let off = s.offsets[i];
         if !(off.is_finite() && off.abs() <= TAU) {
-            return Err(Error::invalid("offsets", Some(i), off, "must be finite and within ±2π rad"));
+            return Err(Error::invalid(
+                "offsets",
+                Some(i),
+                off,
+                "must be finite and within ±2π rad",
+            ));
         }
         if s.sign_corrections[i].abs() != 1 {
-            return Err(Error::invalid("sign_corrections", Some(i), s.sign_corrections[i], "must be -1 or 1"));
+            return Err(Error::invalid(
+                "sign_corrections",
+                Some(i),
+                s.sign_corrections[i],
+                "must be -1 or 1",
+            ));
         }
         let (lo, hi) = (s.min[i], s.max[i]);
         if !(lo.is_finite() && hi.is_finite()) {
-            return Err(Error::invalid("joint_limits", Some(i), format!("[{lo}, {hi}]"), "limits must be finite"));
+            return Err(Error::invalid(
+                "joint_limits",
+                Some(i),
+                format!("[{lo}, {hi}]"),
+                "limits must be finite",
+            ));
         }
         if lo > hi {
             return Err(Error::invalid(
@@ -345,11 +411,24 @@ fn validate(s: &RobotSpec) -> Result<()> {
             ));
         }
         if hi - lo > 4.0 * TAU {
-            return Err(Error::invalid("joint_limits", Some(i), format!("[{lo}, {hi}]"), "range must not exceed 8π"));
+            return Err(Error::invalid(
+                "joint_limits",
+                Some(i),
+                format!("[{lo}, {hi}]"),
+                "range must not exceed 8π",
+            ));
         }
-        for (field, v) in [("max_velocity", s.max_velocity[i]), ("max_acceleration", s.max_acceleration[i])] {
+        for (field, v) in [
+            ("max_velocity", s.max_velocity[i]),
+            ("max_acceleration", s.max_acceleration[i]),
+        ] {
             if !(v.is_finite() && v > 0.0) {
-                return Err(Error::invalid(field, Some(i), v, "must be positive and finite"));
+                return Err(Error::invalid(
+                    field,
+                    Some(i),
+                    v,
+                    "must be positive and finite",
+                ));
             }
         }
     }

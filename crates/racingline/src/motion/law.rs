@@ -74,12 +74,27 @@ impl MotionLaw {
             }
         }
         if accel + decel > 1.0 + 1e-12 {
-            return Err(Error::invalid("law.accel + law.decel", None, accel + decel, "must not exceed 1"));
+            return Err(Error::invalid(
+                "law.accel + law.decel",
+                None,
+                accel + decel,
+                "must not exceed 1",
+            ));
         }
         if !(blend.is_finite() && blend > 0.0 && blend <= 1.0) {
-            return Err(Error::invalid("law.blend", None, blend, "must be in (0, 1]"));
+            return Err(Error::invalid(
+                "law.blend",
+                None,
+                blend,
+                "must be in (0, 1]",
+            ));
         }
-        Ok(MotionLaw::Trapezoidal { duration, accel, decel, blend })
+        Ok(MotionLaw::Trapezoidal {
+            duration,
+            accel,
+            decel,
+            blend,
+        })
     }
 
     /// The minimum-jerk quintic (validated).
@@ -101,7 +116,12 @@ impl MotionLaw {
             ));
         }
         if t.len() < 4 {
-            return Err(Error::invalid("law.samples", None, t.len(), "at least 4 samples are needed"));
+            return Err(Error::invalid(
+                "law.samples",
+                None,
+                t.len(),
+                "at least 4 samples are needed",
+            ));
         }
         if t[0] != 0.0 || s[0] != 0.0 {
             return Err(Error::invalid(
@@ -113,11 +133,21 @@ impl MotionLaw {
         }
         let n = t.len();
         if (s[n - 1] - 1.0).abs() > 1e-12 {
-            return Err(Error::invalid("law.samples", Some(n - 1), s[n - 1], "a law ends with s = 1"));
+            return Err(Error::invalid(
+                "law.samples",
+                Some(n - 1),
+                s[n - 1],
+                "a law ends with s = 1",
+            ));
         }
         for i in 1..n {
             if t[i].is_nan() || t[i] <= t[i - 1] || !t[i].is_finite() {
-                return Err(Error::invalid("law.t", Some(i), t[i], "sample times must increase strictly"));
+                return Err(Error::invalid(
+                    "law.t",
+                    Some(i),
+                    t[i],
+                    "sample times must increase strictly",
+                ));
             }
             if s[i].is_nan() || s[i] <= s[i - 1] || !s[i].is_finite() {
                 return Err(Error::invalid(
@@ -129,7 +159,11 @@ impl MotionLaw {
             }
         }
         let y: Vec<[f64; 1]> = s.iter().map(|&v| [v]).collect();
-        let b = if rest { Boundary::Clamped([0.0], [0.0]) } else { Boundary::NotAKnot };
+        let b = if rest {
+            Boundary::Clamped([0.0], [0.0])
+        } else {
+            Boundary::NotAKnot
+        };
         let spline = CubicSpline::new(t, &y, b)?;
         let (slope, at) = spline.min_slope(0);
         if slope < -1e-12 {
@@ -165,16 +199,31 @@ impl MotionLaw {
     pub fn eval(&self, t: f64) -> LawPoint {
         let t = t.clamp(0.0, self.duration());
         match *self {
-            MotionLaw::Trapezoidal { duration, accel, decel, blend } => {
+            MotionLaw::Trapezoidal {
+                duration,
+                accel,
+                decel,
+                blend,
+            } => {
                 let (ta, td) = (accel * duration, decel * duration);
                 let v = 1.0 / (duration - 0.5 * (ta + td));
                 if t <= ta {
                     ramp(t, ta, blend, v)
                 } else if t >= duration - td {
                     let r = ramp(duration - t, td, blend, v);
-                    LawPoint { s: 1.0 - r.s, v: r.v, a: -r.a, j: r.j }
+                    LawPoint {
+                        s: 1.0 - r.s,
+                        v: r.v,
+                        a: -r.a,
+                        j: r.j,
+                    }
                 } else {
-                    LawPoint { s: 0.5 * ta * v + (t - ta) * v, v, a: 0.0, j: 0.0 }
+                    LawPoint {
+                        s: 0.5 * ta * v + (t - ta) * v,
+                        v,
+                        a: 0.0,
+                        j: 0.0,
+                    }
                 }
             }
             MotionLaw::MinJerk { duration } => {
@@ -189,7 +238,12 @@ impl MotionLaw {
             }
             MotionLaw::Sampled { ref spline } => {
                 let d = spline.eval(t);
-                LawPoint { s: d.y[0], v: d.d1[0], a: d.d2[0], j: d.d3[0] }
+                LawPoint {
+                    s: d.y[0],
+                    v: d.d1[0],
+                    a: d.d2[0],
+                    j: d.d3[0],
+                }
             }
         }
     }
@@ -207,7 +261,12 @@ fn check_duration(duration: f64) -> Result<()> {
     if duration.is_finite() && duration > 0.0 {
         Ok(())
     } else {
-        Err(Error::invalid("law.duration", None, duration, "must be a positive number of seconds"))
+        Err(Error::invalid(
+            "law.duration",
+            None,
+            duration,
+            "must be a positive number of seconds",
+        ))
     }
 }
 
@@ -232,11 +291,21 @@ fn ramp(t: f64, ta: f64, blend: f64, v: f64) -> LawPoint {
     } else if t <= ta - tb {
         let e = edge(tb);
         let d = t - tb;
-        LawPoint { s: e.s + e.v * d + 0.5 * amax * d * d, v: e.v + amax * d, a: amax, j: 0.0 }
+        LawPoint {
+            s: e.s + e.v * d + 0.5 * amax * d * d,
+            v: e.v + amax * d,
+            a: amax,
+            j: 0.0,
+        }
     } else {
         // Mirror of the rising edge: v(t) = V − v_edge(ta − t); s(t) = V ta / 2 − V (ta − t) + s_edge(ta − t).
         let e = edge(ta - t);
-        LawPoint { s: 0.5 * v * ta - v * (ta - t) + e.s, v: v - e.v, a: e.a, j: -e.j }
+        LawPoint {
+            s: 0.5 * v * ta - v * (ta - t) + e.s,
+            v: v - e.v,
+            a: e.a,
+            j: -e.j,
+        }
     }
 }
 
@@ -250,7 +319,8 @@ mod tests {
             MotionLaw::trapezoidal(2.0, 0.5, 0.5, 1.0).unwrap(),
             MotionLaw::trapezoidal(3.0, 0.1, 0.1, 0.05).unwrap(),
             MotionLaw::min_jerk(1.5).unwrap(),
-            MotionLaw::sampled(&[0.0, 0.5, 1.0, 1.5, 2.0], &[0.0, 0.1, 0.5, 0.9, 1.0], true).unwrap(),
+            MotionLaw::sampled(&[0.0, 0.5, 1.0, 1.5, 2.0], &[0.0, 0.1, 0.5, 0.9, 1.0], true)
+                .unwrap(),
         ]
     }
 
@@ -279,8 +349,16 @@ mod tests {
             for i in 1..200 {
                 let t = dur * (i as f64 + 0.37) / 200.0;
                 let (m, p, c) = (law.eval(t - h), law.eval(t + h), law.eval(t));
-                assert!(((p.s - m.s) / (2.0 * h) - c.v).abs() < 1e-6, "{} v at {t}", law.name());
-                assert!(((p.v - m.v) / (2.0 * h) - c.a).abs() < 1e-5, "{} a at {t}", law.name());
+                assert!(
+                    ((p.s - m.s) / (2.0 * h) - c.v).abs() < 1e-6,
+                    "{} v at {t}",
+                    law.name()
+                );
+                assert!(
+                    ((p.v - m.v) / (2.0 * h) - c.a).abs() < 1e-5,
+                    "{} a at {t}",
+                    law.name()
+                );
                 if !matches!(law, MotionLaw::Sampled { .. }) {
                     assert!(
                         ((p.a - m.a) / (2.0 * h) - c.j).abs() < 1e-3 * (1.0 + c.j.abs()),
@@ -289,7 +367,11 @@ mod tests {
                     );
                 }
                 // C²: no jumps of the acceleration across a tiny step.
-                assert!((p.a - m.a).abs() < 1e-2 * (1.0 + c.a.abs()), "{} a jumps at {t}", law.name());
+                assert!(
+                    (p.a - m.a).abs() < 1e-2 * (1.0 + c.a.abs()),
+                    "{} a jumps at {t}",
+                    law.name()
+                );
             }
         }
     }
@@ -307,7 +389,10 @@ mod tests {
         let amax = cruise / (2.0 - 0.5);
         assert!((law.eval(1.0).a - amax).abs() < 1e-12);
         let q = MotionLaw::min_jerk(2.0).unwrap();
-        assert!((q.eval(1.0).s - 0.5).abs() < 1e-15 && (q.eval(1.0).v - 15.0 / 16.0 * 2.0 / 2.0).abs() < 1e-12);
+        assert!(
+            (q.eval(1.0).s - 0.5).abs() < 1e-15
+                && (q.eval(1.0).v - 15.0 / 16.0 * 2.0 / 2.0).abs() < 1e-12
+        );
     }
 
     #[test]
@@ -321,12 +406,26 @@ mod tests {
             e(MotionLaw::trapezoidal(1.0, 0.7, 0.6, 1.0)),
             "law.accel + law.decel: 1.2999999999999998: must not exceed 1"
         );
-        assert_eq!(e(MotionLaw::trapezoidal(1.0, 0.2, 0.2, 0.0)), "law.blend: 0: must be in (0, 1]");
         assert_eq!(
-            e(MotionLaw::sampled(&[0.0, 1.0, 2.0, 3.0], &[0.0, 0.6, 0.5, 1.0], true)),
+            e(MotionLaw::trapezoidal(1.0, 0.2, 0.2, 0.0)),
+            "law.blend: 0: must be in (0, 1]"
+        );
+        assert_eq!(
+            e(MotionLaw::sampled(
+                &[0.0, 1.0, 2.0, 3.0],
+                &[0.0, 0.6, 0.5, 1.0],
+                true
+            )),
             "law.s of item 2: 0.5 at t = 2 s after 0.6: a motion law must increase strictly"
         );
-        let r = e(MotionLaw::sampled(&[0.0, 1.0, 1.1, 2.0, 3.0], &[0.0, 0.01, 0.9, 0.95, 1.0], true));
-        assert!(r.contains("the C² interpolation of the samples decreases there"), "{r}");
+        let r = e(MotionLaw::sampled(
+            &[0.0, 1.0, 1.1, 2.0, 3.0],
+            &[0.0, 0.01, 0.9, 0.95, 1.0],
+            true,
+        ));
+        assert!(
+            r.contains("the C² interpolation of the samples decreases there"),
+            "{r}"
+        );
     }
 }

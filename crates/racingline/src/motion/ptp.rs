@@ -25,12 +25,24 @@ impl Trapezoid {
     fn new(d: f64, a: f64, t: f64) -> Self {
         let dist = d.abs();
         if dist == 0.0 {
-            return Trapezoid { d, a: 0.0, v: 0.0, ta: 0.0, t };
+            return Trapezoid {
+                d,
+                a: 0.0,
+                v: 0.0,
+                ta: 0.0,
+                t,
+            };
         }
         // T ≥ 2√(d/a) for the rounded-up duration, so the root is real; guard roundoff.
         let disc = (a * a * t * t - 4.0 * a * dist).max(0.0);
         let v = 0.5 * (a * t - disc.sqrt());
-        Trapezoid { d, a, v, ta: v / a, t }
+        Trapezoid {
+            d,
+            a,
+            v,
+            ta: v / a,
+            t,
+        }
     }
 
     /// (position from 0, velocity, acceleration) at `t`, signed like `d`.
@@ -66,8 +78,12 @@ pub fn ptp_trajectory(robot: &Robot, q0: &Joints, q1: &Joints, dt: f64) -> Cspac
     let t_total = ptp_duration(robot, q0, q1, dt);
     let n = (t_total / dt).round() as usize;
     let amax = robot.spec().max_acceleration;
-    let profiles: [Trapezoid; 6] = std::array::from_fn(|i| Trapezoid::new(q1[i] - q0[i], amax[i], t_total));
-    let mut tr = CspaceTrajectory { dt, ..Default::default() };
+    let profiles: [Trapezoid; 6] =
+        std::array::from_fn(|i| Trapezoid::new(q1[i] - q0[i], amax[i], t_total));
+    let mut tr = CspaceTrajectory {
+        dt,
+        ..Default::default()
+    };
     for k in 1..=n {
         let t = k as f64 * dt;
         let mut q = [0.0; 6];
@@ -105,13 +121,19 @@ mod tests {
         let tr = ptp_trajectory(&robot, &q0, &q1, dt);
         let t_law = robot.ptp_time(&q0, &q1);
         let t = tr.len() as f64 * dt;
-        assert!(t >= t_law - 1e-12 && t < t_law + dt + 1e-12, "{t} vs {t_law}");
+        assert!(
+            t >= t_law - 1e-12 && t < t_law + dt + 1e-12,
+            "{t} vs {t_law}"
+        );
         assert_eq!(tr.q[tr.len() - 1], q1);
         let s = robot.spec();
         let mut prev = q0;
         for k in 0..tr.len() {
             for i in 0..6 {
-                assert!(tr.qd[k][i].abs() <= s.max_velocity[i] * (1.0 + 1e-9), "velocity of joint {i}");
+                assert!(
+                    tr.qd[k][i].abs() <= s.max_velocity[i] * (1.0 + 1e-9),
+                    "velocity of joint {i}"
+                );
                 assert!(tr.qdd[k][i].abs() <= s.max_acceleration[i] * (1.0 + 1e-9));
                 // Positions advance consistently with the velocities (trapezoid rule within a sample).
                 let step = tr.q[k][i] - prev[i];
@@ -123,7 +145,11 @@ mod tests {
         let k = tr.len() / 2;
         for i in 0..6 {
             let fd = (tr.q[k + 1][i] - tr.q[k - 1][i]) / (2.0 * dt);
-            assert!((fd - tr.qd[k][i]).abs() < 1e-6 + 0.01 * tr.qd[k][i].abs(), "joint {i}: {fd} vs {}", tr.qd[k][i]);
+            assert!(
+                (fd - tr.qd[k][i]).abs() < 1e-6 + 0.01 * tr.qd[k][i].abs(),
+                "joint {i}: {fd} vs {}",
+                tr.qd[k][i]
+            );
         }
     }
 

@@ -65,11 +65,25 @@ impl<const D: usize> CubicSpline<D> {
     pub fn refit(&mut self, x: &[f64], y: &[[f64; D]], boundary: Boundary<D>) -> Result<()> {
         let n = x.len();
         if y.len() != n {
-            return Err(Error::invalid("spline values", None, y.len(), format!("expected {n} values, one per knot")));
+            return Err(Error::invalid(
+                "spline values",
+                None,
+                y.len(),
+                format!("expected {n} values, one per knot"),
+            ));
         }
-        let min = if matches!(boundary, Boundary::NotAKnot) { 4 } else { 2 };
+        let min = if matches!(boundary, Boundary::NotAKnot) {
+            4
+        } else {
+            2
+        };
         if n < min {
-            return Err(Error::invalid("spline knots", None, n, format!("at least {min} knots are needed")));
+            return Err(Error::invalid(
+                "spline knots",
+                None,
+                n,
+                format!("at least {min} knots are needed"),
+            ));
         }
         for i in 0..n {
             if !x[i].is_finite() || (i > 0 && x[i] <= x[i - 1]) {
@@ -82,7 +96,8 @@ impl<const D: usize> CubicSpline<D> {
             }
         }
         let h0 = x[1] - x[0];
-        self.uniform = (1..n).all(|i| ((x[i] - x[i - 1]) - h0).abs() <= 1e-12 * h0.max(x[n - 1].abs()));
+        self.uniform =
+            (1..n).all(|i| ((x[i] - x[i - 1]) - h0).abs() <= 1e-12 * h0.max(x[n - 1].abs()));
         self.x.clear();
         self.x.extend_from_slice(x);
         self.solve(y, boundary);
@@ -296,9 +311,17 @@ mod tests {
 
     #[test]
     fn bad_knots_are_reported() {
-        let e = CubicSpline::<1>::new(&[0.0, 1.0, 1.0, 2.0], &[[0.0]; 4], Boundary::NotAKnot).unwrap_err();
-        assert_eq!(e.to_string(), "spline knots of item 2: 1: knots must be finite and strictly increasing");
-        let e = CubicSpline::<1>::new(&[0.0, 1.0, 2.0], &[[0.0]; 3], Boundary::NotAKnot).unwrap_err();
-        assert_eq!(e.to_string(), "spline knots: 3: at least 4 knots are needed");
+        let e = CubicSpline::<1>::new(&[0.0, 1.0, 1.0, 2.0], &[[0.0]; 4], Boundary::NotAKnot)
+            .unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            "spline knots of item 2: 1: knots must be finite and strictly increasing"
+        );
+        let e =
+            CubicSpline::<1>::new(&[0.0, 1.0, 2.0], &[[0.0]; 3], Boundary::NotAKnot).unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            "spline knots: 3: at least 4 knots are needed"
+        );
     }
 }

@@ -132,8 +132,15 @@ impl LimitCheck {
             if j > self.max_jerk || j.is_nan() {
                 self.max_jerk = if j.is_nan() { f64::INFINITY } else { j };
             }
-            if q[i] < self.min[i] - LIMIT_TOLERANCE || q[i] > self.max[i] + LIMIT_TOLERANCE || q[i].is_nan() {
-                let limit = if q[i] < self.min[i] { self.min[i] } else { self.max[i] };
+            if q[i] < self.min[i] - LIMIT_TOLERANCE
+                || q[i] > self.max[i] + LIMIT_TOLERANCE
+                || q[i].is_nan()
+            {
+                let limit = if q[i] < self.min[i] {
+                    self.min[i]
+                } else {
+                    self.max[i]
+                };
                 self.note(Violation {
                     kind: LimitKind::Position,
                     joint: i,
@@ -193,13 +200,22 @@ impl CspaceTrajectory {
     }
     /// Equation 7.1: the maximum over joints and samples of |jerk|, rad/s³.
     pub fn max_jerk(&self) -> f64 {
-        self.qddd.iter().flat_map(|r| r.iter()).fold(0.0, |m, j| if j.abs() > m { j.abs() } else { m })
+        self.qddd
+            .iter()
+            .flat_map(|r| r.iter())
+            .fold(0.0, |m, j| if j.abs() > m { j.abs() } else { m })
     }
     /// The worst violation of the position, velocity and acceleration limits of `robot`, if any.
     pub fn check_limits(&self, robot: &Robot) -> Option<Violation> {
         let mut c = LimitCheck::new(robot);
         for i in 0..self.len() {
-            c.push(i as f64 * self.dt, &self.q[i], &self.qd[i], &self.qdd[i], &self.qddd[i]);
+            c.push(
+                i as f64 * self.dt,
+                &self.q[i],
+                &self.qd[i],
+                &self.qdd[i],
+                &self.qddd[i],
+            );
         }
         c.violation
     }

@@ -36,7 +36,10 @@ pub fn layered_configurations(
                     let mut node = e.clone();
                     node.q = Some(sol.q);
                     node.q_exit = Some(x);
-                    if !layer.iter().any(|o: &EntryPoint| o.q == node.q && o.dir == node.dir) {
+                    if !layer
+                        .iter()
+                        .any(|o: &EntryPoint| o.q == node.q && o.dir == node.dir)
+                    {
                         layer.push(node);
                     }
                 }
@@ -77,14 +80,20 @@ pub fn layered_configurations(
 fn cheapest_cycle(p: &Problem<'_>, layers: &[Vec<EntryPoint>]) -> Option<(Vec<usize>, f64)> {
     let n = layers.len();
     if n == 1 {
-        let (j, c) = layers[0].iter().enumerate().map(|(j, e)| (j, p.edge(e, e))).min_by(|a, b| a.1.total_cmp(&b.1))?;
+        let (j, c) = layers[0]
+            .iter()
+            .enumerate()
+            .map(|(j, e)| (j, p.edge(e, e)))
+            .min_by(|a, b| a.1.total_cmp(&b.1))?;
         return Some((vec![j], c));
     }
     // Edge costs between consecutive layers, computed once.
     let w: Vec<Vec<Vec<f64>>> = (0..n)
         .map(|i| {
             let (a, b) = (&layers[i], &layers[(i + 1) % n]);
-            a.iter().map(|x| b.iter().map(|y| p.edge(x, y)).collect()).collect()
+            a.iter()
+                .map(|x| b.iter().map(|y| p.edge(x, y)).collect())
+                .collect()
         })
         .collect();
     let mut best: Option<(Vec<usize>, f64)> = None;
@@ -113,8 +122,11 @@ fn cheapest_cycle(p: &Problem<'_>, layers: &[Vec<EntryPoint>]) -> Option<(Vec<us
             dist = nd;
         }
         // Close the cycle back to s.
-        let (end, total) =
-            dist.iter().enumerate().map(|(j, d)| (j, d + w[n - 1][j][s])).min_by(|a, b| a.1.total_cmp(&b.1))?;
+        let (end, total) = dist
+            .iter()
+            .enumerate()
+            .map(|(j, d)| (j, d + w[n - 1][j][s]))
+            .min_by(|a, b| a.1.total_cmp(&b.1))?;
         if total.is_finite() && best.as_ref().map_or(true, |b| total < b.1) {
             let mut picks = vec![0usize; n];
             picks[n - 1] = end;

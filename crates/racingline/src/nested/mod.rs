@@ -35,7 +35,9 @@ pub mod layered;
 pub mod stages;
 
 use crate::kinematics::{Joints, Metric};
-use crate::task::{apply_winding, track_exit, winding, Cell, Dir, EntryPoint, Task, TaskKind, TrackSettings};
+use crate::task::{
+    apply_winding, track_exit, winding, Cell, Dir, EntryPoint, Task, TaskKind, TrackSettings,
+};
 use std::collections::HashMap;
 use std::sync::atomic::AtomicBool;
 
@@ -223,7 +225,13 @@ impl<'a> Problem<'a> {
                 }
             }
         }
-        Problem { cell, tasks, settings, filter: None, windings }
+        Problem {
+            cell,
+            tasks,
+            settings,
+            filter: None,
+            windings,
+        }
     }
     /// The metric between two configurations.
     #[inline]
@@ -244,7 +252,12 @@ impl<'a> Problem<'a> {
     }
     /// The inner-loop exit configuration of `ep` entered in `q`: `q + 2π·w` for contours (within the
     /// limits), `q` for points, tracked for segments.
-    pub fn exit_of(&self, ep: &EntryPoint, q: &Joints, counts: &mut NestedCounts) -> Option<Joints> {
+    pub fn exit_of(
+        &self,
+        ep: &EntryPoint,
+        q: &Joints,
+        counts: &mut NestedCounts,
+    ) -> Option<Joints> {
         let task = &self.tasks[ep.task];
         match task.kind {
             TaskKind::Point { .. } => Some(*q),
@@ -264,7 +277,9 @@ impl<'a> Problem<'a> {
     /// against entries whose processing crosses a wrist singularity or leaves the limits (a strongly tilted
     /// tool turning about the normal), run on each move of the pattern search. Full tracking still decides.
     pub fn plausible(&self, ep: &EntryPoint, counts: &mut NestedCounts) -> bool {
-        let (Some(q), Some(x)) = (ep.q, ep.q_exit) else { return false };
+        let (Some(q), Some(x)) = (ep.q, ep.q_exit) else {
+            return false;
+        };
         let task = &self.tasks[ep.task];
         if !matches!(task.kind, TaskKind::Contour(_)) {
             return true;
@@ -299,7 +314,9 @@ impl<'a> Problem<'a> {
         if self.settings.coarse_verify {
             return self.plausible(ep, counts);
         }
-        let (Some(q), Some(x)) = (ep.q, ep.q_exit) else { return false };
+        let (Some(q), Some(x)) = (ep.q, ep.q_exit) else {
+            return false;
+        };
         let task = &self.tasks[ep.task];
         if matches!(task.kind, TaskKind::Point { .. }) {
             return q == x;
@@ -320,7 +337,11 @@ impl<'a> Problem<'a> {
 /// 7.6; here: k and the offset along the tangent are nearly the same freedom, so the coordinate-wise search
 /// zig-zags); on the plastic cover the cost after the iteration the 1e-3 rule stops at is within 2 % of the
 /// cost after 100 iterations, at an eighth of the time.
-pub fn nested_rba(problem: &Problem<'_>, input: &[EntryPoint], stop: Option<&AtomicBool>) -> NestedResult {
+pub fn nested_rba(
+    problem: &Problem<'_>,
+    input: &[EntryPoint],
+    stop: Option<&AtomicBool>,
+) -> NestedResult {
     let deadline = Deadline::new(problem.settings.time_limit, stop);
     let mut counts = NestedCounts::default();
     let input_cost = problem.tour_cost(input);
@@ -332,7 +353,11 @@ pub fn nested_rba(problem: &Problem<'_>, input: &[EntryPoint], stop: Option<&Ato
     let mut history = vec![layered_cost];
     let mut cost = layered_cost;
     let n = eps.len();
-    let mut status = if cost.is_finite() { NestedStatus::Iterations } else { NestedStatus::Infeasible };
+    let mut status = if cost.is_finite() {
+        NestedStatus::Iterations
+    } else {
+        NestedStatus::Infeasible
+    };
     let mut iterations = 0;
     if n >= 2 && cost.is_finite() {
         loop {
@@ -352,9 +377,14 @@ pub fn nested_rba(problem: &Problem<'_>, input: &[EntryPoint], stop: Option<&Ato
                 }
                 let prev = eps[(i + n - 1) % n].q_exit.expect("reachable");
                 let next = eps[(i + 1) % n].q.expect("reachable");
-                if let Some((ep, _)) =
-                    stages::optimize_neighborhood(problem, &eps[i], &prev, &next, &deadline, &mut counts)
-                {
+                if let Some((ep, _)) = stages::optimize_neighborhood(
+                    problem,
+                    &eps[i],
+                    &prev,
+                    &next,
+                    &deadline,
+                    &mut counts,
+                ) {
                     eps[i] = ep;
                     improved = true;
                 }

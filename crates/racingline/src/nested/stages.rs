@@ -37,7 +37,9 @@ pub fn optimize_configuration(
         if c0 >= best.0 {
             continue;
         }
-        let Some(x) = p.exit_of(ep, &sol.q, counts) else { continue };
+        let Some(x) = p.exit_of(ep, &sol.q, counts) else {
+            continue;
+        };
         let c = c0 + p.cost(&x, next);
         if c < best.0 {
             best = (c, Some(sol.q), Some(x));
@@ -181,7 +183,9 @@ pub fn optimize_neighborhood(
     counts.neighbourhoods += 1;
     let task = &p.tasks[ep.task];
     let cur = local_cost(p, ep, prev_exit, next);
-    let accept = |cands: &mut Vec<(EntryPoint, f64)>, counts: &mut NestedCounts| -> Option<(EntryPoint, f64)> {
+    let accept = |cands: &mut Vec<(EntryPoint, f64)>,
+                  counts: &mut NestedCounts|
+     -> Option<(EntryPoint, f64)> {
         cands.sort_by(|a, b| a.1.total_cmp(&b.1));
         for (e, c) in cands.drain(..) {
             if !better(c, cur) {
@@ -198,7 +202,11 @@ pub fn optimize_neighborhood(
     // The other direction at the current k, from the middle of the window.
     if task.direction.allowed().len() == 2 {
         let mut flipped = ep.clone();
-        flipped.dir = if ep.dir == Dir::Ccw { Dir::Cw } else { Dir::Ccw };
+        flipped.dir = if ep.dir == Dir::Ccw {
+            Dir::Cw
+        } else {
+            Dir::Ccw
+        };
         flipped.angles = task.window.middle();
         cands.push(optimize_pose(p, &flipped, prev_exit, next, counts));
     }

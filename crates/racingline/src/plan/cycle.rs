@@ -20,7 +20,11 @@ pub struct CycleCost {
 }
 
 /// The supporting motions of a cycle, in order: (from, to) configurations.
-pub fn supporting_motions(entries: &[SequenceEntry], first: usize, home: &Joints) -> Vec<(Joints, Joints)> {
+pub fn supporting_motions(
+    entries: &[SequenceEntry],
+    first: usize,
+    home: &Joints,
+) -> Vec<(Joints, Joints)> {
     let n = entries.len();
     let mut out = Vec::with_capacity(n + 1);
     let mut prev = *home;
@@ -34,21 +38,33 @@ pub fn supporting_motions(entries: &[SequenceEntry], first: usize, home: &Joints
 }
 
 /// The best way to open the closed tour `entries` at home, and its costs.
-pub fn open_at_home(robot: &Robot, metric: &Metric, entries: &[SequenceEntry], home: &Joints) -> CycleCost {
+pub fn open_at_home(
+    robot: &Robot,
+    metric: &Metric,
+    entries: &[SequenceEntry],
+    home: &Joints,
+) -> CycleCost {
     let n = entries.len();
     let edge = |a: &Joints, b: &Joints| robot.metric(metric, a, b);
-    let tour: f64 = (0..n).map(|i| edge(&entries[i].q_exit, &entries[(i + 1) % n].q)).sum();
+    let tour: f64 = (0..n)
+        .map(|i| edge(&entries[i].q_exit, &entries[(i + 1) % n].q))
+        .sum();
     let mut best = (f64::INFINITY, 0);
     for j in 0..n {
         let last = &entries[(j + n - 1) % n];
-        let c = tour - edge(&last.q_exit, &entries[j].q) + edge(home, &entries[j].q) + edge(&last.q_exit, home);
+        let c = tour - edge(&last.q_exit, &entries[j].q)
+            + edge(home, &entries[j].q)
+            + edge(&last.q_exit, home);
         if c < best.0 - 1e-12 {
             best = (c, j);
         }
     }
     let first = best.1;
     let rotated: Vec<SequenceEntry> = (0..n).map(|i| entries[(first + i) % n].clone()).collect();
-    CycleCost { first, ..cycle_cost(robot, metric, &rotated, home) }
+    CycleCost {
+        first,
+        ..cycle_cost(robot, metric, &rotated, home)
+    }
 }
 
 /// The cheapest cycle from home that visits the tasks in `order` (task indices), taking for each task one
@@ -71,7 +87,10 @@ pub fn best_cycle(
     for r in 0..n {
         let tasks: Vec<usize> = (0..n).map(|i| order[(r + i) % n]).collect();
         // cost[i][c]: cheapest from home through position i ending with candidate c; back-pointers.
-        let mut cost: Vec<f64> = candidates[tasks[0]].iter().map(|e| edge(home, &e.q)).collect();
+        let mut cost: Vec<f64> = candidates[tasks[0]]
+            .iter()
+            .map(|e| edge(home, &e.q))
+            .collect();
         let mut back: Vec<Vec<usize>> = vec![vec![0; cost.len()]];
         for i in 1..n {
             let (prev, cur) = (&candidates[tasks[i - 1]], &candidates[tasks[i]]);
@@ -101,19 +120,33 @@ pub fn best_cycle(
             picked[i] = c;
             c = back[i][c];
         }
-        let entries = (0..n).map(|i| candidates[tasks[i]][picked[i]].clone()).collect();
+        let entries = (0..n)
+            .map(|i| candidates[tasks[i]][picked[i]].clone())
+            .collect();
         best = Some((entries, total));
     }
     best
 }
 
 /// The costs of `entries` taken as a cycle in the given order (the first is visited first).
-pub fn cycle_cost(robot: &Robot, metric: &Metric, entries: &[SequenceEntry], home: &Joints) -> CycleCost {
+pub fn cycle_cost(
+    robot: &Robot,
+    metric: &Metric,
+    entries: &[SequenceEntry],
+    home: &Joints,
+) -> CycleCost {
     let n = entries.len();
     let edge = |a: &Joints, b: &Joints| robot.metric(metric, a, b);
-    let tour = (0..n).map(|i| edge(&entries[i].q_exit, &entries[(i + 1) % n].q)).sum();
+    let tour = (0..n)
+        .map(|i| edge(&entries[i].q_exit, &entries[(i + 1) % n].q))
+        .sum();
     let motions = supporting_motions(entries, 0, home);
     let cycle = motions.iter().map(|(a, b)| edge(a, b)).sum();
     let cycle_time = motions.iter().map(|(a, b)| robot.ptp_time(a, b)).sum();
-    CycleCost { tour, cycle, cycle_time, first: 0 }
+    CycleCost {
+        tour,
+        cycle,
+        cycle_time,
+        first: 0,
+    }
 }

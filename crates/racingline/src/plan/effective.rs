@@ -65,7 +65,8 @@ pub const MAX_VIAS: usize = 400;
 
 /// Whether the Smoothed RBA takes this task (closed contour, no or a disk relaxation).
 pub fn smoothable(task: &Task) -> bool {
-    matches!(task.kind, TaskKind::Contour(_)) && matches!(task.tolerance, Relaxation::None | Relaxation::Disk { .. })
+    matches!(task.kind, TaskKind::Contour(_))
+        && matches!(task.tolerance, Relaxation::None | Relaxation::Disk { .. })
 }
 
 /// The processing time of `task` rounded up to whole samples of `dt` (at least 4).
@@ -86,7 +87,9 @@ pub fn effective_motion(
     stop: Option<&AtomicBool>,
     progress: impl FnMut(usize, f64),
 ) -> Result<Option<Effective>> {
-    let q0 = ep.q.ok_or_else(|| Error::Infeasible(format!("task {}: no entry configuration", task.name)))?;
+    let q0 = ep
+        .q
+        .ok_or_else(|| Error::Infeasible(format!("task {}: no entry configuration", task.name)))?;
     if let TaskKind::Point { .. } = task.kind {
         let n = (motion.dwell / dt).round() as usize;
         if n == 0 {
@@ -122,13 +125,19 @@ pub fn effective_motion(
             let mut progress = progress;
             let r = loop {
                 match smooth_entry(cell, task, ep, &law, &settings, stop, &mut progress) {
-                    Err(Error::Infeasible(m)) if m.contains(BETWEEN_VIAS) && 2 * settings.vias <= MAX_VIAS => {
+                    Err(Error::Infeasible(m))
+                        if m.contains(BETWEEN_VIAS) && 2 * settings.vias <= MAX_VIAS =>
+                    {
                         settings.vias *= 2;
                     }
                     other => break other.map_err(|e| named(task, e))?,
                 }
             };
-            let status = if r.interrupted { "interrupted" } else { r.status.name() };
+            let status = if r.interrupted {
+                "interrupted"
+            } else {
+                r.status.name()
+            };
             Ok(Some(Effective {
                 motion: EffectiveMotion::Smoothed,
                 law: law.name().into(),
@@ -163,13 +172,20 @@ pub fn effective_motion(
 /// The error with the task named.
 fn named(task: &Task, e: Error) -> Error {
     match e {
-        Error::InvalidInput { field, index, value, reason } => Error::InvalidInput {
+        Error::InvalidInput {
+            field,
+            index,
+            value,
+            reason,
+        } => Error::InvalidInput {
             field: format!("task {} ({}): {field}", task.name, task.kind_name()),
             index,
             value,
             reason,
         },
-        Error::Infeasible(m) if !m.contains(&task.name) => Error::Infeasible(format!("task {}: {m}", task.name)),
+        Error::Infeasible(m) if !m.contains(&task.name) => {
+            Error::Infeasible(format!("task {}: {m}", task.name))
+        }
         other => other,
     }
 }
@@ -192,15 +208,31 @@ pub fn nominal_trajectory(
         let poses: Vec<_> = (0..=m)
             .map(|j| {
                 let (p, frame) = task.along(ep.k, ep.dir, j as f64 / m as f64);
-                get_goal(&(p + frame * Vector3::from(ep.offset)), &frame, &ep.angles, cell.tool_length)
+                get_goal(
+                    &(p + frame * Vector3::from(ep.offset)),
+                    &frame,
+                    &ep.angles,
+                    cell.tool_length,
+                )
             })
             .collect();
         let q_via = chain_ik(cell.robot(), &poses, q0).ok_or_else(|| {
-            Error::Infeasible(format!("task {}: no IK branch follows the nominal path from the entry", task.name))
+            Error::Infeasible(format!(
+                "task {}: no IK branch follows the nominal path from the entry",
+                task.name
+            ))
         })?;
-        let mut ev = Evaluator::new(cell.robot(), Vector3::new(0.0, 0.0, cell.tool_length), law, frequency)?;
+        let mut ev = Evaluator::new(
+            cell.robot(),
+            Vector3::new(0.0, 0.0, cell.tool_length),
+            law,
+            frequency,
+        )?;
         let tr = ev.trajectory(&q_via).map_err(|e| named(task, e))?;
-        let worst = tr.q.iter().map(|q| task.distance(&cell.tip(q))).fold(0.0, f64::max);
+        let worst =
+            tr.q.iter()
+                .map(|q| task.distance(&cell.tip(q)))
+                .fold(0.0, f64::max);
         if worst <= radius + 1e-7 {
             break tr;
         }
@@ -234,7 +266,10 @@ pub const ENTRY_MARGIN: f64 = 0.94;
 /// `e` with its tip offset and orientation pulled to [`ENTRY_MARGIN`] of their ranges about the nominal
 /// values, its entry configuration re-solved on the same IK branch (nearest) and its exit re-tracked;
 /// `e` unchanged if it already lies inside or the moved entry is not reachable.
-pub fn pull_inside(s: &crate::task::Scenario, e: &crate::strategy::SequenceEntry) -> crate::strategy::SequenceEntry {
+pub fn pull_inside(
+    s: &crate::task::Scenario,
+    e: &crate::strategy::SequenceEntry,
+) -> crate::strategy::SequenceEntry {
     let task = &s.tasks[e.task];
     if matches!(task.kind, TaskKind::Point { .. }) {
         return e.clone();
@@ -244,7 +279,8 @@ pub fn pull_inside(s: &crate::task::Scenario, e: &crate::strategy::SequenceEntry
     let f = ENTRY_MARGIN;
     let offset = ep.offset.map(|x| f * x);
     let angles: [f64; 3] = std::array::from_fn(|i| mid[i] + f * (ep.angles[i] - mid[i]));
-    let inside = ep.offset.iter().map(|x| x * x).sum::<f64>().sqrt() <= f * task.tolerance.radius() + 1e-12
+    let inside = ep.offset.iter().map(|x| x * x).sum::<f64>().sqrt()
+        <= f * task.tolerance.radius() + 1e-12
         && (0..3).all(|i| {
             let [lo, hi] = task.window.bounds(i);
             let (l, h) = (mid[i] - f * (mid[i] - lo), mid[i] + f * (hi - mid[i]));
@@ -255,9 +291,16 @@ pub fn pull_inside(s: &crate::task::Scenario, e: &crate::strategy::SequenceEntry
     }
     let mut moved = EntryPoint::new(ep.task, ep.k, offset, angles, ep.dir);
     let goal = moved.goal(task, s.cell.tool_length);
-    let Some(q) = crate::smoothed::ik_nearest(s.cell.robot(), &goal, &e.q, 0.5) else { return e.clone() };
-    let Some(tracked) = crate::task::track_exit(&s.cell, task, &moved, &q, &crate::task::TrackSettings::solver())
-    else {
+    let Some(q) = crate::smoothed::ik_nearest(s.cell.robot(), &goal, &e.q, 0.5) else {
+        return e.clone();
+    };
+    let Some(tracked) = crate::task::track_exit(
+        &s.cell,
+        task,
+        &moved,
+        &q,
+        &crate::task::TrackSettings::solver(),
+    ) else {
         return e.clone();
     };
     moved.q = Some(q);

@@ -220,13 +220,30 @@ fn task_motion(scenario: &Scenario, settings: &PlanSettings, t: usize, slow: f64
 /// the Smoothed RBA's start path only (no search). `Ok` when the task can be processed from that entry within
 /// the joint limits and the relaxation. Component2's entry filter and the choice between a task's chosen and
 /// `c1` entry both ask it.
-fn probe(scenario: &Scenario, settings: &PlanSettings, e: &SequenceEntry, slow: f64) -> Result<Option<Effective>> {
+fn probe(
+    scenario: &Scenario,
+    settings: &PlanSettings,
+    e: &SequenceEntry,
+    slow: f64,
+) -> Result<Option<Effective>> {
     let task = &scenario.tasks[e.task];
-    let start_only = SmoothSettings { iterations: 0, ..settings.smooth };
+    let start_only = SmoothSettings {
+        iterations: 0,
+        ..settings.smooth
+    };
     let search = (settings.smooth_enabled && smoothable(task)).then_some(&start_only);
     let motion = task_motion(scenario, settings, e.task, slow);
     let dt = 1.0 / settings.smooth.frequency;
-    effective_motion(&scenario.cell, task, &entry_point(scenario, e), &motion, search, dt, None, |_, _| {})
+    effective_motion(
+        &scenario.cell,
+        task,
+        &entry_point(scenario, e),
+        &motion,
+        search,
+        dt,
+        None,
+        |_, _| {},
+    )
 }
 
 /// Runs the whole job on `scenario`; see the module documentation.
@@ -239,7 +256,12 @@ pub fn plan(
     let clock = Instant::now();
     let n = scenario.tasks.len();
     if n == 0 {
-        return Err(Error::invalid("tasks", None, "[]", "a job needs at least one task"));
+        return Err(Error::invalid(
+            "tasks",
+            None,
+            "[]",
+            "a job needs at least one task",
+        ));
     }
     for (i, m) in settings.tasks.iter().enumerate() {
         if let (Some(name), Some(t)) = (&m.name, scenario.tasks.get(i)) {
@@ -261,7 +283,10 @@ pub fn plan(
     let mut notes = Vec::new();
 
     // 1. Sequence, the c1 baseline, the cycle from home.
-    report(0.0, format!("sequence ({})", settings.sequence.strategy.name()));
+    report(
+        0.0,
+        format!("sequence ({})", settings.sequence.strategy.name()),
+    );
     let mut seq_settings = settings.sequence.clone();
     if seq_settings.nested.time_limit.is_none() {
         seq_settings.nested.time_limit = settings.time_limit.map(|t| 0.25 * t);
@@ -272,10 +297,26 @@ pub fn plan(
     // (measured on the plastic cover: 6 of 6 c1-c2 entries on C-space distance, 2 of 6 on time).
     let dt = 1.0 / settings.smooth.frequency;
     let accept = |ep: &EntryPoint| -> bool {
-        let (Some(q), Some(q_exit)) = (ep.q, ep.q_exit) else { return false };
+        let (Some(q), Some(q_exit)) = (ep.q, ep.q_exit) else {
+            return false;
+        };
         let p = ep.point(&scenario.tasks[ep.task]);
-        let e = SequenceEntry { task: ep.task, k: ep.k, point: [p.x, p.y, p.z], angles: ep.angles, direction: ep.dir, q, q_exit };
-        probe(scenario, settings, &effective::pull_inside(scenario, &e), 1.0).is_ok()
+        let e = SequenceEntry {
+            task: ep.task,
+            k: ep.k,
+            point: [p.x, p.y, p.z],
+            angles: ep.angles,
+            direction: ep.dir,
+            q,
+            q_exit,
+        };
+        probe(
+            scenario,
+            settings,
+            &effective::pull_inside(scenario, &e),
+            1.0,
+        )
+        .is_ok()
     };
     let chosen = run_sequence(scenario, &seq_settings, stop, Some(EntryFilter(&accept)))?;
     if chosen.counts.rejected_by_filter > 0 {
@@ -293,8 +334,16 @@ pub fn plan(
         run_sequence(scenario, &b, None, None)?
     };
     // Entries on the relaxation's boundary move slightly inside it (see effective::ENTRY_MARGIN).
-    let pulled: Vec<SequenceEntry> = chosen.entries.iter().map(|e| effective::pull_inside(scenario, e)).collect();
-    let moved = pulled.iter().zip(&chosen.entries).filter(|(a, b)| a != b).count();
+    let pulled: Vec<SequenceEntry> = chosen
+        .entries
+        .iter()
+        .map(|e| effective::pull_inside(scenario, e))
+        .collect();
+    let moved = pulled
+        .iter()
+        .zip(&chosen.entries)
+        .filter(|(a, b)| a != b)
+        .count();
     if moved > 0 {
         notes.push(format!(
             "{moved} entries of the {} sequence moved to {:.0} % of their relaxation (the Smoothed RBA's margin)",
@@ -315,8 +364,12 @@ pub fn plan(
     // motion cannot be made from the chosen entry (Component2 optimises the supporting motions only)
     // takes the baseline's entry of that task.
     // The work: processing time, s, of every task (what is left shares what is left of the budget).
-    let total_work: f64 =
-        scenario.tasks.iter().enumerate().map(|(i, t)| effective::duration(t, &settings.task(i), dt)).sum();
+    let total_work: f64 = scenario
+        .tasks
+        .iter()
+        .enumerate()
+        .map(|(i, t)| effective::duration(t, &settings.task(i), dt))
+        .sum();
     let mut done_work = 0.0;
     let mut made: Vec<(SequenceEntry, Option<Effective>)> = Vec::with_capacity(n);
     // Per task, the factor its processing time is lengthened by (plan.slow_down; 1 = the job's speed).
@@ -338,32 +391,58 @@ pub fn plan(
             let share = effective::duration(task, &motion, dt) / (total_work - done_work).max(dt);
             smooth.time_limit = smooth.time_limit.min(0.9 * left * share.min(1.0));
         }
-        let search = (settings.smooth_enabled && !*interrupted && smoothable(task)).then_some(&smooth);
+        let search =
+            (settings.smooth_enabled && !*interrupted && smoothable(task)).then_some(&smooth);
         let base = 1.0 + done as f64;
         let iterations = smooth.iterations.max(1) as f64;
         let stage = format!("effective {}", task.name);
-        let eff = effective_motion(&scenario.cell, task, &ep, &motion, search, dt, stop, |it, _| {
-            report(base + (it as f64 / iterations).min(1.0), stage.clone())
-        })?;
+        let eff = effective_motion(
+            &scenario.cell,
+            task,
+            &ep,
+            &motion,
+            search,
+            dt,
+            stop,
+            |it, _| report(base + (it as f64 / iterations).min(1.0), stage.clone()),
+        )?;
         if eff.as_ref().is_some_and(|x| x.status == "interrupted") {
             *interrupted = true;
-            notes.push(format!("interrupted while smoothing task {}: its best trajectory so far is kept", task.name));
-        } else if eff.as_ref().is_some_and(|x| x.motion == EffectiveMotion::Nominal)
+            notes.push(format!(
+                "interrupted while smoothing task {}: its best trajectory so far is kept",
+                task.name
+            ));
+        } else if eff
+            .as_ref()
+            .is_some_and(|x| x.motion == EffectiveMotion::Nominal)
             && settings.smooth_enabled
             && smoothable(task)
         {
-            notes.push(format!("task {}: interrupted before its Smoothed RBA: it follows its nominal path", task.name));
+            notes.push(format!(
+                "task {}: interrupted before its Smoothed RBA: it follows its nominal path",
+                task.name
+            ));
         }
         report(base + 1.0, stage);
         Ok(eff)
     };
-    let base_of = |t: usize| baseline.entries.iter().find(|b| b.task == t).expect("the baseline visits every task");
+    let base_of = |t: usize| {
+        baseline
+            .entries
+            .iter()
+            .find(|b| b.task == t)
+            .expect("the baseline visits every task")
+    };
     // Which entries have an effective motion? A probe (the start path and its checks, no search) for the
     // chosen and the c1 entry of every task; where neither passes, the full Smoothed RBA with its repair.
     let mut cache: Vec<(SequenceEntry, Option<Effective>)> = Vec::with_capacity(n);
     let mut candidates: Vec<Vec<SequenceEntry>> = vec![Vec::new(); n];
     for t in 0..n {
-        let c = chosen.entries.iter().find(|e| e.task == t).expect("the sequence visits every task");
+        let c = chosen
+            .entries
+            .iter()
+            .find(|e| e.task == t)
+            .expect("the sequence visits every task");
         let b = base_of(t);
         let mut failures = Vec::new();
         for e in if b == c { vec![c] } else { vec![c, b] } {
@@ -430,7 +509,10 @@ pub fn plan(
         })
         .expect("every task has a candidate");
     let c_plan = cycle_cost(robot, &metric, &final_entries, &home);
-    let from_c1 = final_entries.iter().filter(|e| *e == base_of(e.task) && !chosen.entries.contains(e)).count();
+    let from_c1 = final_entries
+        .iter()
+        .filter(|e| *e == base_of(e.task) && !chosen.entries.contains(e))
+        .count();
     if from_c1 > 0 {
         notes.push(format!("{from_c1} of {n} tasks take their c1 entry: that cycle is the cheapest with effective motions"));
     }
@@ -467,7 +549,11 @@ pub fn plan(
     let tasks: Vec<PlanTask> = (0..n)
         .map(|i| {
             let (e, eff) = &made[(c_plan.first + i) % n];
-            PlanTask { task: e.task, entry: entry_point(scenario, e), effective: eff.clone() }
+            PlanTask {
+                task: e.task,
+                entry: entry_point(scenario, e),
+                effective: eff.clone(),
+            }
         })
         .collect();
 
@@ -479,13 +565,24 @@ pub fn plan(
         .filter(|s| s.kind == SegmentKind::Effective)
         .map(|s| (s.end + 1 - s.start) as f64 * dt)
         .sum();
-    let max_jerk = tasks.iter().filter_map(|t| t.effective.as_ref()).map(|e| e.final_max_jerk).fold(0.0, f64::max);
-    let nominal_max_jerk =
-        tasks.iter().filter_map(|t| t.effective.as_ref()).map(|e| e.initial_max_jerk).fold(0.0, f64::max);
+    let max_jerk = tasks
+        .iter()
+        .filter_map(|t| t.effective.as_ref())
+        .map(|e| e.final_max_jerk)
+        .fold(0.0, f64::max);
+    let nominal_max_jerk = tasks
+        .iter()
+        .filter_map(|t| t.effective.as_ref())
+        .map(|e| e.initial_max_jerk)
+        .fold(0.0, f64::max);
     let cycle_time = (trajectory.len() - 1) as f64 * dt;
     let out = Plan {
         strategy: settings.sequence.strategy,
-        status: if interrupted { PlanStatus::Interrupted } else { PlanStatus::Complete },
+        status: if interrupted {
+            PlanStatus::Interrupted
+        } else {
+            PlanStatus::Complete
+        },
         notes,
         seconds: clock.elapsed().as_secs_f64(),
         home,
@@ -493,9 +590,18 @@ pub fn plan(
         segments,
         trajectory,
         segment_of,
-        cost: PlanCost { metric, plan: c_plan, c1: c_base, effective_time, cycle_time, max_jerk, nominal_max_jerk },
+        cost: PlanCost {
+            metric,
+            plan: c_plan,
+            c1: c_base,
+            effective_time,
+            cycle_time,
+            max_jerk,
+            nominal_max_jerk,
+        },
     };
-    verify_plan(scenario, &out).map_err(|e| Error::Infeasible(format!("the assembled plan fails its check: {e}")))?;
+    verify_plan(scenario, &out)
+        .map_err(|e| Error::Infeasible(format!("the assembled plan fails its check: {e}")))?;
     Ok(out)
 }
 
@@ -503,22 +609,29 @@ type Assembled = (CspaceTrajectory, Vec<PlanSegment>, Vec<usize>);
 
 fn assemble(s: &Scenario, tasks: &[PlanTask], home: &Joints, dt: f64) -> Result<Assembled> {
     let robot = s.cell.robot();
-    let mut tr = CspaceTrajectory { dt, q: vec![*home], qd: vec![[0.0; 6]], qdd: vec![[0.0; 6]], qddd: vec![[0.0; 6]] };
+    let mut tr = CspaceTrajectory {
+        dt,
+        q: vec![*home],
+        qd: vec![[0.0; 6]],
+        qdd: vec![[0.0; 6]],
+        qddd: vec![[0.0; 6]],
+    };
     let mut segments: Vec<PlanSegment> = Vec::new();
     let mut segment_of = vec![0usize];
     let mut at = *home;
     let mut from = "home".to_string();
-    let mut push = |tr: &mut CspaceTrajectory, part: &CspaceTrajectory, skip_first: bool, seg: PlanSegment| {
-        let k0 = usize::from(skip_first);
-        let start = if segments.is_empty() { 0 } else { tr.len() };
-        tr.q.extend_from_slice(&part.q[k0..]);
-        tr.qd.extend_from_slice(&part.qd[k0..]);
-        tr.qdd.extend_from_slice(&part.qdd[k0..]);
-        tr.qddd.extend_from_slice(&part.qddd[k0..]);
-        let end = tr.len() - 1;
-        segment_of.resize(end + 1, segments.len());
-        segments.push(PlanSegment { start, end, ..seg });
-    };
+    let mut push =
+        |tr: &mut CspaceTrajectory, part: &CspaceTrajectory, skip_first: bool, seg: PlanSegment| {
+            let k0 = usize::from(skip_first);
+            let start = if segments.is_empty() { 0 } else { tr.len() };
+            tr.q.extend_from_slice(&part.q[k0..]);
+            tr.qd.extend_from_slice(&part.qd[k0..]);
+            tr.qdd.extend_from_slice(&part.qdd[k0..]);
+            tr.qddd.extend_from_slice(&part.qddd[k0..]);
+            let end = tr.len() - 1;
+            segment_of.resize(end + 1, segments.len());
+            segments.push(PlanSegment { start, end, ..seg });
+        };
     for (i, t) in tasks.iter().enumerate() {
         let name = s.tasks[t.task].name.clone();
         let q = t.entry.q.expect("entries of a plan are reachable");

@@ -41,7 +41,11 @@ fn half() -> f64 {
 
 impl Default for LawSpec {
     fn default() -> Self {
-        LawSpec::Trapezoidal { accel: 0.2, decel: 0.2, blend: 0.5 }
+        LawSpec::Trapezoidal {
+            accel: 0.2,
+            decel: 0.2,
+            blend: 0.5,
+        }
     }
 }
 
@@ -49,7 +53,11 @@ impl LawSpec {
     /// The law over `duration` s (validated).
     pub fn law(&self, duration: f64) -> Result<MotionLaw> {
         match self {
-            LawSpec::Trapezoidal { accel, decel, blend } => MotionLaw::trapezoidal(duration, *accel, *decel, *blend),
+            LawSpec::Trapezoidal {
+                accel,
+                decel,
+                blend,
+            } => MotionLaw::trapezoidal(duration, *accel, *decel, *blend),
             LawSpec::MinJerk => MotionLaw::min_jerk(duration),
             LawSpec::Sampled { t, s } => {
                 let t: Vec<f64> = t.iter().map(|x| x * duration).collect();
@@ -108,7 +116,12 @@ fn yes() -> bool {
 
 impl Default for RawSmooth {
     fn default() -> Self {
-        RawSmooth { enabled: true, vias: None, iterations: None, time_limit: None }
+        RawSmooth {
+            enabled: true,
+            vias: None,
+            iterations: None,
+            time_limit: None,
+        }
     }
 }
 
@@ -176,7 +189,12 @@ impl PlanSettings {
     pub fn new(strategy: Strategy, metric: crate::kinematics::Metric) -> Self {
         PlanSettings {
             sequence: SequenceSettings::new(strategy, metric),
-            smooth: SmoothSettings { vias: 24, frequency: 100.0, iterations: 10, ..Default::default() },
+            smooth: SmoothSettings {
+                vias: 24,
+                frequency: 100.0,
+                iterations: 10,
+                ..Default::default()
+            },
             smooth_enabled: true,
             time_limit: None,
             tasks: Vec::new(),
@@ -187,7 +205,12 @@ impl PlanSettings {
     /// Reads the JSON settings of the job loader; messages name the field (`settings.smooth.vias`).
     pub fn from_json(text: &str) -> Result<Self> {
         let raw: RawSettings = serde_json::from_str(text).map_err(|e| {
-            Error::invalid("settings", None, format!("line {} column {}", e.line(), e.column()), e.to_string())
+            Error::invalid(
+                "settings",
+                None,
+                format!("line {} column {}", e.line(), e.column()),
+                e.to_string(),
+            )
         })?;
         let strategy: Strategy = raw.strategy.parse()?;
         let metric = parse_metric(&raw.metric)?;
@@ -197,9 +220,12 @@ impl PlanSettings {
         s.sequence.nested.time_limit = raw.sequence.time_limit;
         let positive = |field: &str, v: Option<f64>| -> Result<()> {
             match v {
-                Some(x) if !(x.is_finite() && x > 0.0) => {
-                    Err(Error::invalid(field, None, x, "must be a positive number of seconds"))
-                }
+                Some(x) if !(x.is_finite() && x > 0.0) => Err(Error::invalid(
+                    field,
+                    None,
+                    x,
+                    "must be a positive number of seconds",
+                )),
                 _ => Ok(()),
             }
         };
@@ -207,14 +233,24 @@ impl PlanSettings {
         positive("settings.sequence.time_limit", raw.sequence.time_limit)?;
         positive("settings.smooth.time_limit", raw.smooth.time_limit)?;
         if !(raw.frequency.is_finite() && raw.frequency > 0.0 && raw.frequency <= 10_000.0) {
-            return Err(Error::invalid("settings.frequency", None, raw.frequency, "must be in (0, 10000] Hz"));
+            return Err(Error::invalid(
+                "settings.frequency",
+                None,
+                raw.frequency,
+                "must be in (0, 10000] Hz",
+            ));
         }
         s.time_limit = raw.time_limit;
         s.smooth.frequency = raw.frequency;
         s.smooth_enabled = raw.smooth.enabled;
         if let Some(v) = raw.smooth.vias {
             if v < 3 {
-                return Err(Error::invalid("settings.smooth.vias", None, v, "at least 3 via intervals are needed"));
+                return Err(Error::invalid(
+                    "settings.smooth.vias",
+                    None,
+                    v,
+                    "at least 3 via intervals are needed",
+                ));
             }
             s.smooth.vias = v;
         }
@@ -225,7 +261,12 @@ impl PlanSettings {
             s.smooth.time_limit = t;
         }
         if !(raw.slow_down.is_finite() && (1.0..=10.0).contains(&raw.slow_down)) {
-            return Err(Error::invalid("settings.slow_down", None, raw.slow_down, "must be a factor in [1, 10]"));
+            return Err(Error::invalid(
+                "settings.slow_down",
+                None,
+                raw.slow_down,
+                "must be a factor in [1, 10]",
+            ));
         }
         s.slow_down = raw.slow_down;
         for (i, t) in raw.tasks.iter().enumerate() {
@@ -247,21 +288,44 @@ impl TaskMotion {
         for (name, v) in [("speed", self.speed), ("duration", self.duration)] {
             if let Some(x) = v {
                 if !(x.is_finite() && x > 0.0) {
-                    return Err(Error::invalid(f(name), None, x, "must be a positive number"));
+                    return Err(Error::invalid(
+                        f(name),
+                        None,
+                        x,
+                        "must be a positive number",
+                    ));
                 }
             }
         }
         if self.speed.is_some() && self.duration.is_some() {
-            return Err(Error::invalid(f("speed"), None, "speed and duration", "give one of the two"));
+            return Err(Error::invalid(
+                f("speed"),
+                None,
+                "speed and duration",
+                "give one of the two",
+            ));
         }
         if !(self.dwell.is_finite() && self.dwell >= 0.0) {
-            return Err(Error::invalid(f("dwell"), None, self.dwell, "must be a number of seconds >= 0"));
+            return Err(Error::invalid(
+                f("dwell"),
+                None,
+                self.dwell,
+                "must be a number of seconds >= 0",
+            ));
         }
         // The law with a nominal duration of 1 s validates its parameters.
         self.law.law(1.0).map_err(|e| match e {
-            Error::InvalidInput { field, value, reason, .. } => {
-                Error::InvalidInput { field: f(&field), index: None, value, reason }
-            }
+            Error::InvalidInput {
+                field,
+                value,
+                reason,
+                ..
+            } => Error::InvalidInput {
+                field: f(&field),
+                index: None,
+                value,
+                reason,
+            },
             other => other,
         })?;
         Ok(())

@@ -21,13 +21,21 @@ const POSITION_SLACK: f64 = 1e-6;
 pub fn verify_plan(scenario: &Scenario, plan: &Plan) -> std::result::Result<(), String> {
     let tr = &plan.trajectory;
     let n = tr.len();
-    if n == 0 || tr.qd.len() != n || tr.qdd.len() != n || tr.qddd.len() != n || plan.segment_of.len() != n {
+    if n == 0
+        || tr.qd.len() != n
+        || tr.qdd.len() != n
+        || tr.qddd.len() != n
+        || plan.segment_of.len() != n
+    {
         return Err("the trajectory's arrays differ in length".into());
     }
     let mut next = 0;
     for (j, s) in plan.segments.iter().enumerate() {
         if s.start != next || s.end < s.start || s.end >= n {
-            return Err(format!("segment {j} covers {}..={}, expected to start at {next}", s.start, s.end));
+            return Err(format!(
+                "segment {j} covers {}..={}, expected to start at {next}",
+                s.start, s.end
+            ));
         }
         if plan.segment_of[s.start..=s.end].iter().any(|&x| x != j) {
             return Err(format!("segment_of disagrees with segment {j}"));
@@ -45,11 +53,19 @@ pub fn verify_plan(scenario: &Scenario, plan: &Plan) -> std::result::Result<(), 
     let spec = robot.spec();
     for k in 0..n {
         if !robot.within_limits(&tr.q[k]) {
-            return Err(format!("sample {k}: q = {:?} outside the joint limits", tr.q[k]));
+            return Err(format!(
+                "sample {k}: q = {:?} outside the joint limits",
+                tr.q[k]
+            ));
         }
         for i in 0..6 {
             if tr.qd[k][i].abs() > spec.max_velocity[i] * (1.0 + BOUND_SLACK) {
-                return Err(format!("sample {k}: joint {} velocity {} > {}", i + 1, tr.qd[k][i], spec.max_velocity[i]));
+                return Err(format!(
+                    "sample {k}: joint {} velocity {} > {}",
+                    i + 1,
+                    tr.qd[k][i],
+                    spec.max_velocity[i]
+                ));
             }
             if tr.qdd[k][i].abs() > spec.max_acceleration[i] * (1.0 + BOUND_SLACK) {
                 return Err(format!(
@@ -59,29 +75,51 @@ pub fn verify_plan(scenario: &Scenario, plan: &Plan) -> std::result::Result<(), 
                     spec.max_acceleration[i]
                 ));
             }
-            if k > 0 && (tr.q[k][i] - tr.q[k - 1][i]).abs() > spec.max_velocity[i] * tr.dt * (1.0 + BOUND_SLACK) + LIMIT_TOLERANCE {
-                return Err(format!("samples {} → {k}: joint {} jumps by {}", k - 1, i + 1, tr.q[k][i] - tr.q[k - 1][i]));
+            if k > 0
+                && (tr.q[k][i] - tr.q[k - 1][i]).abs()
+                    > spec.max_velocity[i] * tr.dt * (1.0 + BOUND_SLACK) + LIMIT_TOLERANCE
+            {
+                return Err(format!(
+                    "samples {} → {k}: joint {} jumps by {}",
+                    k - 1,
+                    i + 1,
+                    tr.q[k][i] - tr.q[k - 1][i]
+                ));
             }
         }
     }
     let tip_robot = tool_robot(scenario).map_err(|e| e.to_string())?;
     let mut seen = vec![false; scenario.tasks.len()];
     for (idx, t) in plan.tasks.iter().enumerate() {
-        let task = scenario.tasks.get(t.task).ok_or(format!("task index {} out of range", t.task))?;
+        let task = scenario
+            .tasks
+            .get(t.task)
+            .ok_or(format!("task index {} out of range", t.task))?;
         if std::mem::replace(&mut seen[t.task], true) {
             return Err(format!("task {} is visited twice", task.name));
         }
-        let q = t.entry.q.ok_or(format!("task {}: no entry configuration", task.name))?;
+        let q = t
+            .entry
+            .q
+            .ok_or(format!("task {}: no entry configuration", task.name))?;
         let radius = task.tolerance.radius() + POSITION_SLACK;
         let tip = tip_robot.fk(&q).translation.vector;
         let d = task.distance(&tip);
         if d > radius {
-            return Err(format!("task {}: the entry's tool tip is {d:.6} m from the nominal path", task.name));
+            return Err(format!(
+                "task {}: the entry's tool tip is {d:.6} m from the nominal path",
+                task.name
+            ));
         }
         let effective = plan.segments.iter().position(|s| s.task == Some(idx));
         let arrival = match effective {
             Some(j) if j > 0 => plan.segments[j - 1].end,
-            Some(_) => return Err(format!("task {}: no supporting motion before it", task.name)),
+            Some(_) => {
+                return Err(format!(
+                    "task {}: no supporting motion before it",
+                    task.name
+                ))
+            }
             None => plan
                 .segments
                 .iter()
@@ -91,18 +129,27 @@ pub fn verify_plan(scenario: &Scenario, plan: &Plan) -> std::result::Result<(), 
                 .ok_or(format!("task {}: no motion reaches it", task.name))?,
         };
         if !close(&tr.q[arrival], &q, 1e-9) {
-            return Err(format!("task {}: the supporting motion ends at {:?}, not the entry {:?}", task.name, tr.q[arrival], q));
+            return Err(format!(
+                "task {}: the supporting motion ends at {:?}, not the entry {:?}",
+                task.name, tr.q[arrival], q
+            ));
         }
         if let Some(j) = effective {
             let s = &plan.segments[j];
             if !close(&tr.q[s.end], &exit_of(t), 1e-9) {
-                return Err(format!("task {}: the effective motion does not end in the exit configuration", task.name));
+                return Err(format!(
+                    "task {}: the effective motion does not end in the exit configuration",
+                    task.name
+                ));
             }
             for k in s.start..=s.end {
                 let p = tip_robot.fk(&tr.q[k]).translation.vector;
                 let d = task.distance(&p);
                 if d > radius {
-                    return Err(format!("task {}: sample {k}: the tool tip is {d:.6} m from the nominal path", task.name));
+                    return Err(format!(
+                        "task {}: sample {k}: the tool tip is {d:.6} m from the nominal path",
+                        task.name
+                    ));
                 }
             }
         }

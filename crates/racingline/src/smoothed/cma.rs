@@ -84,7 +84,10 @@ impl Space<'_> {
                     }
                 }
                 let ranges = self.vias[j].ranges();
-                excess += (0..6).filter(|&v| ranges[v] > 0.0).map(|v| ((1.0 - lo) * d[v] / ranges[v]).powi(2)).sum::<f64>();
+                excess += (0..6)
+                    .filter(|&v| ranges[v] > 0.0)
+                    .map(|v| ((1.0 - lo) * d[v] / ranges[v]).powi(2))
+                    .sum::<f64>();
                 xs[j] = std::array::from_fn(|v| xs0[j][v] + lo * d[v]);
             }
             q[j] = ik_nearest(self.robot, &self.vias[j].pose(&xs[j]), &q0[j], 1.0)?;
@@ -140,14 +143,20 @@ pub(super) fn cma_stage(
     // The workers go back to rejecting paths outside the guard cheaply whatever the outcome.
     let mut body = || -> Result<CmaOutcome> {
         let n = space.free.len();
-        let mut out = CmaOutcome { evaluations: 0, generations: 0, improved: false };
+        let mut out = CmaOutcome {
+            evaluations: 0,
+            generations: 0,
+            improved: false,
+        };
         if n == 0 {
             return Ok(out);
         }
         let nf = n as f64;
         let lambda = (4 + (3.0 * nf.ln()).floor() as usize).max(8) & !1;
         let mu = lambda / 2;
-        let mut w: Vec<f64> = (0..mu).map(|i| (mu as f64 + 0.5).ln() - ((i + 1) as f64).ln()).collect();
+        let mut w: Vec<f64> = (0..mu)
+            .map(|i| (mu as f64 + 0.5).ln() - ((i + 1) as f64).ln())
+            .collect();
         let sw: f64 = w.iter().sum();
         w.iter_mut().for_each(|x| *x /= sw);
         let mueff = 1.0 / w.iter().map(|x| x * x).sum::<f64>();
@@ -173,12 +182,20 @@ pub(super) fn cma_stage(
         let mut best_gen = 0usize;
         let stagnation = 200 + (50 * n) / lambda;
 
-        while Instant::now() < deadline && out.evaluations < max_evaluations && !stop.is_some_and(|f| f.load(std::sync::atomic::Ordering::Relaxed)) {
+        while Instant::now() < deadline
+            && out.evaluations < max_evaluations
+            && !stop.is_some_and(|f| f.load(std::sync::atomic::Ordering::Relaxed))
+        {
             out.generations += 1;
             let g = out.generations;
             // Sample.
-            let zs: Vec<DVector<f64>> = (0..lambda).map(|_| DVector::from_fn(n, |_, _| normal(&mut rng))).collect();
-            let ys: Vec<DVector<f64>> = zs.iter().map(|z| &mean + sigma * (&b * d.component_mul(z))).collect();
+            let zs: Vec<DVector<f64>> = (0..lambda)
+                .map(|_| DVector::from_fn(n, |_, _| normal(&mut rng)))
+                .collect();
+            let ys: Vec<DVector<f64>> = zs
+                .iter()
+                .map(|z| &mean + sigma * (&b * d.component_mul(z)))
+                .collect();
             let results = evaluate_all(space, workers, &ys, &xs0, &q0)?;
             out.evaluations += lambda;
             let mut ranks: Vec<(Rank, usize)> = Vec::with_capacity(lambda);
@@ -186,7 +203,11 @@ pub(super) fn cma_stage(
                 let rank = match r {
                     Some((dec, e)) => {
                         let k = key(&e);
-                        if dec.excess == 0.0 && k.0.is_finite() && better(k, *cost) && super::resolved(fine, &dec.q, k)? {
+                        if dec.excess == 0.0
+                            && k.0.is_finite()
+                            && better(k, *cost)
+                            && super::resolved(fine, &dec.q, k)?
+                        {
                             *cost = k;
                             *xs = dec.xs.clone();
                             *q_via = dec.q.clone();
@@ -200,7 +221,9 @@ pub(super) fn cma_stage(
                         match limit {
                             _ if !e.max_jerk.is_finite() => (2, zs[i].norm_squared()),
                             None => (0, e.lp * pen),
-                            Some((crate::motion::LimitKind::Position, _)) => (2, zs[i].norm_squared()),
+                            Some((crate::motion::LimitKind::Position, _)) => {
+                                (2, zs[i].norm_squared())
+                            }
                             Some((_, ratio)) => (1, ratio * pen),
                         }
                     }
@@ -217,7 +240,8 @@ pub(super) fn cma_stage(
             }
             let yw = (&mean - &old) / sigma;
             ps = (1.0 - cs) * &ps + (cs * (2.0 - cs) * mueff).sqrt() * (&inv_sqrt_c * &yw);
-            let hsig = ps.norm() / (1.0 - (1.0 - cs).powi(2 * g as i32)).sqrt() / chin < 1.4 + 2.0 / (nf + 1.0);
+            let hsig = ps.norm() / (1.0 - (1.0 - cs).powi(2 * g as i32)).sqrt() / chin
+                < 1.4 + 2.0 / (nf + 1.0);
             let hs = if hsig { 1.0 } else { 0.0 };
             pc = (1.0 - cc) * &pc + hs * (cc * (2.0 - cc) * mueff).sqrt() * &yw;
             let mut rank_mu = DMatrix::<f64>::zeros(n, n);
@@ -271,19 +295,23 @@ fn evaluate_all(
     xs0: &[ViaVars],
     q0: &[Joints],
 ) -> Result<Vec<Option<(Decoded, Evaluation)>>> {
-    let parts = super::on_workers(workers, ys.len(), |w, lo, chunk| -> Result<Vec<Option<(Decoded, Evaluation)>>> {
-        let mut res = Vec::with_capacity(chunk);
-        for y in ys.iter().skip(lo).take(chunk) {
-            match space.decode(y.as_slice(), xs0, q0) {
-                Some(dec) => {
-                    let e = w.0.evaluate(&dec.q)?;
-                    res.push(Some((dec, e)));
+    let parts = super::on_workers(
+        workers,
+        ys.len(),
+        |w, lo, chunk| -> Result<Vec<Option<(Decoded, Evaluation)>>> {
+            let mut res = Vec::with_capacity(chunk);
+            for y in ys.iter().skip(lo).take(chunk) {
+                match space.decode(y.as_slice(), xs0, q0) {
+                    Some(dec) => {
+                        let e = w.0.evaluate(&dec.q)?;
+                        res.push(Some((dec, e)));
+                    }
+                    None => res.push(None),
                 }
-                None => res.push(None),
             }
-        }
-        Ok(res)
-    });
+            Ok(res)
+        },
+    );
     let mut all = Vec::with_capacity(ys.len());
     for p in parts {
         all.extend(p?);
@@ -305,12 +333,24 @@ mod tests {
         let vias = sc.task.discretise(sc.vias);
         let xs0: Vec<ViaVars> = vias.iter().map(|v| v.nominal()).collect();
         let space = cma_space(&sc.robot, &vias, 0, sc.vias, None);
-        assert_eq!(space.free.len(), 3 * (sc.vias + 1), "a, b and R of every via");
-        let same = space.decode(&vec![0.0; space.free.len()], &xs0, &q0).unwrap();
+        assert_eq!(
+            space.free.len(),
+            3 * (sc.vias + 1),
+            "a, b and R of every via"
+        );
+        let same = space
+            .decode(&vec![0.0; space.free.len()], &xs0, &q0)
+            .unwrap();
         assert_eq!(same.excess, 0.0);
-        assert!(same.q.iter().zip(&q0).all(|(a, b)| (0..6).all(|k| (a[k] - b[k]).abs() < 1e-9)));
+        assert!(same
+            .q
+            .iter()
+            .zip(&q0)
+            .all(|(a, b)| (0..6).all(|k| (a[k] - b[k]).abs() < 1e-9)));
         // Twice the half-range on every variable: outside the cone and the length range everywhere.
-        let far: Vec<f64> = (0..space.free.len()).map(|i| if i % 2 == 0 { 2.0 } else { -2.0 }).collect();
+        let far: Vec<f64> = (0..space.free.len())
+            .map(|i| if i % 2 == 0 { 2.0 } else { -2.0 })
+            .collect();
         let d = space.decode(&far, &xs0, &q0).unwrap();
         assert!(d.excess > 0.0);
         for (via, x) in vias.iter().zip(&d.xs) {
@@ -326,8 +366,20 @@ mod tests {
         ev.set_lp_scale(e.max_jerk);
         let e = ev.evaluate(&q0).unwrap();
         let samples = 6.0 * (ev.trajectory(&q0).unwrap().len() as f64);
-        assert!(e.lp >= e.max_jerk * (1.0 - 1e-12), "{} < {}", e.lp, e.max_jerk);
-        assert!(e.lp <= e.max_jerk * samples.powf(1.0 / f64::from(crate::smoothed::trajectory::LP)));
-        assert!(e.lp < 1.5 * e.max_jerk, "L^p far above the maximum: {} vs {}", e.lp, e.max_jerk);
+        assert!(
+            e.lp >= e.max_jerk * (1.0 - 1e-12),
+            "{} < {}",
+            e.lp,
+            e.max_jerk
+        );
+        assert!(
+            e.lp <= e.max_jerk * samples.powf(1.0 / f64::from(crate::smoothed::trajectory::LP))
+        );
+        assert!(
+            e.lp < 1.5 * e.max_jerk,
+            "L^p far above the maximum: {} vs {}",
+            e.lp,
+            e.max_jerk
+        );
     }
 }

@@ -78,7 +78,11 @@ pub fn optimise_law(
         }
         history.push(initial.min(cost));
     }
-    let (law, final_cost) = if cost < initial { (MotionLaw::sampled(&t, &s, true)?, cost) } else { (base, initial) };
+    let (law, final_cost) = if cost < initial {
+        (MotionLaw::sampled(&t, &s, true)?, cost)
+    } else {
+        (base, initial)
+    };
     ev.set_law(&law);
     Ok(LawOptResult {
         law,

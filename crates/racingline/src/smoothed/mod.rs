@@ -222,7 +222,11 @@ pub fn via_params_spaced(m: usize, law: &MotionLaw, w: f64) -> Vec<f64> {
 
 /// Entry configurations to try when none is given: every IK solution of the first via pose.
 pub fn entry_candidates(robot: &Robot, via: &Via) -> Vec<Joints> {
-    robot.ik(&via.pose(&via.nominal())).into_iter().map(|s| s.q).collect()
+    robot
+        .ik(&via.pose(&via.nominal()))
+        .into_iter()
+        .map(|s| s.q)
+        .collect()
 }
 
 /// The nominal path's via configurations and evaluation from the best feasible entry (or `entry`).
@@ -249,7 +253,11 @@ fn search_key(e: &Evaluation) -> (f64, f64) {
         (e.max_jerk, e.l8)
     } else {
         match e.violation {
-            Some(v) if v.kind != crate::motion::LimitKind::Position && e.max_jerk.is_finite() && e.outside == 0.0 => {
+            Some(v)
+                if v.kind != crate::motion::LimitKind::Position
+                    && e.max_jerk.is_finite()
+                    && e.outside == 0.0 =>
+            {
                 (INFEASIBLE_SCALE * v.ratio, f64::INFINITY)
             }
             _ => (f64::INFINITY, f64::INFINITY),
@@ -267,7 +275,10 @@ fn too_short(dur: f64, v: &crate::motion::Violation, what: &str) -> Error {
         "duration",
         None,
         format!("{} s", (dur * 1000.0).round() / 1000.0),
-        format!("too short for the joint limits along {what} ({v}); try a duration of at least {:.2} s", dur * scale * 1.05),
+        format!(
+            "too short for the joint limits along {what} ({v}); try a duration of at least {:.2} s",
+            dur * scale * 1.05
+        ),
     )
 }
 
@@ -286,7 +297,12 @@ fn start_path(
     task.validate()?;
     let m = ks.len().saturating_sub(1);
     if m < 3 {
-        return Err(Error::invalid("vias", None, m, "at least 3 via intervals are needed"));
+        return Err(Error::invalid(
+            "vias",
+            None,
+            m,
+            "at least 3 via intervals are needed",
+        ));
     }
     let vias = task.discretise_at(ks);
     let poses: Vec<_> = vias.iter().map(|v| v.pose(&v.nominal())).collect();
@@ -295,20 +311,27 @@ fn start_path(
         None => entry_candidates(robot, &vias[0]),
     };
     if entries.is_empty() {
-        return Err(Error::Infeasible(format!("task {}: the entry pose is unreachable", task.name)));
+        return Err(Error::Infeasible(format!(
+            "task {}: the entry pose is unreachable",
+            task.name
+        )));
     }
     let mut best: Option<(Vec<Joints>, Evaluation)> = None;
     let mut least_bad: Option<(Vec<Joints>, Evaluation)> = None;
     let mut worst_violation = None;
     let mut outside = false;
     for q0 in entries {
-        let Some(q_via) = chain_ik(robot, &poses, &q0) else { continue };
+        let Some(q_via) = chain_ik(robot, &poses, &q0) else {
+            continue;
+        };
         if task.is_closed() && winding(&q_via[0], &q_via[m]).is_none() {
             // The exit pose equals the entry pose: the configurations must differ by whole turns.
             continue;
         }
         if let Some(qe) = exit {
-            let d = (0..6).map(|i| (q_via[m][i] - qe[i]).abs()).fold(0.0, f64::max);
+            let d = (0..6)
+                .map(|i| (q_via[m][i] - qe[i]).abs())
+                .fold(0.0, f64::max);
             if d > 1e-6 {
                 continue;
             }
@@ -322,7 +345,11 @@ fn start_path(
             outside = true;
         } else if let Some(v) = e.violation {
             worst_violation = Some(v);
-            if search_key(&e).0.is_finite() && least_bad.as_ref().map_or(true, |(_, b)| search_key(&e) < search_key(b)) {
+            if search_key(&e).0.is_finite()
+                && least_bad
+                    .as_ref()
+                    .map_or(true, |(_, b)| search_key(&e) < search_key(b))
+            {
                 least_bad = Some((q_via, e));
             }
         } else {
@@ -380,9 +407,18 @@ pub fn smooth_until(
     let clock = Instant::now();
     let mut interrupted = false;
     let m = settings.vias;
-    let mut ev = Evaluator::new(robot, tip_offset(task), law, settings.frequency.min(settings.search_frequency))?;
+    let mut ev = Evaluator::new(
+        robot,
+        tip_offset(task),
+        law,
+        settings.frequency.min(settings.search_frequency),
+    )?;
     ev.set_guard(task, GUARD_MARGIN);
-    let ks = if m >= 3 { via_params_spaced(m, law, settings.via_spacing) } else { via_params(m) };
+    let ks = if m >= 3 {
+        via_params_spaced(m, law, settings.via_spacing)
+    } else {
+        via_params(m)
+    };
     if settings.via_spacing != 0.0 {
         ev.set_knots(&ks);
     }
@@ -407,10 +443,16 @@ pub fn smooth_until(
     let mut restart_cost = cost.0;
     let mut iterations = 0;
     let threads = settings.threads.max(1);
-    let mut workers: Vec<(Evaluator, Vec<Joints>)> = (0..threads).map(|_| (ev.clone(), q_via.clone())).collect();
+    let mut workers: Vec<(Evaluator, Vec<Joints>)> =
+        (0..threads).map(|_| (ev.clone(), q_via.clone())).collect();
     let mut global_done = false;
     // Checks every accepted path at twice the search frequency (see `resolved`).
-    let mut fine = Evaluator::new(robot, tip_offset(task), law, 2.0 * settings.frequency.min(settings.search_frequency))?;
+    let mut fine = Evaluator::new(
+        robot,
+        tip_offset(task),
+        law,
+        2.0 * settings.frequency.min(settings.search_frequency),
+    )?;
     fine.set_guard(task, GUARD_MARGIN);
     if settings.via_spacing != 0.0 {
         fine.set_knots(&ks);
@@ -516,13 +558,20 @@ pub fn smooth_until(
         iterations = it;
         history.push(cost.0);
         progress(it, cost.0);
-        let late = !global_done && clock.elapsed().as_secs_f64() > settings.global_after * settings.time_limit;
+        let late = !global_done
+            && clock.elapsed().as_secs_f64() > settings.global_after * settings.time_limit;
         if !active || (late && settings.global_sigma > 0.0) {
             // Every step is below the minimum: a global CMA-ES stage from here, then restart the steps (at
             // a quarter of the ranges) as long as the previous restart improved the cost.
             if settings.global_sigma > 0.0 {
                 global_done = true;
-                let space = cma_space(robot, &vias, first_free, last_free, task.is_closed().then_some(m));
+                let space = cma_space(
+                    robot,
+                    &vias,
+                    first_free,
+                    last_free,
+                    task.is_closed().then_some(m),
+                );
                 let deadline = clock + std::time::Duration::from_secs_f64(settings.time_limit);
                 let before = cost;
                 let per_sweep = (sweep_evals / sweeps).max(1);
@@ -629,7 +678,13 @@ pub fn smooth_until(
 
 /// The free variables of the vias `first..=last` (via-major), and the exit via that mirrors a free entry
 /// via of a closed contour.
-fn cma_space<'a>(robot: &'a Robot, vias: &'a [Via], first: usize, last: usize, closed: Option<usize>) -> cma::Space<'a> {
+fn cma_space<'a>(
+    robot: &'a Robot,
+    vias: &'a [Via],
+    first: usize,
+    last: usize,
+    closed: Option<usize>,
+) -> cma::Space<'a> {
     let mut free = Vec::new();
     let mut scale = Vec::new();
     for (j, via) in vias.iter().enumerate().take(last + 1).skip(first) {
@@ -641,7 +696,13 @@ fn cma_space<'a>(robot: &'a Robot, vias: &'a [Via], first: usize, last: usize, c
         }
     }
     let mirror = closed.filter(|_| first == 0);
-    cma::Space { robot, vias, free, scale, mirror }
+    cma::Space {
+        robot,
+        vias,
+        free,
+        scale,
+        mirror,
+    }
 }
 
 /// Largest relative rise of the maximal jerk allowed when an accepted path is resampled at twice the
@@ -689,15 +750,38 @@ pub fn smooth_entry(
     progress: impl FnMut(usize, f64),
 ) -> Result<SmoothResult> {
     let Some(q) = ep.q else {
-        return Err(Error::Infeasible(format!("task {}: the entry point has no configuration", task.name)));
+        return Err(Error::Infeasible(format!(
+            "task {}: the entry point has no configuration",
+            task.name
+        )));
     };
     let mut st = SmoothTask::from_task(task, cell.tool_length, ep.k, ep.dir)?;
-    st.entry = Some([ep.offset[1], ep.offset[2], ep.angles[0], ep.angles[1], ep.angles[2], cell.tool_length]);
-    smooth_until(cell.robot(), &st, law, Some(q), ep.q_exit, settings, stop, progress)
+    st.entry = Some([
+        ep.offset[1],
+        ep.offset[2],
+        ep.angles[0],
+        ep.angles[1],
+        ep.angles[2],
+        cell.tool_length,
+    ]);
+    smooth_until(
+        cell.robot(),
+        &st,
+        law,
+        Some(q),
+        ep.q_exit,
+        settings,
+        stop,
+        progress,
+    )
 }
 
 /// Evaluates the candidate moves on the workers; the best `((max, l8), index)`.
-fn poll(workers: &mut [(Evaluator, Vec<Joints>)], q_via: &[Joints], cands: &[Move]) -> Result<PollBest> {
+fn poll(
+    workers: &mut [(Evaluator, Vec<Joints>)],
+    q_via: &[Joints],
+    cands: &[Move],
+) -> Result<PollBest> {
     if cands.is_empty() {
         return Ok(None);
     }
@@ -753,6 +837,9 @@ fn on_workers<T: Send>(
                 s.spawn(move || run(w, t * chunk, chunk))
             })
             .collect();
-        handles.into_iter().map(|h| h.join().expect("worker panicked")).collect()
+        handles
+            .into_iter()
+            .map(|h| h.join().expect("worker panicked"))
+            .collect()
     })
 }

@@ -27,8 +27,14 @@ use crate::{Error, Result};
 
 /// Built-in Component3 scenarios, by name.
 pub const SMOOTH_SCENARIOS: [(&str, &str); 3] = [
-    ("plastic-cover/rectangle", include_str!("../../data/smooth/rectangle.yaml")),
-    ("plastic-cover/circle", include_str!("../../data/smooth/circle.yaml")),
+    (
+        "plastic-cover/rectangle",
+        include_str!("../../data/smooth/rectangle.yaml"),
+    ),
+    (
+        "plastic-cover/circle",
+        include_str!("../../data/smooth/circle.yaml"),
+    ),
     ("c-arm", include_str!("../../data/smooth/c-arm.yaml")),
 ];
 
@@ -125,10 +131,16 @@ impl SmoothScenario {
                 "scenario",
                 None,
                 name_or_path,
-                format!("no such built-in scenario or file; built-in: {}", names.join(", ")),
+                format!(
+                    "no such built-in scenario or file; built-in: {}",
+                    names.join(", ")
+                ),
             ));
         }
-        let text = std::fs::read_to_string(path).map_err(|e| Error::Io { path: name_or_path.into(), source: e })?;
+        let text = std::fs::read_to_string(path).map_err(|e| Error::Io {
+            path: name_or_path.into(),
+            source: e,
+        })?;
         Self::parse(&text, name_or_path)
     }
 
@@ -141,17 +153,32 @@ impl SmoothScenario {
         let base = preset(&raw.robot)?;
         let robot = base.with_tool(base.spec().flange.in_tool0().inverse())?;
         let law = match raw.law {
-            RawLaw::Trapezoidal { accel, decel, blend } => MotionLaw::trapezoidal(raw.duration, accel, decel, blend)?,
+            RawLaw::Trapezoidal {
+                accel,
+                decel,
+                blend,
+            } => MotionLaw::trapezoidal(raw.duration, accel, decel, blend)?,
             RawLaw::MinJerk => MotionLaw::min_jerk(raw.duration)?,
         };
         let d = f64::to_radians;
         let dir_of = |d: &str| match d {
             "ccw" => Ok(crate::task::Dir::Ccw),
             "cw" => Ok(crate::task::Dir::Cw),
-            other => Err(Error::parse(origin, 0, "task.direction", other, "must be ccw or cw")),
+            other => Err(Error::parse(
+                origin,
+                0,
+                "task.direction",
+                other,
+                "must be ccw or cw",
+            )),
         };
         let task = match raw.task {
-            RawTask::Scenario { scenario, task, direction, k0 } => {
+            RawTask::Scenario {
+                scenario,
+                task,
+                direction,
+                k0,
+            } => {
                 let s = crate::task::Scenario::load(&scenario)?;
                 let Some(t) = s.tasks.iter().find(|t| t.name == task) else {
                     let names: Vec<_> = s.tasks.iter().map(|t| t.name.as_str()).collect();
@@ -178,18 +205,37 @@ impl SmoothScenario {
                 window_deg: w,
                 nominal_deg,
             } => {
-                let frame = Frame::new(o, Rotation::rpy(d(rpy_deg[0]), d(rpy_deg[1]), d(rpy_deg[2])));
+                let frame = Frame::new(
+                    o,
+                    Rotation::rpy(d(rpy_deg[0]), d(rpy_deg[1]), d(rpy_deg[2])),
+                );
                 let dir = match direction.as_str() {
                     "ccw" => 1.0,
                     "cw" => -1.0,
-                    other => return Err(Error::parse(origin, 0, "task.direction", other, "must be ccw or cw")),
+                    other => {
+                        return Err(Error::parse(
+                            origin,
+                            0,
+                            "task.direction",
+                            other,
+                            "must be ccw or cw",
+                        ))
+                    }
                 };
                 SmoothTask {
                     name: raw.name.clone(),
-                    path: NominalPath::Contour { contour: Contour::placed(curve, frame), k0, dir },
+                    path: NominalPath::Contour {
+                        contour: Contour::placed(curve, frame),
+                        k0,
+                        dir,
+                    },
                     hood: Neighbourhood {
                         radius: tolerance,
-                        window: [[d(w.a[0]), d(w.a[1])], [d(w.b[0]), d(w.b[1])], [d(w.c[0]), d(w.c[1])]],
+                        window: [
+                            [d(w.a[0]), d(w.a[1])],
+                            [d(w.b[0]), d(w.b[1])],
+                            [d(w.c[0]), d(w.c[1])],
+                        ],
                         nominal: nominal_deg.map(d),
                         cone: None,
                         length: [tool_length, tool_length],
@@ -198,16 +244,33 @@ impl SmoothScenario {
                     entry: None,
                 }
             }
-            RawTask::Arc { isocentre, axis, start, sweep_deg, distance, radial_tolerance, cone_deg } => {
+            RawTask::Arc {
+                isocentre,
+                axis,
+                start,
+                sweep_deg,
+                distance,
+                radial_tolerance,
+                cone_deg,
+            } => {
                 let axis = Vector3::from(axis).normalize();
                 let start = Vector3::from(start).normalize();
                 let half = std::f64::consts::FRAC_PI_2;
                 SmoothTask {
                     name: raw.name.clone(),
-                    path: NominalPath::Arc { isocentre: isocentre.into(), axis, start, sweep: d(sweep_deg) },
+                    path: NominalPath::Arc {
+                        isocentre: isocentre.into(),
+                        axis,
+                        start,
+                        sweep: d(sweep_deg),
+                    },
                     hood: Neighbourhood {
                         radius: 0.0,
-                        window: [[half - d(cone_deg), half + d(cone_deg)], [-d(cone_deg), d(cone_deg)], [0.0, 0.0]],
+                        window: [
+                            [half - d(cone_deg), half + d(cone_deg)],
+                            [-d(cone_deg), d(cone_deg)],
+                            [0.0, 0.0],
+                        ],
                         nominal: [half, 0.0, 0.0],
                         cone: Some(d(cone_deg)),
                         length: [distance - radial_tolerance, distance + radial_tolerance],
@@ -217,8 +280,16 @@ impl SmoothScenario {
                 }
             }
         };
-        task.validate().map_err(|e| Error::parse(origin, 0, "task", "", e.to_string()))?;
-        Ok(SmoothScenario { name: raw.name, robot, task, law, vias: raw.vias, frequency: raw.frequency })
+        task.validate()
+            .map_err(|e| Error::parse(origin, 0, "task", "", e.to_string()))?;
+        Ok(SmoothScenario {
+            name: raw.name,
+            robot,
+            task,
+            law,
+            vias: raw.vias,
+            frequency: raw.frequency,
+        })
     }
 }
 
@@ -240,7 +311,12 @@ impl LawChoice {
             "trapezoidal" => Ok(LawChoice::Trapezoidal),
             "min-jerk" | "min_jerk" => Ok(LawChoice::MinJerk),
             "optimised" | "optimized" => Ok(LawChoice::Optimised),
-            _ => Err(Error::invalid("law", None, text, "must be trapezoidal, min-jerk or optimised")),
+            _ => Err(Error::invalid(
+                "law",
+                None,
+                text,
+                "must be trapezoidal, min-jerk or optimised",
+            )),
         }
     }
 }
@@ -280,7 +356,15 @@ pub fn run_scenario(
         }
     };
     let spent = law_opt.as_ref().map_or(0.0, |r| r.seconds);
-    let s = super::SmoothSettings { time_limit: (settings.time_limit - spent).max(0.0), ..*settings };
+    let s = super::SmoothSettings {
+        time_limit: (settings.time_limit - spent).max(0.0),
+        ..*settings
+    };
     let result = smooth(&sc.robot, &sc.task, &law, None, None, &s, progress)?;
-    Ok(ScenarioRun { law, unoptimised_initial_max_jerk: e0.max_jerk, law_opt, result })
+    Ok(ScenarioRun {
+        law,
+        unoptimised_initial_max_jerk: e0.max_jerk,
+        law_opt,
+        result,
+    })
 }

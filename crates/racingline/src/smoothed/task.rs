@@ -82,18 +82,37 @@ pub struct Via {
 impl Via {
     /// The flange pose with variables `x`.
     pub fn pose(&self, x: &ViaVars) -> Isometry3<f64> {
-        goal(&(self.point + self.frame * Vector3::new(0.0, x[0], x[1])), &self.frame, [x[2], x[3], x[4]], x[5])
+        goal(
+            &(self.point + self.frame * Vector3::new(0.0, x[0], x[1])),
+            &self.frame,
+            [x[2], x[3], x[4]],
+            x[5],
+        )
     }
     /// The nominal variables.
     pub fn nominal(&self) -> ViaVars {
         let h = &self.hood;
-        self.start.unwrap_or([0.0, 0.0, h.nominal[0], h.nominal[1], h.nominal[2], h.nominal_length])
+        self.start.unwrap_or([
+            0.0,
+            0.0,
+            h.nominal[0],
+            h.nominal[1],
+            h.nominal[2],
+            h.nominal_length,
+        ])
     }
     /// Half-ranges of the variables (0: not searched).
     pub fn ranges(&self) -> ViaVars {
         let h = &self.hood;
         let w = |i: usize| 0.5 * (h.window[i][1] - h.window[i][0]);
-        [h.radius, h.radius, w(0), w(1), w(2), 0.5 * (h.length[1] - h.length[0])]
+        [
+            h.radius,
+            h.radius,
+            w(0),
+            w(1),
+            w(2),
+            0.5 * (h.length[1] - h.length[0]),
+        ]
     }
     /// Whether `x` lies in the neighbourhood.
     pub fn contains(&self, x: &ViaVars) -> bool {
@@ -113,7 +132,10 @@ impl Neighbourhood {
             }
         }
         if let Some(cone) = self.cone {
-            let d = approach(x[2], x[3]).dot(&approach(self.nominal[0], self.nominal[1])).clamp(-1.0, 1.0).acos();
+            let d = approach(x[2], x[3])
+                .dot(&approach(self.nominal[0], self.nominal[1]))
+                .clamp(-1.0, 1.0)
+                .acos();
             if d > cone {
                 return false;
             }
@@ -126,11 +148,17 @@ impl Neighbourhood {
         h.radius *= f;
         for i in 0..3 {
             let [lo, hi] = h.window[i];
-            h.window[i] = [h.nominal[i] - f * (h.nominal[i] - lo), h.nominal[i] + f * (hi - h.nominal[i])];
+            h.window[i] = [
+                h.nominal[i] - f * (h.nominal[i] - lo),
+                h.nominal[i] + f * (hi - h.nominal[i]),
+            ];
         }
         h.cone = h.cone.map(|c| c * f);
         let [lo, hi] = h.length;
-        h.length = [h.nominal_length - f * (h.nominal_length - lo), h.nominal_length + f * (hi - h.nominal_length)];
+        h.length = [
+            h.nominal_length - f * (h.nominal_length - lo),
+            h.nominal_length + f * (hi - h.nominal_length),
+        ];
         h
     }
 }
@@ -166,7 +194,12 @@ impl SmoothTask {
     /// The Smoothed RBA's view of a task of the relaxed-task model ([`crate::task::Task`]): a closed contour
     /// with no or a disk relaxation, processed from `k0` in `dir` with a tool of `tool_length` m; the search
     /// starts at the middle of the window.
-    pub fn from_task(task: &crate::task::Task, tool_length: f64, k0: f64, dir: crate::task::Dir) -> Result<SmoothTask> {
+    pub fn from_task(
+        task: &crate::task::Task,
+        tool_length: f64,
+        k0: f64,
+        dir: crate::task::Dir,
+    ) -> Result<SmoothTask> {
         use crate::task::{Relaxation, TaskKind};
         let TaskKind::Contour(contour) = &task.kind else {
             return Err(Error::invalid(
@@ -191,7 +224,11 @@ impl SmoothTask {
         let w = &task.window;
         let t = SmoothTask {
             name: task.name.clone(),
-            path: NominalPath::Contour { contour: contour.clone(), k0, dir: dir.sign() },
+            path: NominalPath::Contour {
+                contour: contour.clone(),
+                k0,
+                dir: dir.sign(),
+            },
             hood: Neighbourhood {
                 radius,
                 window: [w.a, w.b, w.c],
@@ -210,7 +247,12 @@ impl SmoothTask {
     pub fn validate(&self) -> Result<()> {
         let h = &self.hood;
         if !(h.radius.is_finite() && h.radius >= 0.0) {
-            return Err(Error::invalid("tolerance.radius", None, h.radius, "must be a finite length >= 0 in m"));
+            return Err(Error::invalid(
+                "tolerance.radius",
+                None,
+                h.radius,
+                "must be a finite length >= 0 in m",
+            ));
         }
         for (i, name) in ["a", "b", "c"].iter().enumerate() {
             let [lo, hi] = h.window[i];
@@ -218,12 +260,20 @@ impl SmoothTask {
                 return Err(Error::invalid(
                     format!("window_deg.{name}"),
                     None,
-                    format!("[{}, {}] with nominal {}", lo.to_degrees(), hi.to_degrees(), h.nominal[i].to_degrees()),
+                    format!(
+                        "[{}, {}] with nominal {}",
+                        lo.to_degrees(),
+                        hi.to_degrees(),
+                        h.nominal[i].to_degrees()
+                    ),
                     "bounds must be ordered and contain the nominal angle",
                 ));
             }
         }
-        if !(h.length[0] <= h.nominal_length && h.nominal_length <= h.length[1] && h.length[0] >= 0.0) {
+        if !(h.length[0] <= h.nominal_length
+            && h.nominal_length <= h.length[1]
+            && h.length[0] >= 0.0)
+        {
             return Err(Error::invalid(
                 "tool_length",
                 None,
@@ -243,8 +293,13 @@ impl SmoothTask {
                 ));
             }
         }
-        if let NominalPath::Arc { sweep, axis, start, .. } = &self.path {
-            if !(sweep.is_finite() && *sweep != 0.0) || (axis.norm() - 1.0).abs() > 1e-9 || axis.dot(start).abs() > 1e-9
+        if let NominalPath::Arc {
+            sweep, axis, start, ..
+        } = &self.path
+        {
+            if !(sweep.is_finite() && *sweep != 0.0)
+                || (axis.norm() - 1.0).abs() > 1e-9
+                || axis.dot(start).abs() > 1e-9
             {
                 return Err(Error::invalid(
                     "arc",
@@ -275,13 +330,25 @@ impl SmoothTask {
         match &self.path {
             NominalPath::Contour { contour, k0, dir } => {
                 let kk = (k0 + dir * k).rem_euclid(1.0);
-                let x = contour.frame.as_ref().map_or(Vector3::z(), |f| f.rotate(&Vector3::z()));
+                let x = contour
+                    .frame
+                    .as_ref()
+                    .map_or(Vector3::z(), |f| f.rotate(&Vector3::z()));
                 let z = contour.tangent_at(kk) * *dir;
                 let z = (z - x * x.dot(&z)).normalize();
-                (contour.point_at(kk), Matrix3::from_columns(&[x, z.cross(&x), z]))
+                (
+                    contour.point_at(kk),
+                    Matrix3::from_columns(&[x, z.cross(&x), z]),
+                )
             }
-            NominalPath::Arc { isocentre, axis, start, sweep } => {
-                let r = Rotation3::from_axis_angle(&nalgebra::Unit::new_unchecked(*axis), sweep * k);
+            NominalPath::Arc {
+                isocentre,
+                axis,
+                start,
+                sweep,
+            } => {
+                let r =
+                    Rotation3::from_axis_angle(&nalgebra::Unit::new_unchecked(*axis), sweep * k);
                 let x = r * start;
                 let z = axis.cross(&x) * sweep.signum();
                 (*isocentre, Matrix3::from_columns(&[x, z.cross(&x), z]))
@@ -304,18 +371,30 @@ impl SmoothTask {
                 // With a given entry (Component2's), every via starts at the entry's variables: the start
                 // path is the nominal path as processed from that entry (what Component2 tracked to its
                 // exit configuration), not a jump from the entry to the middle of the window.
-                let mut via = Via { k, point, frame, hood: self.hood, start: self.entry };
+                let mut via = Via {
+                    k,
+                    point,
+                    frame,
+                    hood: self.hood,
+                    start: self.entry,
+                };
                 if let NominalPath::Contour { contour, k0, dir } = &self.path {
                     let eps = 1e-9;
                     let kk = (k0 + dir * k).rem_euclid(1.0);
-                    let (t0, t1) = (contour.tangent_at(kk - eps) * *dir, contour.tangent_at(kk + eps) * *dir);
+                    let (t0, t1) = (
+                        contour.tangent_at(kk - eps) * *dir,
+                        contour.tangent_at(kk + eps) * *dir,
+                    );
                     let turn = t0.dot(&t1).clamp(-1.0, 1.0).acos();
                     if turn > 1f64.to_radians() {
                         let x = frame.column(0).into_owned();
                         let z = (t0 + t1) - x * x.dot(&(t0 + t1));
                         let z = z.normalize();
                         via.frame = Matrix3::from_columns(&[x, z.cross(&x), z]);
-                        via.hood.window[2] = [self.hood.window[2][0] - 0.5 * turn, self.hood.window[2][1] + 0.5 * turn];
+                        via.hood.window[2] = [
+                            self.hood.window[2][0] - 0.5 * turn,
+                            self.hood.window[2][1] + 0.5 * turn,
+                        ];
                     }
                 }
                 via
@@ -342,14 +421,20 @@ impl SmoothTask {
                 let ex = |v: f64, [lo, hi]: [f64; 2]| (lo - v).max(v - hi).max(0.0);
                 (pos, ex(a, h.window[0]).max(ex(b, h.window[1])))
             }
-            NominalPath::Arc { isocentre, axis, start, sweep } => {
+            NominalPath::Arc {
+                isocentre,
+                axis,
+                start,
+                sweep,
+            } => {
                 let v = flange.translation.vector - isocentre;
                 let dist = v.norm();
                 let pos = (h.length[0] - dist).max(dist - h.length[1]).max(0.0);
                 // Angle of the source direction from the nominal arc (its plane and its ends).
                 let dir = v / dist;
                 let inplane = dir - axis * axis.dot(&dir);
-                let phi = axis.dot(&start.cross(&inplane)).atan2(start.dot(&inplane)) * sweep.signum();
+                let phi =
+                    axis.dot(&start.cross(&inplane)).atan2(start.dot(&inplane)) * sweep.signum();
                 let phi_c = phi.clamp(0.0, sweep.abs());
                 let (_, m) = self.frame(phi_c / sweep.abs());
                 let nominal_dir = m.column(0).into_owned();

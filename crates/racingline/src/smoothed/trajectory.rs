@@ -38,14 +38,21 @@ pub const ARC_SAMPLES: usize = 8;
 
 /// The IK solution of `pose` (TCP pose of `robot`) on the branch of `reference` nearest to it (largest
 /// joint change smallest), if that change is at most `max_step` rad.
-pub fn ik_nearest(robot: &Robot, pose: &Isometry3<f64>, reference: &Joints, max_step: f64) -> Option<Joints> {
+pub fn ik_nearest(
+    robot: &Robot,
+    pose: &Isometry3<f64>,
+    reference: &Joints,
+    max_step: f64,
+) -> Option<Joints> {
     let branch = robot.branch(reference);
     let mut best: Option<(f64, Joints)> = None;
     for sol in robot.ik(pose) {
         if sol.branch != branch {
             continue;
         }
-        let d = (0..6).map(|i| (sol.q[i] - reference[i]).abs()).fold(0.0, f64::max);
+        let d = (0..6)
+            .map(|i| (sol.q[i] - reference[i]).abs())
+            .fold(0.0, f64::max);
         if d <= max_step && best.map_or(true, |(b, _)| d < b) {
             best = Some((d, sol.q));
         }
@@ -121,7 +128,12 @@ impl Evaluator {
     /// and the output frequency (Hz).
     pub fn new(robot: &Robot, tip: Vector3<f64>, law: &MotionLaw, frequency: f64) -> Result<Self> {
         if !(frequency.is_finite() && frequency > 0.0) {
-            return Err(Error::invalid("frequency", None, frequency, "must be a positive number of Hz"));
+            return Err(Error::invalid(
+                "frequency",
+                None,
+                frequency,
+                "must be a positive number of Hz",
+            ));
         }
         let n_out = ((frequency * law.duration()).round() as usize).max(2);
         Ok(Evaluator {
@@ -199,7 +211,9 @@ impl Evaluator {
         self.u_sub.clear();
         self.u_sub.push(ks[0]);
         for w in ks.windows(2) {
-            self.u_sub.extend((1..=ARC_SAMPLES).map(|i| w[0] + (w[1] - w[0]) * i as f64 / ARC_SAMPLES as f64));
+            self.u_sub.extend(
+                (1..=ARC_SAMPLES).map(|i| w[0] + (w[1] - w[0]) * i as f64 / ARC_SAMPLES as f64),
+            );
         }
         self.sigma.resize(self.u_sub.len(), [0.0]);
     }
@@ -210,7 +224,12 @@ impl Evaluator {
         self.outside = 0.0;
         let m = q_via.len();
         if m < 4 {
-            return Err(Error::invalid("via points", None, m, "at least 4 via points are needed"));
+            return Err(Error::invalid(
+                "via points",
+                None,
+                m,
+                "at least 4 via points are needed",
+            ));
         }
         if self.u_via.len() != m {
             self.u_via.clear();
@@ -231,7 +250,10 @@ impl Evaluator {
                 if dp > 0.0 || da > 0.0 {
                     let h = &g.hood;
                     let pos = h.radius.max(0.5 * (h.length[1] - h.length[0])).max(1e-4);
-                    let ang = h.cone.unwrap_or(0.5 * (h.window[1][1] - h.window[1][0])).max(1e-3);
+                    let ang = h
+                        .cone
+                        .unwrap_or(0.5 * (h.window[1][1] - h.window[1][0]))
+                        .max(1e-3);
                     self.outside = self.outside.max(dp / pos).max(da / ang);
                     if !self.graded {
                         return Ok(false);
@@ -253,7 +275,10 @@ impl Evaluator {
         let last = self.sigma.len() - 1;
         self.sigma[last] = [1.0];
         // u_sub doubles as the knots; σ is the data.
-        let (u, s) = (std::mem::take(&mut self.u_sub), std::mem::take(&mut self.sigma));
+        let (u, s) = (
+            std::mem::take(&mut self.u_sub),
+            std::mem::take(&mut self.sigma),
+        );
         let r = self.arc.refit(&u, &s, Boundary::NotAKnot);
         self.u_sub = u;
         self.sigma = s;
@@ -268,7 +293,9 @@ impl Evaluator {
         for i in 0..=self.n_out {
             let t = dur * i as f64 / self.n_out as f64;
             let l = self.law.eval(t);
-            let Some((u1, d)) = invert(&self.arc, l.s, u) else { return false };
+            let Some((u1, d)) = invert(&self.arc, l.s, u) else {
+                return false;
+            };
             u = u1;
             let (s1, s2, s3) = (d.d1[0], d.d2[0], d.d3[0]);
             let us = 1.0 / s1;
@@ -281,7 +308,9 @@ impl Evaluator {
             let q = p.y;
             let qd: Joints = std::array::from_fn(|k| p.d1[k] * g1);
             let qdd: Joints = std::array::from_fn(|k| p.d2[k] * g1 * g1 + p.d1[k] * g2);
-            let qddd: Joints = std::array::from_fn(|k| p.d3[k] * g1 * g1 * g1 + 3.0 * p.d2[k] * g1 * g2 + p.d1[k] * g3);
+            let qddd: Joints = std::array::from_fn(|k| {
+                p.d3[k] * g1 * g1 * g1 + 3.0 * p.d2[k] * g1 * g2 + p.d1[k] * g3
+            });
             sink(t, &q, &qd, &qdd, &qddd);
         }
         true
@@ -290,8 +319,13 @@ impl Evaluator {
     /// Cost and feasibility of the trajectory through `q_via` (no allocation).
     pub fn evaluate(&mut self, q_via: &[Joints]) -> Result<Evaluation> {
         self.evaluations += 1;
-        let degenerate =
-            Evaluation { max_jerk: f64::INFINITY, violation: None, l8: f64::INFINITY, outside: 0.0, lp: f64::INFINITY };
+        let degenerate = Evaluation {
+            max_jerk: f64::INFINITY,
+            violation: None,
+            l8: f64::INFINITY,
+            outside: 0.0,
+            lp: f64::INFINITY,
+        };
         if !self.build(q_via)? {
             return Ok(degenerate);
         }
@@ -319,10 +353,14 @@ impl Evaluator {
     pub fn trajectory(&mut self, q_via: &[Joints]) -> Result<CspaceTrajectory> {
         if !self.build(q_via)? || self.outside > 0.0 {
             return Err(Error::Infeasible(
-                "the tool tip does not advance along the via points, or leaves the relaxation".into(),
+                "the tool tip does not advance along the via points, or leaves the relaxation"
+                    .into(),
             ));
         }
-        let mut tr = CspaceTrajectory { dt: self.dt(), ..Default::default() };
+        let mut tr = CspaceTrajectory {
+            dt: self.dt(),
+            ..Default::default()
+        };
         let ok = self.sweep(|_, q, qd, qdd, qddd| {
             tr.q.push(*q);
             tr.qd.push(*qd);
@@ -330,7 +368,9 @@ impl Evaluator {
             tr.qddd.push(*qddd);
         });
         if !ok {
-            return Err(Error::Infeasible("the arc length of the tool path is not monotone".into()));
+            return Err(Error::Infeasible(
+                "the arc length of the tool path is not monotone".into(),
+            ));
         }
         Ok(tr)
     }
@@ -351,7 +391,11 @@ fn invert(arc: &CubicSpline<1>, s: f64, lo: f64) -> Option<(f64, crate::motion::
         } else {
             b = u;
         }
-        let mut next = if d.d1[0] > 0.0 { u - f / d.d1[0] } else { f64::NAN };
+        let mut next = if d.d1[0] > 0.0 {
+            u - f / d.d1[0]
+        } else {
+            f64::NAN
+        };
         if !(next > a && next < b) {
             next = 0.5 * (a + b);
         }

@@ -14,16 +14,28 @@ pub fn component1(s: &Scenario) -> Result<Vec<(usize, Point3<f64>)>> {
         .iter()
         .map(|t| match &t.kind {
             TaskKind::Contour(c) => Shape::Contour(c.clone()),
-            TaskKind::Segment { from, .. } => Shape::Point(PointRegion::new_3d(from.x, from.y, from.z)),
+            TaskKind::Segment { from, .. } => {
+                Shape::Point(PointRegion::new_3d(from.x, from.y, from.z))
+            }
             TaskKind::Point { at, .. } => Shape::Point(PointRegion::new_3d(at.x, at.y, at.z)),
         })
         .collect();
     if regions.len() == 1 {
-        return Ok(vec![(0, Point3::from(crate::geometry::Region::center(&regions[0])))]);
+        return Ok(vec![(
+            0,
+            Point3::from(crate::geometry::Region::center(&regions[0])),
+        )]);
     }
-    let settings = SolveSettings { algorithm: "cih+2opt".parse()?, ..SolveSettings::default() };
+    let settings = SolveSettings {
+        algorithm: "cih+2opt".parse()?,
+        ..SolveSettings::default()
+    };
     let r = solve(&regions, &settings)?;
-    Ok(r.order.iter().zip(&r.points).map(|(&t, p)| (t, Point3::from(*p))).collect())
+    Ok(r.order
+        .iter()
+        .zip(&r.points)
+        .map(|(&t, p)| (t, Point3::from(*p)))
+        .collect())
 }
 
 /// The `c1` entries: each point with the window's middle orientation, and, in tour order from the home
@@ -55,7 +67,12 @@ pub fn c1_entries(s: &Scenario, order: &[(usize, Point3<f64>)]) -> Result<Vec<En
         }
         let ep = match chosen.or_else(|| s.reachable_entry(t)) {
             Some(ep) => ep,
-            None => return Err(Error::Infeasible(format!("task {t} ({}) is unreachable", task.name))),
+            None => {
+                return Err(Error::Infeasible(format!(
+                    "task {t} ({}) is unreachable",
+                    task.name
+                )))
+            }
         };
         prev = ep.q_exit.expect("reachable");
         out.push(ep);

@@ -68,7 +68,12 @@ impl FromStr for Strategy {
             "c1" => Ok(Strategy::C1),
             "c1-c2" => Ok(Strategy::C1C2),
             "c1+c2" => Ok(Strategy::C1PlusC2),
-            _ => Err(Error::invalid("strategy", None, s, "unknown strategy; use c1, c1-c2 or c1+c2")),
+            _ => Err(Error::invalid(
+                "strategy",
+                None,
+                s,
+                "unknown strategy; use c1, c1-c2 or c1+c2",
+            )),
         }
     }
 }
@@ -78,7 +83,12 @@ pub fn parse_metric(s: &str) -> Result<Metric> {
     match s.trim().to_ascii_lowercase().as_str() {
         "cspace" => Ok(Metric::CSpaceDistance),
         "time" => Ok(Metric::PtpTime),
-        _ => Err(Error::invalid("metric", None, s, "unknown metric; use cspace or time")),
+        _ => Err(Error::invalid(
+            "metric",
+            None,
+            s,
+            "unknown metric; use cspace or time",
+        )),
     }
 }
 
@@ -105,7 +115,11 @@ pub struct SequenceSettings {
 impl SequenceSettings {
     /// Defaults for `strategy` and `metric`.
     pub fn new(strategy: Strategy, metric: Metric) -> Self {
-        SequenceSettings { strategy, nested: NestedSettings::new(metric), seed: 0 }
+        SequenceSettings {
+            strategy,
+            nested: NestedSettings::new(metric),
+            seed: 0,
+        }
     }
 }
 
@@ -159,7 +173,10 @@ fn to_entries(s: &Scenario, eps: &[EntryPoint]) -> Result<Vec<SequenceEntry>> {
         .map(|e| {
             let task = &s.tasks[e.task];
             let (Some(q), Some(q_exit)) = (e.q, e.q_exit) else {
-                return Err(Error::Infeasible(format!("task {} ({}) has no reachable entry", e.task, task.name)));
+                return Err(Error::Infeasible(format!(
+                    "task {} ({}) has no reachable entry",
+                    e.task, task.name
+                )));
             };
             let p = e.point(task);
             Ok(SequenceEntry {
@@ -176,7 +193,11 @@ fn to_entries(s: &Scenario, eps: &[EntryPoint]) -> Result<Vec<SequenceEntry>> {
 }
 
 /// Runs `settings.strategy` on `scenario`; interruptible through `stop`.
-pub fn sequence(scenario: &Scenario, settings: &SequenceSettings, stop: Option<&AtomicBool>) -> Result<SequenceResult> {
+pub fn sequence(
+    scenario: &Scenario,
+    settings: &SequenceSettings,
+    stop: Option<&AtomicBool>,
+) -> Result<SequenceResult> {
     sequence_filtered(scenario, settings, stop, None)
 }
 
@@ -190,7 +211,12 @@ pub fn sequence_filtered(
     settings.nested.metric.validate()?;
     if let Some(t) = settings.nested.time_limit {
         if !(t.is_finite() && t > 0.0) {
-            return Err(Error::invalid("time_limit", None, t, "must be a positive number of seconds"));
+            return Err(Error::invalid(
+                "time_limit",
+                None,
+                t,
+                "must be a positive number of seconds",
+            ));
         }
     }
     let t0 = Instant::now();
@@ -209,7 +235,10 @@ pub fn sequence_filtered(
                 (c1, layered, vec![cost], NestedStatus::Converged, c)
             } else {
                 let res = nested_rba(&problem, &c1, stop);
-                let layered = res.layered_entries.as_ref().map(|l| sequence_costs(scenario, l));
+                let layered = res
+                    .layered_entries
+                    .as_ref()
+                    .map(|l| sequence_costs(scenario, l));
                 (res.entries, layered, res.history, res.status, res.counts)
             }
         }
@@ -230,12 +259,19 @@ pub fn sequence_filtered(
             // Final polish, as CIH's closing mRBA in Component1: the Nested RBA on the constructed sequence
             // (layered-graph configurations, then the stages) with what is left of the budget.
             let mut polish = problem.clone();
-            polish.settings.time_limit = settings.nested.time_limit.map(|t| (t - budget.elapsed()).max(1e-3));
+            polish.settings.time_limit = settings
+                .nested
+                .time_limit
+                .map(|t| (t - budget.elapsed()).max(1e-3));
             let res = nested_rba(&polish, &tour.places, stop);
             c.add(&res.counts);
             let mut history = vec![problem.tour_cost(&tour.places)];
             history.extend_from_slice(&res.history[1..]);
-            let status = if budget.expired() { NestedStatus::TimeLimit } else { res.status };
+            let status = if budget.expired() {
+                NestedStatus::TimeLimit
+            } else {
+                res.status
+            };
             (res.entries, None, history, status, c)
         }
     };

@@ -42,11 +42,16 @@ pub struct NestedStep<'a> {
 
 impl<'a> NestedStep<'a> {
     /// The step for `problem`; start placements are reachable entries of every task.
-    pub fn new(s: &Scenario, problem: &'a Problem<'a>, stop: Option<&'a AtomicBool>) -> Result<Self> {
+    pub fn new(
+        s: &Scenario,
+        problem: &'a Problem<'a>,
+        stop: Option<&'a AtomicBool>,
+    ) -> Result<Self> {
         let starts = (0..s.tasks.len())
             .map(|i| {
-                s.reachable_entry(i)
-                    .ok_or_else(|| Error::Infeasible(format!("task {i} ({}) is unreachable", s.tasks[i].name)))
+                s.reachable_entry(i).ok_or_else(|| {
+                    Error::Infeasible(format!("task {i} ({}) is unreachable", s.tasks[i].name))
+                })
             })
             .collect::<Result<Vec<_>>>()?;
         let coarse = |f: f64| {
@@ -97,11 +102,17 @@ impl Constrict for NestedStep<'_> {
         current: &EntryPoint,
         mu: f64,
     ) -> EntryPoint {
-        let (Some(pe), Some(nq)) = (prev.q_exit, next.q) else { return current.clone() };
+        let (Some(pe), Some(nq)) = (prev.q_exit, next.q) else {
+            return current.clone();
+        };
         if self.deadline.expired() {
             return current.clone();
         }
-        let p = if mu >= TRIAL_MU { &self.trial } else { &self.kept };
+        let p = if mu >= TRIAL_MU {
+            &self.trial
+        } else {
+            &self.kept
+        };
         let mut c = NestedCounts::default();
         let mut best = current.clone();
         let mut cost = local_cost(p, current, &pe, &nq);

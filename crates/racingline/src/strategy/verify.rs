@@ -20,17 +20,30 @@ pub struct Costs {
 pub fn sequence_costs(s: &Scenario, eps: &[EntryPoint]) -> Costs {
     let n = eps.len();
     let r = s.cell.robot();
-    let mut c = Costs { cartesian_m: 0.0, time_s: 0.0, cspace_rad: 0.0 };
+    let mut c = Costs {
+        cartesian_m: 0.0,
+        time_s: 0.0,
+        cspace_rad: 0.0,
+    };
     for i in 0..n {
         let (a, b) = (&eps[i], &eps[(i + 1) % n]);
         match (a.q, a.q_exit, b.q) {
             (Some(qa), Some(xa), Some(qb)) => {
-                let (pa, pb) = (s.cell.flange(&qa).translation.vector, s.cell.flange(&qb).translation.vector);
+                let (pa, pb) = (
+                    s.cell.flange(&qa).translation.vector,
+                    s.cell.flange(&qb).translation.vector,
+                );
                 c.cartesian_m += (pa - pb).norm();
                 c.time_s += r.metric(&Metric::PtpTime, &xa, &qb);
                 c.cspace_rad += r.metric(&Metric::CSpaceDistance, &xa, &qb);
             }
-            _ => return Costs { cartesian_m: f64::INFINITY, time_s: f64::INFINITY, cspace_rad: f64::INFINITY },
+            _ => {
+                return Costs {
+                    cartesian_m: f64::INFINITY,
+                    time_s: f64::INFINITY,
+                    cspace_rad: f64::INFINITY,
+                }
+            }
         }
     }
     c
@@ -60,7 +73,9 @@ pub fn verify_sequence(s: &Scenario, r: &SequenceResult) -> std::result::Result<
         let task = &s.tasks[e.task];
         let who = format!("entry {j} (task {} {})", e.task, task.name);
         if !robot.within_limits(&e.q) || !robot.within_limits(&e.q_exit) {
-            return Err(format!("{who}: a configuration is outside the joint limits"));
+            return Err(format!(
+                "{who}: a configuration is outside the joint limits"
+            ));
         }
         let (f, fx) = (s.cell.flange(&e.q), s.cell.flange(&e.q_exit));
         let closes = task.k_is_free() || matches!(task.kind, crate::task::TaskKind::Point { .. });
@@ -74,18 +89,25 @@ pub fn verify_sequence(s: &Scenario, r: &SequenceResult) -> std::result::Result<
         let tol = task.tolerance.radius() + 1e-6;
         let d = task.distance(&tip);
         if d > tol {
-            return Err(format!("{who}: the tool tip is {d:.3e} m from the task (tolerance {tol:.3e})"));
+            return Err(format!(
+                "{who}: the tool tip is {d:.3e} m from the task (tolerance {tol:.3e})"
+            ));
         }
         let (nominal, m_w) = task.frame(e.k, e.direction);
         if (tip - nominal).norm() > tol {
-            return Err(format!("{who}: the tool tip is {:.3e} m from the point at k", (tip - nominal).norm()));
+            return Err(format!(
+                "{who}: the tool tip is {:.3e} m from the point at k",
+                (tip - nominal).norm()
+            ));
         }
         if (tip - Point::from(e.point)).norm() > 1e-6 {
             return Err(format!("{who}: the reported point is not the tool tip"));
         }
         let ang = angles_of(&f.rotation, &m_w);
         if !task.window.contains(&ang, WINDOW_TOLERANCE) {
-            return Err(format!("{who}: the tool axis is outside the orientation window ({ang:?} rad)"));
+            return Err(format!(
+                "{who}: the tool axis is outside the orientation window ({ang:?} rad)"
+            ));
         }
         let mut ep = EntryPoint::new(e.task, e.k, [0.0; 3], e.angles, e.direction);
         // The offset is what puts the tip where it is, in M_w.
@@ -94,7 +116,11 @@ pub fn verify_sequence(s: &Scenario, r: &SequenceResult) -> std::result::Result<
         ep.angles = ang;
         match track_exit(&s.cell, task, &ep, &e.q, &TrackSettings::default()) {
             Some(t) if (0..6).all(|i| (t.q_exit[i] - e.q_exit[i]).abs() <= 1e-6) => {}
-            _ => return Err(format!("{who}: processing the task from q does not end in q_exit")),
+            _ => {
+                return Err(format!(
+                    "{who}: processing the task from q does not end in q_exit"
+                ))
+            }
         }
         ep.q = Some(e.q);
         ep.q_exit = Some(e.q_exit);

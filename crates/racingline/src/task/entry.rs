@@ -24,10 +24,19 @@ impl Cell {
     /// The cell of `robot` (its own tool is replaced) with a tool of `tool_length` m and home `home` rad.
     pub fn new(robot: &Robot, tool_length: f64, home: Joints) -> Result<Cell> {
         if !(tool_length.is_finite() && tool_length >= 0.0) {
-            return Err(Error::invalid("tool_length", None, tool_length, "must be a finite length >= 0 in m"));
+            return Err(Error::invalid(
+                "tool_length",
+                None,
+                tool_length,
+                "must be a finite length >= 0 in m",
+            ));
         }
         let robot = robot.with_tool(robot.spec().flange.in_tool0().inverse())?;
-        Ok(Cell { robot, tool_length, home })
+        Ok(Cell {
+            robot,
+            tool_length,
+            home,
+        })
     }
     /// The robot (TCP = `tool0`).
     pub fn robot(&self) -> &Robot {
@@ -74,7 +83,15 @@ pub struct EntryPoint {
 impl EntryPoint {
     /// An entry without configurations.
     pub fn new(task: usize, k: f64, offset: [f64; 3], angles: [f64; 3], dir: Dir) -> Self {
-        EntryPoint { task, k, offset, angles, dir, q: None, q_exit: None }
+        EntryPoint {
+            task,
+            k,
+            offset,
+            angles,
+            dir,
+            q: None,
+            q_exit: None,
+        }
     }
     /// The tool-tip target (world, m): nominal point + offset in `M_w`.
     pub fn point(&self, task: &Task) -> Point {
@@ -84,7 +101,12 @@ impl EntryPoint {
     /// GetGoal(EP) (Equation 5.1): the flange pose.
     pub fn goal(&self, task: &Task, tool_length: f64) -> Isometry3<f64> {
         let (p, m) = task.frame(self.k, self.dir);
-        get_goal(&(p + m * Vector3::from(self.offset)), &m, &self.angles, tool_length)
+        get_goal(
+            &(p + m * Vector3::from(self.offset)),
+            &m,
+            &self.angles,
+            tool_length,
+        )
     }
     /// Whether both configurations are known.
     pub fn is_reachable(&self) -> bool {

@@ -56,7 +56,10 @@ impl Relaxation {
             Relaxation::None => vec![],
             Relaxation::Disk { radius } => vec![(1, 0.5 * radius), (2, 0.5 * radius)],
             Relaxation::Sphere { radius } => (0..3).map(|i| (i, 0.5 * radius)).collect(),
-            Relaxation::Box { extent } => (0..3).filter(|&i| extent[i] > 0.0).map(|i| (i, 0.25 * extent[i])).collect(),
+            Relaxation::Box { extent } => (0..3)
+                .filter(|&i| extent[i] > 0.0)
+                .map(|i| (i, 0.25 * extent[i]))
+                .collect(),
         }
     }
     fn validate(&self) -> Result<()> {
@@ -64,12 +67,19 @@ impl Relaxation {
             if v.is_finite() && v >= 0.0 {
                 Ok(())
             } else {
-                Err(Error::invalid(field, None, v, "must be a finite length >= 0 in m"))
+                Err(Error::invalid(
+                    field,
+                    None,
+                    v,
+                    "must be a finite length >= 0 in m",
+                ))
             }
         };
         match *self {
             Relaxation::None => Ok(()),
-            Relaxation::Disk { radius } | Relaxation::Sphere { radius } => check("tolerance.radius", radius),
+            Relaxation::Disk { radius } | Relaxation::Sphere { radius } => {
+                check("tolerance.radius", radius)
+            }
             Relaxation::Box { extent } => {
                 for (i, e) in extent.iter().enumerate() {
                     check(&format!("tolerance.extent[{i}]"), *e)?;
@@ -180,7 +190,10 @@ impl Task {
     /// The surface normal (X_w) at `k`.
     fn normal(&self) -> Vector3<f64> {
         match &self.kind {
-            TaskKind::Contour(c) => c.frame.as_ref().map_or(Vector3::z(), |f| f.rotate(&Vector3::z())),
+            TaskKind::Contour(c) => c
+                .frame
+                .as_ref()
+                .map_or(Vector3::z(), |f| f.rotate(&Vector3::z())),
             TaskKind::Segment { normal, .. } | TaskKind::Point { normal, .. } => *normal,
         }
     }
@@ -256,11 +269,20 @@ impl Task {
             TaskKind::Segment { from, to, normal } => {
                 let d = to - from;
                 if !(d.norm() > 1e-9 && d.iter().all(|x| x.is_finite())) {
-                    return Err(Error::invalid("to", None, fmt3(to), "a segment must have two distinct finite ends"));
+                    return Err(Error::invalid(
+                        "to",
+                        None,
+                        fmt3(to),
+                        "a segment must have two distinct finite ends",
+                    ));
                 }
                 check_normal(normal, Some(&d))?;
             }
-            TaskKind::Point { at, normal, reference } => {
+            TaskKind::Point {
+                at,
+                normal,
+                reference,
+            } => {
                 if !at.iter().all(|x| x.is_finite()) {
                     return Err(Error::invalid("at", None, fmt3(at), "must be finite"));
                 }
@@ -279,11 +301,21 @@ fn fmt3(p: &Vector3<f64>) -> String {
 fn check_normal(n: &Vector3<f64>, other: Option<&Vector3<f64>>) -> Result<()> {
     let off_unit = (n.norm() - 1.0).abs();
     if off_unit.is_nan() || off_unit >= 1e-9 {
-        return Err(Error::invalid("normal", None, fmt3(n), "must be a unit vector"));
+        return Err(Error::invalid(
+            "normal",
+            None,
+            fmt3(n),
+            "must be a unit vector",
+        ));
     }
     if let Some(o) = other {
         if o.normalize().cross(n).norm() < 1e-6 {
-            return Err(Error::invalid("normal", None, fmt3(n), "must not be parallel to the path direction"));
+            return Err(Error::invalid(
+                "normal",
+                None,
+                fmt3(n),
+                "must not be parallel to the path direction",
+            ));
         }
     }
     Ok(())
@@ -298,7 +330,13 @@ mod tests {
         let f = Frame::new([1.0, 0.0, 0.5], Rotation::rpy(0.0, -0.3, 0.0));
         Task {
             name: "c".into(),
-            kind: TaskKind::Contour(Contour::placed(Curve::Circle { center: [0.0, 0.0], radius: 0.1 }, f)),
+            kind: TaskKind::Contour(Contour::placed(
+                Curve::Circle {
+                    center: [0.0, 0.0],
+                    radius: 0.1,
+                },
+                f,
+            )),
             tolerance: Relaxation::Disk { radius: 0.002 },
             window: Window::knife(),
             direction,
@@ -314,7 +352,9 @@ mod tests {
             assert!((m.determinant() - 1.0).abs() < 1e-14);
             let n = Vector3::new(-(0.3f64).sin(), 0.0, (0.3f64).cos());
             assert!((m.column(0) - n).norm() < 1e-14);
-            let TaskKind::Contour(c) = &t.kind else { unreachable!() };
+            let TaskKind::Contour(c) = &t.kind else {
+                unreachable!()
+            };
             assert!((m.column(2) - c.tangent_at(0.3) * dir.sign()).norm() < 1e-14);
             assert!((p - c.point_at(0.3)).norm() < 1e-15);
         }
@@ -331,7 +371,9 @@ mod tests {
         assert!(!d.contains(&[0.001, 0.0, 0.0], 1e-9));
         assert!(!d.contains(&[0.0, 0.003, 0.001], 1e-9));
         assert_eq!(d.free_axes(), vec![(1, 0.0015), (2, 0.0015)]);
-        let b = Relaxation::Box { extent: [0.0, 0.02, 0.04] };
+        let b = Relaxation::Box {
+            extent: [0.0, 0.02, 0.04],
+        };
         assert!(b.contains(&[0.0, 0.01, -0.02], 1e-12) && !b.contains(&[0.0, 0.011, 0.0], 1e-9));
         assert_eq!(b.free_axes().len(), 2);
         assert!(Relaxation::None.free_axes().is_empty());
@@ -346,13 +388,19 @@ mod tests {
             t.validate().unwrap_err().to_string(),
             "tolerance.radius: -0.001: must be a finite length >= 0 in m"
         );
-        t.tolerance = Relaxation::Box { extent: [0.0, f64::NAN, 0.0] };
+        t.tolerance = Relaxation::Box {
+            extent: [0.0, f64::NAN, 0.0],
+        };
         assert_eq!(
             t.validate().unwrap_err().to_string(),
             "tolerance.extent[1]: NaN: must be a finite length >= 0 in m"
         );
         let s = Task {
-            kind: TaskKind::Segment { from: Point::zeros(), to: Point::zeros(), normal: Vector3::z() },
+            kind: TaskKind::Segment {
+                from: Point::zeros(),
+                to: Point::zeros(),
+                normal: Vector3::z(),
+            },
             ..circle_task(Direction::Ccw)
         };
         assert_eq!(
@@ -360,7 +408,11 @@ mod tests {
             "to: [0, 0, 0]: a segment must have two distinct finite ends"
         );
         let s = Task {
-            kind: TaskKind::Segment { from: Point::zeros(), to: Point::x(), normal: Vector3::x() },
+            kind: TaskKind::Segment {
+                from: Point::zeros(),
+                to: Point::x(),
+                normal: Vector3::x(),
+            },
             ..circle_task(Direction::Ccw)
         };
         assert_eq!(
@@ -368,9 +420,16 @@ mod tests {
             "normal: [1, 0, 0]: must not be parallel to the path direction"
         );
         let p = Task {
-            kind: TaskKind::Point { at: Point::zeros(), normal: Vector3::new(0.0, 0.0, 2.0), reference: Vector3::x() },
+            kind: TaskKind::Point {
+                at: Point::zeros(),
+                normal: Vector3::new(0.0, 0.0, 2.0),
+                reference: Vector3::x(),
+            },
             ..circle_task(Direction::Ccw)
         };
-        assert_eq!(p.validate().unwrap_err().to_string(), "normal: [0, 0, 2]: must be a unit vector");
+        assert_eq!(
+            p.validate().unwrap_err().to_string(),
+            "normal: [0, 0, 2]: must be a unit vector"
+        );
     }
 }

@@ -39,8 +39,14 @@ use std::path::Path;
 
 /// The built-in scenarios, by name.
 pub const BUILTIN_SCENARIOS: [(&str, &str); 2] = [
-    ("plastic-cover", include_str!("../../data/scenarios/plastic-cover.yaml")),
-    ("dashboard-casing", include_str!("../../data/scenarios/dashboard-casing.yaml")),
+    (
+        "plastic-cover",
+        include_str!("../../data/scenarios/plastic-cover.yaml"),
+    ),
+    (
+        "dashboard-casing",
+        include_str!("../../data/scenarios/dashboard-casing.yaml"),
+    ),
 ];
 
 /// A cell and its tasks.
@@ -120,7 +126,9 @@ struct RawTask {
 /// The 1-based line of every top-level item of the `tasks:` block sequence (empty for flow style).
 fn task_lines(text: &str) -> Vec<usize> {
     let lines: Vec<&str> = text.lines().collect();
-    let Some(start) = lines.iter().position(|l| l.trim_end() == "tasks:") else { return vec![] };
+    let Some(start) = lines.iter().position(|l| l.trim_end() == "tasks:") else {
+        return vec![];
+    };
     let mut indent = None;
     let mut out = vec![];
     for (i, l) in lines.iter().enumerate().skip(start + 1) {
@@ -177,8 +185,10 @@ impl Scenario {
     }
     /// Reads a scenario file.
     pub fn from_file(path: &Path) -> Result<Scenario> {
-        let text =
-            std::fs::read_to_string(path).map_err(|source| Error::Io { path: path.display().to_string(), source })?;
+        let text = std::fs::read_to_string(path).map_err(|source| Error::Io {
+            path: path.display().to_string(),
+            source,
+        })?;
         Scenario::from_yaml(&text, &path.display().to_string())
     }
     /// Parses scenario YAML; `path` names the source in messages.
@@ -191,8 +201,12 @@ impl Scenario {
         })?;
         let lines = task_lines(text);
         let line_of = |i: usize| lines.get(i).copied().unwrap_or(0);
-        let robot = preset(&raw.robot).map_err(|e| Error::parse(path, 0, "robot", &raw.robot, reason(&e)))?;
-        let home = raw.home_deg.unwrap_or([0.0, -90.0, 90.0, 0.0, 0.0, 0.0]).map(f64::to_radians);
+        let robot = preset(&raw.robot)
+            .map_err(|e| Error::parse(path, 0, "robot", &raw.robot, reason(&e)))?;
+        let home = raw
+            .home_deg
+            .unwrap_or([0.0, -90.0, 90.0, 0.0, 0.0, 0.0])
+            .map(f64::to_radians);
         if !robot.within_limits(&home) {
             return Err(Error::parse(
                 path,
@@ -211,30 +225,55 @@ impl Scenario {
                 Frame::new(w.origin, Rotation::rpy(r, p, y))
             },
         );
-        frame.validate("workpiece").map_err(|e| Error::parse(path, 0, "workpiece", "", e.to_string()))?;
+        frame
+            .validate("workpiece")
+            .map_err(|e| Error::parse(path, 0, "workpiece", "", e.to_string()))?;
         let defaults = raw.defaults.unwrap_or_default();
         if raw.tasks.is_empty() {
-            return Err(Error::parse(path, 0, "tasks", "[]", "a scenario needs at least one task"));
+            return Err(Error::parse(
+                path,
+                0,
+                "tasks",
+                "[]",
+                "a scenario needs at least one task",
+            ));
         }
         let mut tasks = Vec::with_capacity(raw.tasks.len());
         for (i, v) in raw.tasks.into_iter().enumerate() {
             let label = |name: &str| format!("tasks[{i}] ({name})");
-            let hint = v.get("name").and_then(|n| n.as_str()).unwrap_or("unnamed").to_string();
+            let hint = v
+                .get("name")
+                .and_then(|n| n.as_str())
+                .unwrap_or("unnamed")
+                .to_string();
             let rt: RawTask = serde_norway::from_value(v)
                 .map_err(|e| Error::parse(path, line_of(i), label(&hint), "", e.to_string()))?;
             let name = rt.name.clone().unwrap_or_else(|| format!("task{i}"));
-            let task =
-                build_task(rt, &name, &frame, &defaults).and_then(|t| t.validate().map(|_| t)).map_err(
-                    |e| match e {
-                        Error::InvalidInput { field, value, reason, .. } => {
-                            Error::parse(path, line_of(i), format!("{}.{field}", label(&name)), value, reason)
-                        }
-                        other => Error::parse(path, line_of(i), label(&name), "", other.to_string()),
-                    },
-                )?;
+            let task = build_task(rt, &name, &frame, &defaults)
+                .and_then(|t| t.validate().map(|_| t))
+                .map_err(|e| match e {
+                    Error::InvalidInput {
+                        field,
+                        value,
+                        reason,
+                        ..
+                    } => Error::parse(
+                        path,
+                        line_of(i),
+                        format!("{}.{field}", label(&name)),
+                        value,
+                        reason,
+                    ),
+                    other => Error::parse(path, line_of(i), label(&name), "", other.to_string()),
+                })?;
             tasks.push(task);
         }
-        let sc = Scenario { name: raw.name, robot_name: raw.robot, cell, tasks };
+        let sc = Scenario {
+            name: raw.name,
+            robot_name: raw.robot,
+            cell,
+            tasks,
+        };
         for (i, t) in sc.tasks.iter().enumerate() {
             if sc.reachable_entry(i).is_none() {
                 return Err(Error::parse(
@@ -253,7 +292,11 @@ impl Scenario {
     /// when none is found.
     pub fn reachable_entry(&self, i: usize) -> Option<EntryPoint> {
         let t = &self.tasks[i];
-        let ks: Vec<f64> = if t.k_is_free() { (0..8).map(|j| j as f64 / 8.0).collect() } else { vec![0.0] };
+        let ks: Vec<f64> = if t.k_is_free() {
+            (0..8).map(|j| j as f64 / 8.0).collect()
+        } else {
+            vec![0.0]
+        };
         let angles = t.window.middle();
         let s = TrackSettings::solver();
         for &k in &ks {
@@ -289,12 +332,26 @@ fn reason(e: &Error) -> String {
 }
 
 fn build_task(rt: RawTask, name: &str, frame: &Frame, d: &Defaults) -> Result<Task> {
-    let window: Window =
-        rt.window_deg.or(d.window_deg).unwrap_or(WindowDeg { a: [90.0, 90.0], b: [0.0, 0.0], c: [0.0, 0.0] }).into();
+    let window: Window = rt
+        .window_deg
+        .or(d.window_deg)
+        .unwrap_or(WindowDeg {
+            a: [90.0, 90.0],
+            b: [0.0, 0.0],
+            c: [0.0, 0.0],
+        })
+        .into();
     let tolerance = rt.tolerance.or(d.tolerance).unwrap_or_default();
     let direction = rt.direction.or(d.direction).unwrap_or_default();
     let need = |field: &str, v: Option<[f64; 3]>| {
-        v.ok_or_else(|| Error::invalid(field, None, "missing", format!("a {} task needs `{field}`", rt.kind)))
+        v.ok_or_else(|| {
+            Error::invalid(
+                field,
+                None,
+                "missing",
+                format!("a {} task needs `{field}`", rt.kind),
+            )
+        })
     };
     let normal = frame.rotate(&v3(rt.normal.unwrap_or([0.0, 0.0, 1.0])));
     let only = |allowed: &[&str]| -> Result<()> {
@@ -308,7 +365,12 @@ fn build_task(rt: RawTask, name: &str, frame: &Frame, d: &Defaults) -> Result<Ta
         ];
         for (f, g) in given {
             if g && !allowed.contains(&f) {
-                return Err(Error::invalid(f, None, "given", format!("a {} task has no `{f}`", rt.kind)));
+                return Err(Error::invalid(
+                    f,
+                    None,
+                    "given",
+                    format!("a {} task has no `{f}`", rt.kind),
+                ));
             }
         }
         Ok(())
@@ -316,16 +378,19 @@ fn build_task(rt: RawTask, name: &str, frame: &Frame, d: &Defaults) -> Result<Ta
     let kind = match rt.kind.as_str() {
         "contour" => {
             only(&["curve"])?;
-            let curve = rt
-                .curve
-                .clone()
-                .ok_or_else(|| Error::invalid("curve", None, "missing", "a contour task needs `curve`"))?;
+            let curve = rt.curve.clone().ok_or_else(|| {
+                Error::invalid("curve", None, "missing", "a contour task needs `curve`")
+            })?;
             TaskKind::Contour(Contour::placed(curve, frame.clone()))
         }
         "segment" => {
             only(&["from", "to", "normal"])?;
             let (from, to) = (need("from", rt.from)?, need("to", rt.to)?);
-            TaskKind::Segment { from: frame.to_global(&v3(from)), to: frame.to_global(&v3(to)), normal }
+            TaskKind::Segment {
+                from: frame.to_global(&v3(from)),
+                to: frame.to_global(&v3(to)),
+                normal,
+            }
         }
         "point" => {
             only(&["at", "normal", "reference"])?;
@@ -336,9 +401,22 @@ fn build_task(rt: RawTask, name: &str, frame: &Frame, d: &Defaults) -> Result<Ta
                 reference: frame.rotate(&v3(rt.reference.unwrap_or([1.0, 0.0, 0.0]))),
             }
         }
-        other => return Err(Error::invalid("kind", None, other, "unknown kind; use contour, segment or point")),
+        other => {
+            return Err(Error::invalid(
+                "kind",
+                None,
+                other,
+                "unknown kind; use contour, segment or point",
+            ))
+        }
     };
-    Ok(Task { name: name.to_string(), kind, tolerance, window, direction })
+    Ok(Task {
+        name: name.to_string(),
+        kind,
+        tolerance,
+        window,
+        direction,
+    })
 }
 
 impl Task {
@@ -365,7 +443,9 @@ mod tests {
                         defaults:\n  window_deg: {a: [30, 150], b: [-15, 15], c: [-5, 5]}\ntasks:\n";
 
     fn err(tasks: &str) -> String {
-        Scenario::from_yaml(&format!("{HEAD}{tasks}"), "s.yaml").unwrap_err().to_string()
+        Scenario::from_yaml(&format!("{HEAD}{tasks}"), "s.yaml")
+            .unwrap_err()
+            .to_string()
     }
 
     #[test]
@@ -429,21 +509,45 @@ mod tests {
             "s.yaml:8: tasks[0] (t).tolerance.radius = -1: must be a finite length >= 0 in m"
         );
         let e = err("  - name: u\n    kind: contour\n    radus: 3\n");
-        assert!(e.starts_with("s.yaml:8: tasks[0] (u) = : unknown field `radus`"), "{e}");
+        assert!(
+            e.starts_with("s.yaml:8: tasks[0] (u) = : unknown field `radus`"),
+            "{e}"
+        );
         let e = err("  - name: d\n    kind: contour\n    curve: {type: circle, center: [0, 0], radius: 0.05}\n    direction: up\n");
-        assert!(e.starts_with("s.yaml:8: tasks[0] (d) = : unknown variant `up`"), "{e}");
-        let e = Scenario::from_yaml("name: t\nrobot: kr99\ntool_length: 0.25\ntasks: []\n", "s.yaml")
-            .unwrap_err()
-            .to_string();
-        assert!(e.starts_with("s.yaml:0: robot = kr99: unknown preset"), "{e}");
-        let e = Scenario::from_yaml("name: t\nrobot: kr30l16\ntool_length: 0.25\ntasks: []\n", "s.yaml")
-            .unwrap_err()
-            .to_string();
-        assert_eq!(e, "s.yaml:0: tasks = []: a scenario needs at least one task");
-        let e = Scenario::from_yaml("name: t\nrobot: kr30l16\ntool_lenght: 0.25\ntasks: []\n", "s.yaml")
-            .unwrap_err()
-            .to_string();
-        assert!(e.starts_with("s.yaml:3: scenario = : unknown field `tool_lenght`"), "{e}");
+        assert!(
+            e.starts_with("s.yaml:8: tasks[0] (d) = : unknown variant `up`"),
+            "{e}"
+        );
+        let e = Scenario::from_yaml(
+            "name: t\nrobot: kr99\ntool_length: 0.25\ntasks: []\n",
+            "s.yaml",
+        )
+        .unwrap_err()
+        .to_string();
+        assert!(
+            e.starts_with("s.yaml:0: robot = kr99: unknown preset"),
+            "{e}"
+        );
+        let e = Scenario::from_yaml(
+            "name: t\nrobot: kr30l16\ntool_length: 0.25\ntasks: []\n",
+            "s.yaml",
+        )
+        .unwrap_err()
+        .to_string();
+        assert_eq!(
+            e,
+            "s.yaml:0: tasks = []: a scenario needs at least one task"
+        );
+        let e = Scenario::from_yaml(
+            "name: t\nrobot: kr30l16\ntool_lenght: 0.25\ntasks: []\n",
+            "s.yaml",
+        )
+        .unwrap_err()
+        .to_string();
+        assert!(
+            e.starts_with("s.yaml:3: scenario = : unknown field `tool_lenght`"),
+            "{e}"
+        );
     }
 
     #[test]

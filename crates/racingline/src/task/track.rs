@@ -31,7 +31,11 @@ pub struct TrackSettings {
 impl Default for TrackSettings {
     /// 5° and 1 cm between samples, at most 0.25 rad per joint: the independent check's settings.
     fn default() -> Self {
-        TrackSettings { max_rotation: 5f64.to_radians(), max_step: 0.01, max_joint_step: 0.25 }
+        TrackSettings {
+            max_rotation: 5f64.to_radians(),
+            max_step: 0.01,
+            max_joint_step: 0.25,
+        }
     }
 }
 
@@ -40,11 +44,18 @@ impl TrackSettings {
     /// solver accepts never fails the check's 0.25 rad by roundoff near a singularity (measured: with the
     /// same threshold on both sides, one entry in about a hundred accepted flipped).
     pub fn solver() -> Self {
-        TrackSettings { max_joint_step: 0.2, ..TrackSettings::default() }
+        TrackSettings {
+            max_joint_step: 0.2,
+            ..TrackSettings::default()
+        }
     }
     /// The coarse filter of the Nested RBA's Stage 2: 20° and 10 cm between samples, 0.8 rad per joint.
     pub fn coarse() -> Self {
-        TrackSettings { max_rotation: 20f64.to_radians(), max_step: 0.1, max_joint_step: 0.8 }
+        TrackSettings {
+            max_rotation: 20f64.to_radians(),
+            max_step: 0.1,
+            max_joint_step: 0.8,
+        }
     }
 }
 
@@ -68,7 +79,12 @@ struct Tracker<'a> {
 impl Tracker<'_> {
     fn goal(&self, t: f64) -> Isometry3<f64> {
         let (p, m) = self.task.along(self.ep.k, self.ep.dir, t);
-        get_goal(&(p + m * Vector3::from(self.ep.offset)), &m, &self.ep.angles, self.cell.tool_length)
+        get_goal(
+            &(p + m * Vector3::from(self.ep.offset)),
+            &m,
+            &self.ep.angles,
+            self.cell.tool_length,
+        )
     }
     fn nearest(&mut self, g: &Isometry3<f64>, q: &Joints) -> Option<Joints> {
         self.ik_calls += 1;
@@ -85,7 +101,14 @@ impl Tracker<'_> {
         }
         best.map(|(_, q)| q)
     }
-    fn advance(&mut self, t0: f64, g0: &Isometry3<f64>, t1: f64, g1: &Isometry3<f64>, q: Joints) -> Option<Joints> {
+    fn advance(
+        &mut self,
+        t0: f64,
+        g0: &Isometry3<f64>,
+        t1: f64,
+        g1: &Isometry3<f64>,
+        q: Joints,
+    ) -> Option<Joints> {
         let rot = rotation_angle(&g0.rotation, &g1.rotation);
         let dist = (g1.translation.vector - g0.translation.vector).norm();
         if rot <= self.s.max_rotation && dist <= self.s.max_step {
@@ -94,7 +117,10 @@ impl Tracker<'_> {
         if dist <= self.s.max_step || t1 - t0 < 1e-9 {
             // Close enough in position but turned further (a tight arc, or the tangent jump at a sharp
             // corner): interpolate the pose, a few mm off the path at most, instead of bisecting.
-            let m = (rot / self.s.max_rotation).max(dist / self.s.max_step).ceil().min(1e4) as usize;
+            let m = (rot / self.s.max_rotation)
+                .max(dist / self.s.max_step)
+                .ceil()
+                .min(1e4) as usize;
             let mut q = q;
             for j in 1..=m {
                 let f = j as f64 / m as f64;
@@ -112,11 +138,26 @@ impl Tracker<'_> {
 
 /// Tracks the processing of `ep` from the entry configuration `q` and returns the exit configuration, or
 /// `None` when the path leaves the joint limits or its branch. Point tasks exit where they enter.
-pub fn track_exit(cell: &Cell, task: &Task, ep: &EntryPoint, q: &Joints, s: &TrackSettings) -> Option<Tracked> {
+pub fn track_exit(
+    cell: &Cell,
+    task: &Task,
+    ep: &EntryPoint,
+    q: &Joints,
+    s: &TrackSettings,
+) -> Option<Tracked> {
     if matches!(task.kind, TaskKind::Point { .. }) {
-        return Some(Tracked { q_exit: *q, ik_calls: 0 });
+        return Some(Tracked {
+            q_exit: *q,
+            ik_calls: 0,
+        });
     }
-    let mut tr = Tracker { cell, task, ep, s: *s, ik_calls: 0 };
+    let mut tr = Tracker {
+        cell,
+        task,
+        ep,
+        s: *s,
+        ik_calls: 0,
+    };
     // One sample per max_rotation of a full revolution, at least 8.
     let n = ((std::f64::consts::TAU / s.max_rotation).ceil() as usize).max(8);
     let mut g0 = tr.goal(0.0);
@@ -127,12 +168,21 @@ pub fn track_exit(cell: &Cell, task: &Task, ep: &EntryPoint, q: &Joints, s: &Tra
         cur = tr.advance(t0, &g0, t1, &g1, cur)?;
         g0 = g1;
     }
-    Some(Tracked { q_exit: cur, ik_calls: tr.ik_calls })
+    Some(Tracked {
+        q_exit: cur,
+        ik_calls: tr.ik_calls,
+    })
 }
 
 /// For a closed contour: the joint winding `(q_exit − q) / 2π`, one integer per joint, found by tracking;
 /// `None` if tracking fails or the difference is not a whole number of turns.
-pub fn winding(cell: &Cell, task: &Task, ep: &EntryPoint, q: &Joints, s: &TrackSettings) -> Option<[i8; 6]> {
+pub fn winding(
+    cell: &Cell,
+    task: &Task,
+    ep: &EntryPoint,
+    q: &Joints,
+    s: &TrackSettings,
+) -> Option<[i8; 6]> {
     let t = track_exit(cell, task, ep, q, s)?;
     let mut w = [0i8; 6];
     for i in 0..6 {

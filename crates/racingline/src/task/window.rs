@@ -41,14 +41,22 @@ pub struct WindowDeg {
 impl From<WindowDeg> for Window {
     fn from(w: WindowDeg) -> Self {
         let r = |x: [f64; 2]| [x[0].to_radians(), x[1].to_radians()];
-        Window { a: r(w.a), b: r(w.b), c: r(w.c) }
+        Window {
+            a: r(w.a),
+            b: r(w.b),
+            c: r(w.c),
+        }
     }
 }
 
 impl From<Window> for WindowDeg {
     fn from(w: Window) -> Self {
         let d = |x: [f64; 2]| [x[0].to_degrees(), x[1].to_degrees()];
-        WindowDeg { a: d(w.a), b: d(w.b), c: d(w.c) }
+        WindowDeg {
+            a: d(w.a),
+            b: d(w.b),
+            c: d(w.c),
+        }
     }
 }
 
@@ -63,11 +71,20 @@ fn deg_text(x: [f64; 2]) -> String {
 impl Window {
     /// The window of Section 7.2 (Figure 7.3): a ∈ [30°, 150°], b ∈ [−15°, 15°], c ∈ [−5°, 5°].
     pub fn knife() -> Self {
-        WindowDeg { a: [30.0, 150.0], b: [-15.0, 15.0], c: [-5.0, 5.0] }.into()
+        WindowDeg {
+            a: [30.0, 150.0],
+            b: [-15.0, 15.0],
+            c: [-5.0, 5.0],
+        }
+        .into()
     }
     /// The middle of the window (the start values of Stage 2, Section 5.3.3.2).
     pub fn middle(&self) -> [f64; 3] {
-        [0.5 * (self.a[0] + self.a[1]), 0.5 * (self.b[0] + self.b[1]), 0.5 * (self.c[0] + self.c[1])]
+        [
+            0.5 * (self.a[0] + self.a[1]),
+            0.5 * (self.b[0] + self.b[1]),
+            0.5 * (self.c[0] + self.c[1]),
+        ]
     }
     /// Bounds of angle `i` (0 = a, 1 = b, 2 = c).
     pub fn bounds(&self, i: usize) -> [f64; 2] {
@@ -82,14 +99,28 @@ impl Window {
     }
     /// Checks the bounds; `field` is the window's path for the message (`"window_deg"`).
     pub fn validate(&self, field: &str, index: Option<usize>) -> Result<()> {
-        for (name, [lo, hi], span) in [("a", self.a, PI), ("b", self.b, 2.0 * PI), ("c", self.c, 2.0 * PI)] {
+        for (name, [lo, hi], span) in [
+            ("a", self.a, PI),
+            ("b", self.b, 2.0 * PI),
+            ("c", self.c, 2.0 * PI),
+        ] {
             let text = deg_text([lo, hi]);
             let path = format!("{field}.{name}");
             if !(lo.is_finite() && hi.is_finite()) {
-                return Err(Error::invalid(path, index, text, "bounds must be finite numbers of degrees"));
+                return Err(Error::invalid(
+                    path,
+                    index,
+                    text,
+                    "bounds must be finite numbers of degrees",
+                ));
             }
             if lo > hi {
-                return Err(Error::invalid(path, index, text, "lower bound must not exceed upper bound"));
+                return Err(Error::invalid(
+                    path,
+                    index,
+                    text,
+                    "lower bound must not exceed upper bound",
+                ));
             }
             if hi - lo > span + 1e-12 {
                 return Err(Error::invalid(
@@ -100,7 +131,12 @@ impl Window {
                 ));
             }
             if name == "a" && (lo < -1e-12 || hi > PI + 1e-12) {
-                return Err(Error::invalid(path, index, text, "the polar angle must lie within [0, 180] deg"));
+                return Err(Error::invalid(
+                    path,
+                    index,
+                    text,
+                    "the polar angle must lie within [0, 180] deg",
+                ));
             }
         }
         Ok(())
@@ -146,7 +182,11 @@ pub fn angles_of(flange: &UnitQuaternion<f64>, m_w: &Matrix3<f64>) -> [f64; 3] {
     let m = m_w.transpose() * flange.to_rotation_matrix().matrix() * ROT_X_PI;
     let z = m.column(2);
     let a = z[2].clamp(-1.0, 1.0).acos();
-    let b = if z[0].hypot(z[1]) < 1e-12 { 0.0 } else { z[1].atan2(z[0]) };
+    let b = if z[0].hypot(z[1]) < 1e-12 {
+        0.0
+    } else {
+        z[1].atan2(z[0])
+    };
     let rc = rot_y(-a) * rot_z(-b) * m;
     let c = rc[(1, 0)].atan2(rc[(0, 0)]);
     [a, b, c]
@@ -184,7 +224,10 @@ mod tests {
             assert!((g.translation.vector - ef).norm() < 1e-15);
             let back = angles_of(&g.rotation, &m_w);
             for i in 0..3 {
-                assert!((back[i] - angles[i]).abs() < 1e-12, "{angles:?} -> {back:?}");
+                assert!(
+                    (back[i] - angles[i]).abs() < 1e-12,
+                    "{angles:?} -> {back:?}"
+                );
             }
         }
     }
@@ -203,7 +246,10 @@ mod tests {
     #[test]
     fn invalid_windows_are_named() {
         let bad = |a: [f64; 2], b: [f64; 2], c: [f64; 2]| {
-            Window::from(WindowDeg { a, b, c }).validate("window_deg", Some(3)).unwrap_err().to_string()
+            Window::from(WindowDeg { a, b, c })
+                .validate("window_deg", Some(3))
+                .unwrap_err()
+                .to_string()
         };
         assert_eq!(
             bad([150.0, 30.0], [-15.0, 15.0], [-5.0, 5.0]),

@@ -37,8 +37,14 @@ pub trait Constrict: Sync {
     fn cost(&self, a: &Self::Place, b: &Self::Place) -> f64;
     /// The placement of `region` that minimises `cost(prev, p) + cost(p, next)`, warm-started at `current`,
     /// with placement accuracy `mu`. Must never return a placement worse than `current` (by the accuracy).
-    fn constrict(&self, region: usize, prev: &Self::Place, next: &Self::Place, current: &Self::Place, mu: f64)
-        -> Self::Place;
+    fn constrict(
+        &self,
+        region: usize,
+        prev: &Self::Place,
+        next: &Self::Place,
+        current: &Self::Place,
+        mu: f64,
+    ) -> Self::Place;
     /// How far two placements of the same region are apart (Euclidean distance for Component1); mRBA
     /// revisits a region only when a neighbour moved by more than the accuracy.
     fn moved(&self, a: &Self::Place, b: &Self::Place) -> f64;
@@ -56,7 +62,10 @@ pub struct Tour<P> {
 impl<P: Clone> Tour<P> {
     /// An empty tour.
     pub fn new() -> Self {
-        Tour { order: Vec::new(), places: Vec::new() }
+        Tour {
+            order: Vec::new(),
+            places: Vec::new(),
+        }
     }
     /// A tour visiting `order` at the start placements.
     pub fn from_order<C: Constrict<Place = P>>(step: &C, order: Vec<usize>) -> Self {
@@ -130,7 +139,14 @@ impl<R: Region + Sync> Constrict for Euclidean<'_, R> {
         (a - b).norm()
     }
     #[inline]
-    fn constrict(&self, region: usize, prev: &Point, next: &Point, current: &Point, mu: f64) -> Point {
+    fn constrict(
+        &self,
+        region: usize,
+        prev: &Point,
+        next: &Point,
+        current: &Point,
+        mu: f64,
+    ) -> Point {
         self.regions[region].constrict(prev, next, current, mu)
     }
     #[inline]

@@ -26,7 +26,11 @@ pub struct RbaSettings {
 impl RbaSettings {
     /// Settings with accuracies `eps` and `mu` and at most 10 000 sweeps.
     pub fn new(eps: f64, mu: f64) -> Self {
-        RbaSettings { eps, mu, max_sweeps: 10_000 }
+        RbaSettings {
+            eps,
+            mu,
+            max_sweeps: 10_000,
+        }
     }
 }
 
@@ -42,14 +46,22 @@ pub struct RbaResult {
 }
 
 /// RBA (Algorithm 4.2): start from the regions' start points in `order` and constrict.
-pub fn rba<C: Constrict>(step: &C, order: Vec<usize>, settings: &RbaSettings) -> (Tour<C::Place>, RbaResult) {
+pub fn rba<C: Constrict>(
+    step: &C,
+    order: Vec<usize>,
+    settings: &RbaSettings,
+) -> (Tour<C::Place>, RbaResult) {
     let mut tour = Tour::from_order(step, order);
     let res = mrba(step, &mut tour, settings);
     (tour, res)
 }
 
 /// mRBA: constrict the points of `tour` in place, all of them considered in the first sweep.
-pub fn mrba<C: Constrict>(step: &C, tour: &mut Tour<C::Place>, settings: &RbaSettings) -> RbaResult {
+pub fn mrba<C: Constrict>(
+    step: &C,
+    tour: &mut Tour<C::Place>,
+    settings: &RbaSettings,
+) -> RbaResult {
     let n = tour.len();
     let mut dirty = vec![true; n];
     let mut res = mrba_dirty(step, tour, settings, &mut dirty, None);
@@ -138,7 +150,9 @@ mod tests {
     #[test]
     fn rba_on_three_disks_reaches_known_length() {
         // Three unit disks on a line at x = 0, 10, 20: the optimal closed tour goes 1 -> 19 and back: 36.
-        let regions: Vec<Shape> = (0..3).map(|i| Shape::Disk(Disk::new(10.0 * i as f64, 0.0, 1.0))).collect();
+        let regions: Vec<Shape> = (0..3)
+            .map(|i| Shape::Disk(Disk::new(10.0 * i as f64, 0.0, 1.0)))
+            .collect();
         let step = Euclidean::new(&regions);
         let (tour, res) = rba(&step, vec![0, 1, 2], &RbaSettings::new(1e-12, 1e-12));
         assert!((res.cost - 36.0).abs() < 1e-6, "{}", res.cost);
@@ -149,8 +163,15 @@ mod tests {
 
     #[test]
     fn mrba_never_lengthens() {
-        let regions: Vec<Shape> =
-            (0..8).map(|i| Shape::Disk(Disk::new((i * 7 % 5) as f64 * 3.0, (i * 3 % 7) as f64 * 2.0, 0.8))).collect();
+        let regions: Vec<Shape> = (0..8)
+            .map(|i| {
+                Shape::Disk(Disk::new(
+                    (i * 7 % 5) as f64 * 3.0,
+                    (i * 3 % 7) as f64 * 2.0,
+                    0.8,
+                ))
+            })
+            .collect();
         let step = Euclidean::new(&regions);
         let mut tour = Tour::from_order(&step, (0..8).collect());
         let before = tour.cost(&step);

@@ -109,7 +109,10 @@ fn ellipse_block(e: &crate::geometry::Ellipse) -> Block {
     let (cx, cy) = (e.center[0], e.center[1]);
     let r1 = [c / e.a, s / e.a, 0.0];
     let r2 = [-s / e.b, c / e.b, 0.0];
-    Block::Soc(1.0, vec![(r1, r1[0] * cx + r1[1] * cy), (r2, r2[0] * cx + r2[1] * cy)])
+    Block::Soc(
+        1.0,
+        vec![(r1, r1[0] * cx + r1[1] * cy), (r2, r2[0] * cx + r2[1] * cy)],
+    )
 }
 
 /// One half-plane `n · p ≤ n · v_i` per edge of a counter-clockwise convex polygon.
@@ -187,7 +190,11 @@ pub fn all_convex(regions: &[Shape]) -> bool {
 pub fn socp_placement(regions: &[Shape], order: &[usize]) -> Option<SocpResult> {
     let t0 = std::time::Instant::now();
     let n = order.len();
-    let dim = if regions.iter().all(|r| r.dim() == 2) { 2 } else { 3 };
+    let dim = if regions.iter().all(|r| r.dim() == 2) {
+        2
+    } else {
+        3
+    };
     let origin: Point = if regions.is_empty() {
         Point::zeros()
     } else {
@@ -199,7 +206,13 @@ pub fn socp_placement(regions: &[Shape], order: &[usize]) -> Option<SocpResult> 
     }
     let centres: Vec<Point> = order.iter().map(|&r| regions[r].center()).collect();
     if n < 2 {
-        return Some(SocpResult { points: centres, length: 0.0, status: SocpStatus::Solved, iterations: 0, seconds: 0.0 });
+        return Some(SocpResult {
+            points: centres,
+            length: 0.0,
+            status: SocpStatus::Solved,
+            iterations: 0,
+            seconds: 0.0,
+        });
     }
     let nx = dim * n + n;
     let t_col = |i: usize| dim * n + i;
@@ -208,7 +221,12 @@ pub fn socp_placement(regions: &[Shape], order: &[usize]) -> Option<SocpResult> 
     let mut b: Vec<f64> = Vec::new();
     let mut cones: Vec<SupportedConeT<f64>> = Vec::new();
     let mut row = 0usize;
-    let put = |r: usize, c: usize, v: f64, ri: &mut Vec<usize>, ci: &mut Vec<usize>, vi: &mut Vec<f64>| {
+    let put = |r: usize,
+               c: usize,
+               v: f64,
+               ri: &mut Vec<usize>,
+               ci: &mut Vec<usize>,
+               vi: &mut Vec<f64>| {
         if v != 0.0 {
             ri.push(r);
             ci.push(c);
@@ -310,7 +328,13 @@ pub fn socp_placement(regions: &[Shape], order: &[usize]) -> Option<SocpResult> 
         })
         .collect();
     let length = closed_length(&points);
-    Some(SocpResult { points, length, status, iterations: sol.iterations, seconds: t0.elapsed().as_secs_f64() })
+    Some(SocpResult {
+        points,
+        length,
+        status,
+        iterations: sol.iterations,
+        seconds: t0.elapsed().as_secs_f64(),
+    })
 }
 
 /// The tour with exactly optimal placement for its order when that is shorter and feasible; `None` when
@@ -325,7 +349,10 @@ pub fn polish(regions: &[Shape], tour: &Tour<Point>) -> Option<Tour<Point>> {
         return None;
     }
     crate::tspn::verify_tour(regions, &tour.order, &res.points, res.length).ok()?;
-    Some(Tour { order: tour.order.clone(), places: res.points })
+    Some(Tour {
+        order: tour.order.clone(),
+        places: res.points,
+    })
 }
 
 /// RBA's placement for `order`, as the solvers compute it: RBA from the centres at the default accuracy
@@ -334,8 +361,16 @@ pub fn polish(regions: &[Shape], tour: &Tour<Point>) -> Option<Tour<Point>> {
 pub fn rba_placement(regions: &[Shape], order: &[usize]) -> (Vec<Point>, f64) {
     let scale = crate::tspn::instance_scale(regions);
     let step = crate::tpp::Euclidean::new(regions);
-    let (mut tour, _) = crate::tpp::rba(&step, order.to_vec(), &crate::tpp::RbaSettings::new(1e-4 * scale, 1e-4 * scale));
-    crate::tpp::mrba(&step, &mut tour, &crate::tpp::RbaSettings::new(1e-10 * scale, 1e-10 * scale));
+    let (mut tour, _) = crate::tpp::rba(
+        &step,
+        order.to_vec(),
+        &crate::tpp::RbaSettings::new(1e-4 * scale, 1e-4 * scale),
+    );
+    crate::tpp::mrba(
+        &step,
+        &mut tour,
+        &crate::tpp::RbaSettings::new(1e-10 * scale, 1e-10 * scale),
+    );
     let length = closed_length(&tour.places);
     (tour.places, length)
 }
@@ -347,7 +382,9 @@ mod tests {
 
     #[test]
     fn three_disks_on_a_line() {
-        let regions: Vec<Shape> = (0..3).map(|i| Shape::Disk(Disk::new(10.0 * i as f64, 0.0, 1.0))).collect();
+        let regions: Vec<Shape> = (0..3)
+            .map(|i| Shape::Disk(Disk::new(10.0 * i as f64, 0.0, 1.0)))
+            .collect();
         let r = socp_placement(&regions, &[0, 1, 2]).unwrap();
         assert_eq!(r.status, SocpStatus::Solved);
         assert!((r.length - 36.0).abs() < 1e-6, "{}", r.length);
@@ -365,7 +402,16 @@ mod tests {
         crate::tspn::verify_tour(&regions, &[0, 1, 2], &r.points, r.length).unwrap();
         // No worse than RBA at fine accuracy.
         let step = crate::tpp::Euclidean::new(&regions);
-        let (_, rba) = crate::tpp::rba(&step, vec![0, 1, 2], &crate::tpp::RbaSettings::new(1e-12, 1e-12));
-        assert!(r.length <= rba.cost * (1.0 + 1e-9), "{} > {}", r.length, rba.cost);
+        let (_, rba) = crate::tpp::rba(
+            &step,
+            vec![0, 1, 2],
+            &crate::tpp::RbaSettings::new(1e-12, 1e-12),
+        );
+        assert!(
+            r.length <= rba.cost * (1.0 + 1e-9),
+            "{} > {}",
+            r.length,
+            rba.cost
+        );
     }
 }

@@ -14,11 +14,19 @@ pub struct Budget<'a> {
 impl<'a> Budget<'a> {
     /// A budget of `limit` seconds from now (`None`: unlimited), interruptible by `stop`.
     pub fn new(limit: Option<f64>, stop: Option<&'a AtomicBool>) -> Self {
-        Budget { start: Instant::now(), limit: limit.map(Duration::from_secs_f64), stop }
+        Budget {
+            start: Instant::now(),
+            limit: limit.map(Duration::from_secs_f64),
+            stop,
+        }
     }
     /// An unlimited budget.
     pub fn unlimited() -> Self {
-        Budget { start: Instant::now(), limit: None, stop: None }
+        Budget {
+            start: Instant::now(),
+            limit: None,
+            stop: None,
+        }
     }
     /// Seconds since the budget started.
     pub fn elapsed(&self) -> f64 {

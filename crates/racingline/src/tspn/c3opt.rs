@@ -50,19 +50,31 @@ impl<P: Clone> Cand<P> {
     }
     /// AddPointAndConstrict: append, then constrict the previous point between its two neighbours.
     #[inline]
-    fn add<C: Constrict<Place = P>>(&mut self, step: &C, region: usize, place: &P, mu: f64, counts: &mut Counts) {
+    fn add<C: Constrict<Place = P>>(
+        &mut self,
+        step: &C,
+        region: usize,
+        place: &P,
+        mu: f64,
+        counts: &mut Counts,
+    ) {
         if let Some(last) = self.places.last() {
             self.len += step.cost(last, place);
         }
         self.regions.push(region);
         self.places.push(place.clone());
         let m = self.places.len();
-        let prev2 = if m >= 3 { Some(&self.places[m - 3]) } else { self.before.as_ref().filter(|_| m == 2) };
+        let prev2 = if m >= 3 {
+            Some(&self.places[m - 3])
+        } else {
+            self.before.as_ref().filter(|_| m == 2)
+        };
         if let Some(a) = prev2 {
             let (mid, b) = (&self.places[m - 2], &self.places[m - 1]);
             let new = step.constrict(self.regions[m - 2], a, b, mid, mu);
             counts.constrictions += 1;
-            let delta = step.cost(a, &new) + step.cost(&new, b) - step.cost(a, mid) - step.cost(mid, b);
+            let delta =
+                step.cost(a, &new) + step.cost(&new, b) - step.cost(a, mid) - step.cost(mid, b);
             if delta < 0.0 {
                 self.len += delta;
                 self.places[m - 2] = new;
@@ -86,8 +98,18 @@ pub fn c3opt<C: Constrict>(
     let mu = s.mu;
     let mut prefix: Vec<C::Place> = Vec::with_capacity(n);
     let mut prefix_len: Vec<f64> = Vec::with_capacity(n);
-    let mut base: Cand<C::Place> = Cand { regions: Vec::new(), places: Vec::new(), before: None, len: 0.0 };
-    let mut cand: Cand<C::Place> = Cand { regions: Vec::new(), places: Vec::new(), before: None, len: 0.0 };
+    let mut base: Cand<C::Place> = Cand {
+        regions: Vec::new(),
+        places: Vec::new(),
+        before: None,
+        len: 0.0,
+    };
+    let mut cand: Cand<C::Place> = Cand {
+        regions: Vec::new(),
+        places: Vec::new(),
+        before: None,
+        len: 0.0,
+    };
     'restart: loop {
         let lgth = tour.cost(step);
         // Prefix cache: prefix[h] is point h after the next point (T[h + 1]) was appended.
@@ -101,7 +123,9 @@ pub fn c3opt<C: Constrict>(
             let b = &tour.places[h + 1];
             let new = step.constrict(tour.order[h], a, b, cur, mu);
             counts.constrictions += 1;
-            let p = if step.cost(a, &new) + step.cost(&new, b) < step.cost(a, cur) + step.cost(cur, b) {
+            let p = if step.cost(a, &new) + step.cost(&new, b)
+                < step.cost(a, cur) + step.cost(cur, b)
+            {
                 new
             } else {
                 cur.clone()
@@ -152,7 +176,11 @@ pub fn c3opt<C: Constrict>(
                         // Close the tour: constrict the last point between its predecessor and T_1.
                         let m = cand.places.len();
                         let first = &prefix[0];
-                        let prev = if m >= 2 { cand.places[m - 2].clone() } else { cand.before.clone().unwrap() };
+                        let prev = if m >= 2 {
+                            cand.places[m - 2].clone()
+                        } else {
+                            cand.before.clone().unwrap()
+                        };
                         let last = cand.places[m - 1].clone();
                         let new = step.constrict(cand.regions[m - 1], &prev, first, &last, mu);
                         counts.constrictions += 1;

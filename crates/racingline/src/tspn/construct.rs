@@ -30,7 +30,11 @@ pub fn convex_hull_order(points: &[Point]) -> Vec<usize> {
     }
     let xy = project_2d(points);
     let mut idx: Vec<usize> = (0..n).collect();
-    idx.sort_by(|&a, &b| xy[a].partial_cmp(&xy[b]).unwrap_or(std::cmp::Ordering::Equal));
+    idx.sort_by(|&a, &b| {
+        xy[a]
+            .partial_cmp(&xy[b])
+            .unwrap_or(std::cmp::Ordering::Equal)
+    });
     idx.dedup_by(|a, b| xy[*a] == xy[*b]);
     if idx.len() <= 2 {
         return idx;
@@ -61,7 +65,9 @@ pub fn convex_hull_order(points: &[Point]) -> Vec<usize> {
 
 /// 2-D coordinates of the points: (x, y) when they are planar in z, otherwise the principal plane.
 fn project_2d(points: &[Point]) -> Vec<(f64, f64)> {
-    let planar = points.iter().all(|p| (p.z - points[0].z).abs() <= 1e-12 * (1.0 + p.amax()));
+    let planar = points
+        .iter()
+        .all(|p| (p.z - points[0].z).abs() <= 1e-12 * (1.0 + p.amax()));
     if planar {
         return points.iter().map(|p| (p.x, p.y)).collect();
     }
@@ -74,9 +80,19 @@ fn project_2d(points: &[Point]) -> Vec<(f64, f64)> {
     }
     let eig = nalgebra::SymmetricEigen::new(cov);
     let mut order = [0usize, 1, 2];
-    order.sort_by(|&a, &b| eig.eigenvalues[b].partial_cmp(&eig.eigenvalues[a]).unwrap_or(std::cmp::Ordering::Equal));
-    let (u, v) = (eig.eigenvectors.column(order[0]).into_owned(), eig.eigenvectors.column(order[1]).into_owned());
-    points.iter().map(|p| ((p - mean).dot(&u), (p - mean).dot(&v))).collect()
+    order.sort_by(|&a, &b| {
+        eig.eigenvalues[b]
+            .partial_cmp(&eig.eigenvalues[a])
+            .unwrap_or(std::cmp::Ordering::Equal)
+    });
+    let (u, v) = (
+        eig.eigenvectors.column(order[0]).into_owned(),
+        eig.eigenvectors.column(order[1]).into_owned(),
+    );
+    points
+        .iter()
+        .map(|p| ((p - mean).dot(&u), (p - mean).dot(&v)))
+        .collect()
 }
 
 /// Nearest Neighbour on the start positions, from region 0.
@@ -94,7 +110,10 @@ pub fn nearest_neighbour_order<C: Constrict>(step: &C) -> Vec<usize> {
             .iter()
             .enumerate()
             .map(|(k, &r)| (k, (pos[r] - last).norm_squared()))
-            .fold((0, f64::INFINITY), |best, c| if c.1 < best.1 { c } else { best });
+            .fold(
+                (0, f64::INFINITY),
+                |best, c| if c.1 < best.1 { c } else { best },
+            );
         order.push(left.swap_remove(k));
     }
     order
@@ -121,7 +140,10 @@ pub fn cih<C: Constrict, G: Rng>(
     for &h in &hull {
         in_tour[h] = true;
     }
-    let mut tour = Tour { order: hull.clone(), places: hull.iter().map(|&r| starts[r].clone()).collect() };
+    let mut tour = Tour {
+        order: hull.clone(),
+        places: hull.iter().map(|&r| starts[r].clone()).collect(),
+    };
     let mut rest: Vec<usize> = (0..n).filter(|&r| !in_tour[r]).collect();
     if rest.is_empty() {
         counts.add(&mrba(step, &mut tour, &s.rba));
@@ -160,7 +182,8 @@ pub fn cih<C: Constrict, G: Rng>(
         for i in 0..m {
             // Insert after position i (at position i + 1).
             let (prev, next) = (&tour.places[i], &tour.places[(i + 1) % m]);
-            let added = step.cost(prev, &starts[r]) + step.cost(&starts[r], next) - step.cost(prev, next);
+            let added =
+                step.cost(prev, &starts[r]) + step.cost(&starts[r], next) - step.cost(prev, next);
             tour.insert(i + 1, r, starts[r].clone());
             dirty.clear();
             dirty.resize(m + 1, false);
@@ -217,10 +240,17 @@ mod tests {
 
     #[test]
     fn hull_of_square_with_centre() {
-        let pts: Vec<Point> = [(0., 0.), (1., 0.), (1., 1.), (0., 1.), (0.5, 0.5), (0.5, 0.0)]
-            .iter()
-            .map(|&(x, y)| Point::new(x, y, 0.0))
-            .collect();
+        let pts: Vec<Point> = [
+            (0., 0.),
+            (1., 0.),
+            (1., 1.),
+            (0., 1.),
+            (0.5, 0.5),
+            (0.5, 0.0),
+        ]
+        .iter()
+        .map(|&(x, y)| Point::new(x, y, 0.0))
+        .collect();
         let h = convex_hull_order(&pts);
         assert_eq!(h.len(), 4);
         assert!(!h.contains(&4) && !h.contains(&5));
@@ -228,7 +258,9 @@ mod tests {
 
     #[test]
     fn hull_of_collinear_points_is_the_two_extremes() {
-        let pts: Vec<Point> = (0..5).map(|i| Point::new(i as f64, 2.0 * i as f64, 0.0)).collect();
+        let pts: Vec<Point> = (0..5)
+            .map(|i| Point::new(i as f64, 2.0 * i as f64, 0.0))
+            .collect();
         let mut h = convex_hull_order(&pts);
         h.sort();
         assert_eq!(h, vec![0, 4]);

@@ -113,7 +113,10 @@ impl FromStr for Algorithm {
         };
         let lower = s.trim().to_ascii_lowercase();
         if lower == "racingline" {
-            return Ok(Algorithm { construction: Construction::Cih, improvement: Improvement::Ils });
+            return Ok(Algorithm {
+                construction: Construction::Cih,
+                improvement: Improvement::Ils,
+            });
         }
         let (c, i) = match lower.split_once('+') {
             Some((c, i)) => (c, Some(i)),
@@ -136,7 +139,10 @@ impl FromStr for Algorithm {
             Some("ils") => Improvement::Ils,
             Some(_) => return Err(bad()),
         };
-        Ok(Algorithm { construction, improvement })
+        Ok(Algorithm {
+            construction,
+            improvement,
+        })
     }
 }
 
@@ -188,7 +194,9 @@ pub struct SolveSettings {
 impl Default for SolveSettings {
     fn default() -> Self {
         SolveSettings {
-            algorithm: DEFAULT_ALGORITHM.parse().expect("default algorithm name parses"),
+            algorithm: DEFAULT_ALGORITHM
+                .parse()
+                .expect("default algorithm name parses"),
             eps: None,
             mu: None,
             seed: 0,
@@ -262,12 +270,25 @@ pub fn solve(regions: &[Shape], settings: &SolveSettings) -> Result<TspnResult> 
 }
 
 /// [`solve`], interruptible through `stop` (set it from another thread, e.g. on Ctrl-C).
-pub fn solve_with_stop(regions: &[Shape], settings: &SolveSettings, stop: Option<&AtomicBool>) -> Result<TspnResult> {
+pub fn solve_with_stop(
+    regions: &[Shape],
+    settings: &SolveSettings,
+    stop: Option<&AtomicBool>,
+) -> Result<TspnResult> {
     if regions.is_empty() {
-        return Err(Error::invalid("regions", None, 0, "the instance has no regions"));
+        return Err(Error::invalid(
+            "regions",
+            None,
+            0,
+            "the instance has no regions",
+        ));
     }
     validate_all(regions)?;
-    for (name, v) in [("eps", settings.eps), ("mu", settings.mu), ("trial_eps", settings.trial_eps)] {
+    for (name, v) in [
+        ("eps", settings.eps),
+        ("mu", settings.mu),
+        ("trial_eps", settings.trial_eps),
+    ] {
         if let Some(x) = v {
             if !(x.is_finite() && x > 0.0) {
                 return Err(Error::invalid(name, None, x, "must be a positive number"));
@@ -276,7 +297,12 @@ pub fn solve_with_stop(regions: &[Shape], settings: &SolveSettings, stop: Option
     }
     if let Some(t) = settings.time_limit {
         if !(t.is_finite() && t > 0.0) {
-            return Err(Error::invalid("time_limit", None, t, "must be a positive number of seconds"));
+            return Err(Error::invalid(
+                "time_limit",
+                None,
+                t,
+                "must be a positive number of seconds",
+            ));
         }
     }
     let budget = Budget::new(settings.time_limit, stop);
@@ -302,7 +328,9 @@ pub fn solve_with_stop(regions: &[Shape], settings: &SolveSettings, stop: Option
                 };
                 cih(&step, &s, rng, &budget, counts)
             }
-            Construction::NearestNeighbour => Tour::from_order(&step, nearest_neighbour_order(&step)),
+            Construction::NearestNeighbour => {
+                Tour::from_order(&step, nearest_neighbour_order(&step))
+            }
             Construction::FileOrder => Tour::from_order(&step, (0..n).collect()),
             Construction::TspTpp => {
                 let mut t = Tour::from_order(&step, nearest_neighbour_order(&step));
@@ -314,7 +342,16 @@ pub fn solve_with_stop(regions: &[Shape], settings: &SolveSettings, stop: Option
         }
     };
     if alg.improvement == Improvement::Ils {
-        return ils_solve(regions, settings, &budget, construct, random_pick, scale, mu, polish);
+        return ils_solve(
+            regions,
+            settings,
+            &budget,
+            construct,
+            random_pick,
+            scale,
+            mu,
+            polish,
+        );
     }
     let mut tour = construct(&mut rng, &mut counts);
     match alg.improvement {
@@ -335,14 +372,30 @@ pub fn solve_with_stop(regions: &[Shape], settings: &SolveSettings, stop: Option
     }
     // Final polish: mRBA at fine accuracy, so every algorithm reports converged placements.
     counts.add(&mrba(&step, &mut tour, &polish));
-    Ok(TspnResult::new(tour, budget.expired(), &budget, counts, alg))
+    Ok(TspnResult::new(
+        tour,
+        budget.expired(),
+        &budget,
+        counts,
+        alg,
+    ))
 }
 
 impl TspnResult {
     /// The result for `tour` (its length recomputed), stopped by the budget when `timed_out`.
-    fn new(tour: Tour<Point>, timed_out: bool, budget: &Budget, counts: Counts, algorithm: Algorithm) -> Self {
+    fn new(
+        tour: Tour<Point>,
+        timed_out: bool,
+        budget: &Budget,
+        counts: Counts,
+        algorithm: Algorithm,
+    ) -> Self {
         let length = crate::geometry::closed_length(&tour.places);
-        let status = if timed_out { TspnStatus::TimeLimit } else { TspnStatus::Converged };
+        let status = if timed_out {
+            TspnStatus::TimeLimit
+        } else {
+            TspnStatus::Converged
+        };
         TspnResult {
             order: tour.order,
             points: tour.places,
@@ -433,11 +486,16 @@ where
             tour = start;
         }
     }
-    Ok(TspnResult::new(tour, budget.expired() || stats.timed_out, budget, counts, alg))
+    Ok(TspnResult::new(
+        tour,
+        budget.expired() || stats.timed_out,
+        budget,
+        counts,
+        alg,
+    ))
 }
 
 /// Length of the closed tour visiting `points` (convenience re-export).
 pub fn tour_length(points: &[Point]) -> f64 {
     crate::geometry::closed_length(points)
 }
-

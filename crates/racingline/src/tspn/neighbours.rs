@@ -74,20 +74,30 @@ impl Grid {
             max = max.sup(p);
         }
         let ext = max - min;
-        let live: Vec<f64> = (0..3).map(|i| ext[i]).filter(|&e| e > 1e-12 * (1.0 + max.amax())).collect();
+        let live: Vec<f64> = (0..3)
+            .map(|i| ext[i])
+            .filter(|&e| e > 1e-12 * (1.0 + max.amax()))
+            .collect();
         let cells_wanted = (points.len() as f64 / 2.0).max(1.0);
         let h = if live.is_empty() {
             1.0
         } else {
             let vol: f64 = live.iter().product();
-            (vol / cells_wanted).powf(1.0 / live.len() as f64).max(1e-12)
+            (vol / cells_wanted)
+                .powf(1.0 / live.len() as f64)
+                .max(1e-12)
         };
         let mut dims = [1usize; 3];
         for i in 0..3 {
             dims[i] = ((ext[i] / h).floor() as usize + 1).min(1 << 12);
         }
         let mut cells = vec![Vec::new(); dims[0] * dims[1] * dims[2]];
-        let mut g = Grid { min, h, dims, cells: Vec::new() };
+        let mut g = Grid {
+            min,
+            h,
+            dims,
+            cells: Vec::new(),
+        };
         for (i, p) in points.iter().enumerate() {
             cells[g.index(g.cell(p))].push(i);
         }
@@ -97,7 +107,8 @@ impl Grid {
     fn cell(&self, p: &Point) -> [usize; 3] {
         let mut c = [0usize; 3];
         for i in 0..3 {
-            c[i] = (((p[i] - self.min[i]) / self.h).floor().max(0.0) as usize).min(self.dims[i] - 1);
+            c[i] =
+                (((p[i] - self.min[i]) / self.h).floor().max(0.0) as usize).min(self.dims[i] - 1);
         }
         c
     }
@@ -114,12 +125,17 @@ impl Grid {
         for z in lo(2)..=hi(2) {
             for y in lo(1)..=hi(1) {
                 for x in lo(0)..=hi(0) {
-                    let d = (x - c[0] as isize).abs().max((y - c[1] as isize).abs()).max((z - c[2] as isize).abs());
+                    let d = (x - c[0] as isize)
+                        .abs()
+                        .max((y - c[1] as isize).abs())
+                        .max((z - c[2] as isize).abs());
                     if d != r {
                         continue;
                     }
                     any = true;
-                    out.extend_from_slice(&self.cells[self.index([x as usize, y as usize, z as usize])]);
+                    out.extend_from_slice(
+                        &self.cells[self.index([x as usize, y as usize, z as usize])],
+                    );
                 }
             }
         }
@@ -178,8 +194,13 @@ pub fn neighbour_lists<R: Region + Sync>(regions: &[R], k: usize) -> NeighbourLi
         loop {
             let inside = grid.ring(c, ring, &mut cand);
             let reach = ring as f64 * grid.h;
-            let enough = cand.iter().filter(|&&j| j != i && (centres[j] - centres[i]).norm() <= reach).count();
-            if !inside || (enough >= pool && reach >= pool_radius(&centres, i, &cand, pool) + 2.0 * rmax) {
+            let enough = cand
+                .iter()
+                .filter(|&&j| j != i && (centres[j] - centres[i]).norm() <= reach)
+                .count();
+            if !inside
+                || (enough >= pool && reach >= pool_radius(&centres, i, &cand, pool) + 2.0 * rmax)
+            {
                 break;
             }
             ring += 1;
@@ -197,10 +218,18 @@ pub fn neighbour_lists<R: Region + Sync>(regions: &[R], k: usize) -> NeighbourLi
             .iter()
             .map(|&(_, j)| {
                 let d = region_distance(&regions[i], &regions[j]);
-                (Neighbour { region: j, dist: d }, (centres[j] - centres[i]).norm())
+                (
+                    Neighbour { region: j, dist: d },
+                    (centres[j] - centres[i]).norm(),
+                )
             })
             .collect();
-        nb.sort_by(|a, b| a.0.dist.total_cmp(&b.0.dist).then(a.1.total_cmp(&b.1)).then(a.0.region.cmp(&b.0.region)));
+        nb.sort_by(|a, b| {
+            a.0.dist
+                .total_cmp(&b.0.dist)
+                .then(a.1.total_cmp(&b.1))
+                .then(a.0.region.cmp(&b.0.region))
+        });
         nb.truncate(k);
         lists.push(nb.into_iter().map(|x| x.0).collect());
     }
@@ -209,7 +238,11 @@ pub fn neighbour_lists<R: Region + Sync>(regions: &[R], k: usize) -> NeighbourLi
 
 /// Centre distance of the `pool`-th nearest candidate of `i`.
 fn pool_radius(centres: &[Point], i: usize, cand: &[usize], pool: usize) -> f64 {
-    let mut d: Vec<f64> = cand.iter().filter(|&&j| j != i).map(|&j| (centres[j] - centres[i]).norm()).collect();
+    let mut d: Vec<f64> = cand
+        .iter()
+        .filter(|&&j| j != i)
+        .map(|&j| (centres[j] - centres[i]).norm())
+        .collect();
     if pool == 0 {
         return 0.0;
     }
@@ -236,8 +269,10 @@ mod tests {
             .collect();
         let lists = neighbour_lists(&regions, 6);
         for (i, nb) in lists.iter().enumerate() {
-            let mut brute: Vec<(f64, usize)> =
-                (0..60).filter(|&j| j != i).map(|j| (region_distance(&regions[i], &regions[j]), j)).collect();
+            let mut brute: Vec<(f64, usize)> = (0..60)
+                .filter(|&j| j != i)
+                .map(|j| (region_distance(&regions[i], &regions[j]), j))
+                .collect();
             brute.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
             let got: Vec<f64> = nb.iter().map(|x| x.dist).collect();
             let want: Vec<f64> = brute[..6].iter().map(|x| x.0).collect();

@@ -4,10 +4,19 @@
 use crate::geometry::{closed_length, feasibility_tolerance, Point, Region};
 
 /// Checks a tour; returns a description of the first violation.
-pub fn verify_tour<R: Region>(regions: &[R], order: &[usize], points: &[Point], length: f64) -> Result<(), String> {
+pub fn verify_tour<R: Region>(
+    regions: &[R],
+    order: &[usize],
+    points: &[Point],
+    length: f64,
+) -> Result<(), String> {
     let n = regions.len();
     if order.len() != n {
-        return Err(format!("order has {} entries for {} regions", order.len(), n));
+        return Err(format!(
+            "order has {} entries for {} regions",
+            order.len(),
+            n
+        ));
     }
     if points.len() != n {
         return Err(format!("{} points for {} regions", points.len(), n));
@@ -23,13 +32,17 @@ pub fn verify_tour<R: Region>(regions: &[R], order: &[usize], points: &[Point], 
         let tol = feasibility_tolerance(p);
         let d = regions[r].distance(p);
         if d.is_nan() || d > tol {
-            return Err(format!("point {i} ({p:?}) is {d:e} outside region {r} (tolerance {tol:e})"));
+            return Err(format!(
+                "point {i} ({p:?}) is {d:e} outside region {r} (tolerance {tol:e})"
+            ));
         }
     }
     let l = closed_length(points);
     let diff = (l - length).abs();
     if diff.is_nan() || diff > 1e-9 * l.max(1.0) {
-        return Err(format!("reported length {length} differs from recomputed {l}"));
+        return Err(format!(
+            "reported length {length} differs from recomputed {l}"
+        ));
     }
     Ok(())
 }

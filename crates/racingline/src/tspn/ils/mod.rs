@@ -113,7 +113,11 @@ impl IlsSettings {
             min_gain: 1e-5 * scale,
             // Below 100 regions the plain search alone reached every optimum / best known value of the
             // bundled sets, and the overlap thread only costs time (Gentilini: 6 ms mean, 25 ms max with it).
-            overlap: if n >= 100 { Overlap::OddThreads } else { Overlap::Off },
+            overlap: if n >= 100 {
+                Overlap::OddThreads
+            } else {
+                Overlap::Off
+            },
             cover_tol: 1e-6 * scale,
         }
     }
@@ -249,14 +253,25 @@ where
     let threads = s.threads.max(1);
     let run = |t: usize| {
         let start = starts(t);
-        ils_single(step, &start, nb, lb, s, s.seed.wrapping_add(t as u64), budget)
+        ils_single(
+            step,
+            &start,
+            nb,
+            lb,
+            s,
+            s.seed.wrapping_add(t as u64),
+            budget,
+        )
     };
     let results: Vec<(Tour<C::Place>, IlsStats)> = if threads == 1 {
         vec![run(0)]
     } else {
         std::thread::scope(|sc| {
             let handles: Vec<_> = (0..threads).map(|t| sc.spawn(move || run(t))).collect();
-            handles.into_iter().map(|h| h.join().expect("ILS thread panicked")).collect()
+            handles
+                .into_iter()
+                .map(|h| h.join().expect("ILS thread panicked"))
+                .collect()
         })
     };
     let mut total = IlsStats::default();

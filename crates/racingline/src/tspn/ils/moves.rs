@@ -31,7 +31,12 @@ pub(crate) struct LocalSearch<'n> {
 }
 
 impl<'n> LocalSearch<'n> {
-    pub fn new(nb: &'n NeighbourLists, lb: &'n BoundingSpheres, max_segment: usize, min_gain: f64) -> Self {
+    pub fn new(
+        nb: &'n NeighbourLists,
+        lb: &'n BoundingSpheres,
+        max_segment: usize,
+        min_gain: f64,
+    ) -> Self {
         let n = nb.len();
         LocalSearch {
             nb,
@@ -147,7 +152,11 @@ impl<'n> LocalSearch<'n> {
                 if k == 1 && !a_first {
                     continue;
                 }
-                let i = if a_first { st.pos[a] } else { (st.pos[a] + n + 1 - k) % n };
+                let i = if a_first {
+                    st.pos[a]
+                } else {
+                    (st.pos[a] + n + 1 - k) % n
+                };
                 let j = (i + k - 1) % n;
                 let (s1, sk) = (st.order[i], st.order[j]);
                 let p = st.order[(i + n - 1) % n];
@@ -172,13 +181,18 @@ impl<'n> LocalSearch<'n> {
                         }
                         // Insert between (c, succ c) with x next to c, or between (pred c, c).
                         for c_before in [true, false] {
-                            let (u, v) = if c_before { (c, st.succ(c)) } else { (st.pred(c), c) };
+                            let (u, v) = if c_before {
+                                (c, st.succ(c))
+                            } else {
+                                (st.pred(c), c)
+                            };
                             if in_seg(st, u) || in_seg(st, v) {
                                 continue;
                             }
                             let y = if x == s1 { sk } else { s1 };
                             let far = if c_before { v } else { u };
-                            let bound = g_rem + st.edge(u, v) - e.dist - self.lb.lower_bound(y, far);
+                            let bound =
+                                g_rem + st.edge(u, v) - e.dist - self.lb.lower_bound(y, far);
                             if bound <= self.min_gain {
                                 continue;
                             }
@@ -203,7 +217,12 @@ impl<'n> LocalSearch<'n> {
     /// The kick: two adjacent segments of random lengths (1..=`max_len`) swap places (a double bridge
     /// whose four cut points lie close together on the tour). The moved regions and the cut neighbours
     /// get their don't-look bits turned off.
-    pub fn kick<C: Constrict, G: Rng>(&mut self, st: &mut State<'_, C>, rng: &mut G, max_len: usize) {
+    pub fn kick<C: Constrict, G: Rng>(
+        &mut self,
+        st: &mut State<'_, C>,
+        rng: &mut G,
+        max_len: usize,
+    ) {
         let n = st.n;
         if n < 5 {
             return;
@@ -232,7 +251,12 @@ impl<'n> LocalSearch<'n> {
     /// best of the edges next to its neighbours (evaluated with local re-constriction, so an edge that
     /// already crosses the region costs nothing). After Schrimpf et al., "Record breaking optimization
     /// results using the ruin and recreate principle" (2000).
-    pub fn ruin_recreate<C: Constrict, G: Rng>(&mut self, st: &mut State<'_, C>, rng: &mut G, size: usize) {
+    pub fn ruin_recreate<C: Constrict, G: Rng>(
+        &mut self,
+        st: &mut State<'_, C>,
+        rng: &mut G,
+        size: usize,
+    ) {
         let n = st.n;
         if n < 8 {
             return;
@@ -287,7 +311,8 @@ impl<'n> LocalSearch<'n> {
                     continue;
                 }
                 self.paths.clear();
-                self.paths.push(Path::tour(st.pos[st.succ(u)], st.pos[u], false));
+                self.paths
+                    .push(Path::tour(st.pos[st.succ(u)], st.pos[u], false));
                 self.paths.push(Path::region(r));
                 let g = st.evaluate(&self.paths, &[]);
                 if best.map_or(true, |(bg, _)| g > bg) {
@@ -297,7 +322,8 @@ impl<'n> LocalSearch<'n> {
         }
         let u = best.map_or(st.order[0], |(_, u)| u);
         self.paths.clear();
-        self.paths.push(Path::tour(st.pos[st.succ(u)], st.pos[u], false));
+        self.paths
+            .push(Path::tour(st.pos[st.succ(u)], st.pos[u], false));
         self.paths.push(Path::region(r));
         let g = st.evaluate(&self.paths, &[]);
         st.apply(&self.paths, &[], g, &mut self.touched);
@@ -407,7 +433,12 @@ impl<'n> LocalSearch<'n> {
     /// The local search with overlap exploitation: run to a local optimum, strip the regions the tour
     /// passes through anyway, repair coverage, and repeat while that changes the tour (at most 4 rounds).
     /// On a true return every region is in the tour or covered. False when the budget ran out.
-    pub fn descend<C: Constrict>(&mut self, st: &mut State<'_, C>, budget: &Budget, overlap: bool) -> bool {
+    pub fn descend<C: Constrict>(
+        &mut self,
+        st: &mut State<'_, C>,
+        budget: &Budget,
+        overlap: bool,
+    ) -> bool {
         if !overlap {
             return self.run(st, budget);
         }

@@ -28,11 +28,21 @@ pub(crate) struct Path {
 impl Path {
     /// Positions `from ..= to` of the tour, forward or reversed.
     pub fn tour(from: usize, to: usize, rev: bool) -> Self {
-        Path { from, to, rev, one: None }
+        Path {
+            from,
+            to,
+            rev,
+            one: None,
+        }
     }
     /// The region `r`, not in the tour now.
     pub fn region(r: usize) -> Self {
-        Path { from: 0, to: 0, rev: false, one: Some(r) }
+        Path {
+            from: 0,
+            to: 0,
+            rev: false,
+            one: Some(r),
+        }
     }
 }
 
@@ -120,7 +130,10 @@ impl<'a, C: Constrict> State<'a, C> {
 
     /// The tour (order and placements in visiting order).
     pub fn tour(&self) -> Tour<C::Place> {
-        Tour { order: self.order.clone(), places: self.order.iter().map(|&r| self.place[r].clone()).collect() }
+        Tour {
+            order: self.order.clone(),
+            places: self.order.iter().map(|&r| self.place[r].clone()).collect(),
+        }
     }
 
     /// Copies order, positions, placements and cost from `o` (same instance).
@@ -169,7 +182,11 @@ impl<'a, C: Constrict> State<'a, C> {
         if let Some(r) = p.one {
             return r;
         }
-        let i = if p.rev { (p.to + self.n - k) % self.n } else { (p.from + k) % self.n };
+        let i = if p.rev {
+            (p.to + self.n - k) % self.n
+        } else {
+            (p.from + k) % self.n
+        };
         self.order[i]
     }
 
@@ -177,7 +194,11 @@ impl<'a, C: Constrict> State<'a, C> {
     #[inline]
     fn old_edges(&self, r: usize) -> f64 {
         let p = self.pred(r);
-        let back = if self.mark[p] != self.epoch { self.edge(p, r) } else { 0.0 };
+        let back = if self.mark[p] != self.epoch {
+            self.edge(p, r)
+        } else {
+            0.0
+        };
         self.edge(r, self.succ(r)) + back
     }
 
@@ -281,7 +302,13 @@ impl<'a, C: Constrict> State<'a, C> {
 
     /// Applies the last evaluated move (`paths` must be the ones evaluated, `gain` its result), then
     /// propagates with a local mRBA. Returns the regions that were re-constricted (for don't-look bits).
-    pub fn apply(&mut self, paths: &[Path], removed: &[usize], gain: f64, touched: &mut Vec<usize>) {
+    pub fn apply(
+        &mut self,
+        paths: &[Path],
+        removed: &[usize],
+        gain: f64,
+        touched: &mut Vec<usize>,
+    ) {
         self.new_order.clear();
         for p in paths {
             let len = self.path_len(p);

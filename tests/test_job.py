@@ -219,11 +219,15 @@ def test_robot_file_of_a_preset_is_accepted_and_other_models_are_refused(tmp_pat
     q = np.radians([10, -80, 100, 20, 45, -30])
     tip = Robot.preset("kr30l16").fk_flange(q) @ np.array([0.25, 0, 0, 1])  # KUKA flange: x out of it
     assert np.allclose(job.robot.fk(q)[:3, 3], tip[:3], atol=1e-12)
-    (tmp_path / "other.yaml").write_text(Robot.preset("kr30l16").to_yaml().replace("max: [185,", "max: [170,"))
+    # A model that matches no preset goes into the scenario inline, in the base frame and without a tool.
+    other = Robot.preset("kr30l16").to_yaml().replace("max: [185,", "max: [170,")
+    (tmp_path / "other.yaml").write_text(other.replace("base: {xyz: [0, 0, 0]", "base: {xyz: [0, 0, 0.5]"))
     d["robot"] = {"file": "other.yaml"}
-    with pytest.raises(JobError, match=r"^<job>: robot.file: other.yaml: its kinematics, limits and speeds "
-                                       r"match no preset"):
-        load_job(d, base_dir=tmp_path)
+    job = load_job(d, base_dir=tmp_path)
+    inline = scenario_of(job)["robot"]
+    assert isinstance(inline, dict) and "base" not in inline and "tool" not in inline
+    assert inline["joint_limits"]["max"][0] == 170
+    assert np.allclose(job.robot.base[:3, 3], [0, 0, 0.5]) and np.allclose(np.degrees(job.robot.upper_limits[0]), 170)
     (tmp_path / "bad.yaml").write_text("name: x\nopw: {a1: 1}\n")
     d["robot"] = {"file": "bad.yaml"}
     with pytest.raises(JobError, match=r"^<job>: robot.file: .*bad.yaml"):

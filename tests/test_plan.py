@@ -154,6 +154,28 @@ def test_camera_job_with_point_tasks_dwells_at_each_point(tmp_path):
     assert c["supporting"]["plan"] <= c["supporting"]["c1"]
 
 
+def test_a_robot_file_that_matches_no_preset_is_planned_with_its_own_limits(tmp_path):
+    """The KR 30 L16 with A1 slowed to a third: the plan runs on that model (its velocity bound holds at
+    every sample, by differences of the written positions) and its cycle is slower than the preset's."""
+    preset = racingline.Robot.preset("kr30l16")
+    v1 = float(np.degrees(preset.max_velocity[0]))
+    model = yaml.safe_load(preset.to_yaml("deg"))
+    model["max_velocity"][0] = v1 / 3
+    model["name"] = "kr30 slow A1"
+    (tmp_path / "slow-a1.yaml").write_text(yaml.safe_dump(model))
+    d = yaml.safe_load((REPO / "examples" / "jobs" / "camera-inspection.yaml").read_text())
+    d["robot"] = {"file": "slow-a1.yaml"}
+    base = racingline.plan(racingline.job.load_job(REPO / "examples" / "jobs" / "camera-inspection.yaml"))
+    p = racingline.plan(racingline.job.load_job(d, base_dir=tmp_path))
+    assert p.data["robot"]["name"] == "kr30 slow A1"
+    assert p.data["robot"]["max_velocity"][0] == pytest.approx(np.radians(v1 / 3))
+    assert p.robot().max_velocity[0] == pytest.approx(np.radians(v1 / 3))
+    speed = np.abs(np.diff(p.q[:, 0])) / p.dt
+    assert speed.max() <= np.radians(v1 / 3) * (1 + 1e-6)
+    assert speed.max() > np.radians(v1 / 3) * 0.5, "A1 does move"
+    assert p.cost["supporting_time"]["plan"] > base.cost["supporting_time"]["plan"]
+
+
 def test_segment_task_follows_its_nominal_path():
     d = yaml.safe_load(COVER.read_text())
     d["tasks"] = [t for t in d["tasks"] if t["name"] == "hole-d100"] + [

@@ -131,8 +131,10 @@ def _non_finite(doc: Any, path: Tuple[Any, ...] = ()) -> Optional[Tuple[Tuple[An
     return None
 
 
-def _robot(doc: Mapping[str, Any], base_dir: Path, rep: _Reporter) -> Tuple[Robot, str, Optional[np.ndarray], bool]:
-    """(robot without tool, preset name for the scenario, base placement or None, whether from a file)."""
+def _robot(doc: Mapping[str, Any], base_dir: Path,
+           rep: _Reporter) -> Tuple[Robot, Union[str, Dict[str, Any]], Optional[np.ndarray], bool]:
+    """(robot without tool, the scenario's robot: a preset name or the model inline, base placement or None,
+    whether from a file)."""
     spec = doc["robot"]
     spec = {"preset": spec} if isinstance(spec, str) else spec
     base = None
@@ -147,13 +149,14 @@ def _robot(doc: Mapping[str, Any], base_dir: Path, rep: _Reporter) -> Tuple[Robo
         robot = Robot.from_file(p)
     except _core.InvalidInputError as e:
         raise rep(("robot", "file"), str(e)) from None
-    preset = _matching_preset(robot)
-    if preset is None:
-        raise rep(("robot", "file"), f"{name}: its kinematics, limits and speeds match no preset "
-                                     f"({', '.join(PRESETS)}); the core's scenarios take preset robots only")
+    model: Union[str, Dict[str, Any], None] = _matching_preset(robot)
+    if model is None:
+        # The scenario carries the model itself, in the robot base frame and without a tool (the job's
+        # tool length is the tool).
+        model = {k: v for k, v in yaml.safe_load(robot.to_yaml("deg")).items() if k not in ("base", "tool")}
     if base is None and not np.allclose(robot.base, np.eye(4)):
         base = robot.base
-    return robot, preset, base, True
+    return robot, model, base, True
 
 
 def _model_lines(robot: Robot) -> List[str]:

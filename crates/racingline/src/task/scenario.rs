@@ -3,7 +3,8 @@
 //!
 //! ```yaml
 //! name: plastic-cover
-//! robot: kr30l16                    # a preset name (kinematics::PRESET_NAMES)
+//! robot: kr30l16                    # a preset name (kinematics::PRESET_NAMES), or a robot model inline:
+//!                                   # the mapping of a robot file (docs/robot-format.md), base and tool identity
 //! tool_length: 0.25                 # m, along the flange z axis
 //! home_deg: [0, -90, 90, 0, 0, 0]   # optional; where the c1 baseline starts
 //! workpiece:                        # optional frame of the task coordinates in the robot base frame
@@ -30,7 +31,7 @@ use super::model::{Direction, Relaxation, Task, TaskKind};
 use super::track::{track_exit, TrackSettings};
 use super::window::{Window, WindowDeg};
 use crate::geometry::{Contour, Curve, Frame, Rotation};
-use crate::kinematics::{preset, Joints};
+use crate::kinematics::{preset, Joints, Robot};
 use crate::{Error, Result};
 use nalgebra::Vector3;
 use serde::Deserialize;
@@ -54,7 +55,7 @@ pub const BUILTIN_SCENARIOS: [(&str, &str); 2] = [
 pub struct Scenario {
     /// Name.
     pub name: String,
-    /// The robot's preset name as written.
+    /// The robot's preset name as written, or the name of the inline robot model.
     pub robot_name: String,
     /// Robot and tool.
     pub cell: Cell,
@@ -66,7 +67,7 @@ pub struct Scenario {
 #[serde(deny_unknown_fields)]
 struct RawScenario {
     name: String,
-    robot: String,
+    robot: Value,
     tool_length: f64,
     #[serde(default)]
     home_deg: Option<[f64; 6]>,
@@ -201,8 +202,7 @@ impl Scenario {
         })?;
         let lines = task_lines(text);
         let line_of = |i: usize| lines.get(i).copied().unwrap_or(0);
-        let robot = preset(&raw.robot)
-            .map_err(|e| Error::parse(path, 0, "robot", &raw.robot, reason(&e)))?;
+        let robot = scenario_robot(&raw.robot, path)?;
         let home = raw
             .home_deg
             .unwrap_or([0.0, -90.0, 90.0, 0.0, 0.0, 0.0])
@@ -268,9 +268,13 @@ impl Scenario {
                 })?;
             tasks.push(task);
         }
+        let robot_name = match &raw.robot {
+            Value::String(name) => name.clone(),
+            _ => robot.name().to_string(),
+        };
         let sc = Scenario {
             name: raw.name,
-            robot_name: raw.robot,
+            robot_name,
             cell,
             tasks,
         };
@@ -321,6 +325,49 @@ impl Scenario {
             }
         }
         None
+    }
+}
+
+/// The scenario's robot: a preset by name, or an inline robot model (the mapping of a robot file) whose
+/// base and tool must be the identity (tasks are in the robot base frame; the tool is `tool_length`).
+fn scenario_robot(v: &Value, path: &str) -> Result<Robot> {
+    match v {
+        Value::String(name) => {
+            preset(name).map_err(|e| Error::parse(path, 0, "robot", name, reason(&e)))
+        }
+        Value::Mapping(_) => {
+            let text = serde_norway::to_string(v)
+                .map_err(|e| Error::parse(path, 0, "robot", "", e.to_string()))?;
+            let robot = Robot::from_yaml_str(&text, path, "robot").map_err(|e| match e {
+                Error::Parse {
+                    field,
+                    value,
+                    reason,
+                    ..
+                } => Error::parse(path, 0, format!("robot.{field}"), value, reason),
+                other => Error::parse(path, 0, "robot", "", reason(&other)),
+            })?;
+            let identity = |m: &nalgebra::Isometry3<f64>| {
+                m.translation.vector.norm() < 1e-12 && m.rotation.angle() < 1e-12
+            };
+            if !identity(&robot.spec().base) || !identity(&robot.spec().tool) {
+                return Err(Error::parse(
+                    path,
+                    0,
+                    "robot",
+                    robot.name(),
+                    "an inline robot must have no base or tool transform (tasks are in its base frame; the tool is tool_length)",
+                ));
+            }
+            Ok(robot)
+        }
+        other => Err(Error::parse(
+            path,
+            0,
+            "robot",
+            format!("{other:?}"),
+            "must be a preset name or a robot model (a mapping in the robot-file format)",
+        )),
     }
 }
 
@@ -548,6 +595,63 @@ mod tests {
             e.starts_with("s.yaml:3: scenario = : unknown field `tool_lenght`"),
             "{e}"
         );
+    }
+
+    #[test]
+    fn an_inline_robot_model_replaces_the_preset() {
+        use crate::kinematics::AngleUnit;
+        let kr30 = preset("kr30l16").unwrap();
+        // The KR 30 L16 with a narrower A1 range, written inline (indented under `robot:`).
+        let model = kr30
+            .to_yaml(AngleUnit::Deg)
+            .replace("name: \"KUKA KR 30 L16\"", "name: \"kr30-narrow\"")
+            .replace("min: [-185,", "min: [-120,");
+        let inline = |m: &str| {
+            model_lines(m)
+                .iter()
+                .map(|l| format!("  {l}\n"))
+                .collect::<String>()
+        };
+        let tasks = "tool_length: 0.25\nworkpiece: {origin: [1.9, 0, 0.5]}\ntasks:\n  - name: c\n    kind: contour\n    curve: {type: circle, center: [0, 0], radius: 0.05}\n";
+        let sc = Scenario::from_yaml(
+            &format!("name: t\nrobot:\n{}{tasks}", inline(&model)),
+            "s.yaml",
+        )
+        .unwrap();
+        assert_eq!(sc.robot_name, "kr30-narrow");
+        assert_eq!(sc.cell.robot().spec().min[0], (-120.0f64).to_radians());
+        assert_eq!(sc.cell.robot().spec().opw, kr30.spec().opw);
+        // A robot with a base transform, a bad field, and neither a name nor a mapping.
+        let based = model.replace("base: {xyz: [0, 0, 0]", "base: {xyz: [0, 0, 1]");
+        let e = Scenario::from_yaml(
+            &format!("name: t\nrobot:\n{}{tasks}", inline(&based)),
+            "s.yaml",
+        )
+        .unwrap_err()
+        .to_string();
+        assert!(e.starts_with("s.yaml:0: robot = kr30-narrow: an inline robot must have no base or tool transform"), "{e}");
+        let bad = model.replace("max_velocity: [", "max_velocity: [-1, ");
+        let e = Scenario::from_yaml(
+            &format!("name: t\nrobot:\n{}{tasks}", inline(&bad)),
+            "s.yaml",
+        )
+        .unwrap_err()
+        .to_string();
+        assert!(e.starts_with("s.yaml:0: robot.max_velocity"), "{e}");
+        let e = Scenario::from_yaml(&format!("name: t\nrobot: [1, 2]\n{tasks}"), "s.yaml")
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("robot = ")
+                && e.ends_with(
+                    "must be a preset name or a robot model (a mapping in the robot-file format)"
+                ),
+            "{e}"
+        );
+    }
+
+    fn model_lines(yaml: &str) -> Vec<&str> {
+        yaml.lines().filter(|l| !l.starts_with('#')).collect()
     }
 
     #[test]

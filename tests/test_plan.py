@@ -176,6 +176,28 @@ def test_a_robot_file_that_matches_no_preset_is_planned_with_its_own_limits(tmp_
     assert p.cost["supporting_time"]["plan"] > base.cost["supporting_time"]["plan"]
 
 
+def test_a_tool_on_an_adapter_reaches_each_point_through_the_adapter():
+    """A camera on an adapter (0.02 m aside, 0.05 m out, tilted 10 deg): every entry configuration puts the
+    adapter's tool tip on its point, computed here from the bare robot's flange."""
+    from racingline.job.frames import pose, tool0_tip
+
+    d = yaml.safe_load((REPO / "examples" / "jobs" / "camera-inspection.yaml").read_text())
+    d["tool"]["mount"] = {"xyz": [0.0, 0.02, 0.05], "rpy_deg": [10.0, 0.0, 0.0]}
+    job = racingline.job.load_job(d, base_dir=REPO / "examples" / "jobs")
+    assert yaml.safe_load(job.scenario_yaml)["tool_mount"] == {"xyz": [0.0, 0.02, 0.05], "rpy_deg": [10.0, 0.0, 0.0]}
+    p = racingline.plan(job)
+    bare = racingline.Robot.preset("kr30l16")
+    length = d["tool"]["length"]
+    via_mount = tool0_tip(bare.flange, length, pose([0.0, 0.02, 0.05], [10.0, 0.0, 0.0]))
+    for task in p.tasks:
+        q = np.array(task["q_entry"])
+        tip = (bare.fk_flange(q) @ via_mount)[:3, 3]
+        assert np.linalg.norm(tip - np.array(task["entry_point"])) < 1e-6, task["name"]
+        assert np.allclose(p.robot().fk(q)[:3, 3], tip, atol=1e-9)
+        plain = (bare.fk_flange(q) @ tool0_tip(bare.flange, length))[:3, 3]
+        assert np.linalg.norm(plain - tip) > 0.05, "the adapter moves the tip"
+
+
 def test_segment_task_follows_its_nominal_path():
     d = yaml.safe_load(COVER.read_text())
     d["tasks"] = [t for t in d["tasks"] if t["name"] == "hole-d100"] + [

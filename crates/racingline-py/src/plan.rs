@@ -123,8 +123,8 @@ fn plan(
         }
         .map_err(CoreError::from)?;
         if let Some(r) = robot {
-            sc.cell =
-                Cell::new(&r.inner, sc.cell.tool_length, sc.cell.home).map_err(CoreError::from)?;
+            sc.cell = Cell::with_mount(&r.inner, sc.cell.mount, sc.cell.tool_length, sc.cell.home)
+                .map_err(CoreError::from)?;
             sc.robot_name = r.inner.name().to_string();
         }
         let settings = PlanSettings::from_json(settings).map_err(CoreError::from)?;

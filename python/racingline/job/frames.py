@@ -6,7 +6,7 @@
 from __future__ import annotations
 
 import math
-from typing import Sequence, Tuple
+from typing import Optional, Sequence, Tuple
 
 import numpy as np
 
@@ -41,12 +41,14 @@ def rpy_deg_of(t: np.ndarray) -> Tuple[float, float, float]:
     return math.degrees(roll), math.degrees(pitch), math.degrees(yaw)
 
 
-def tool0_tip(flange: str, length: float) -> np.ndarray:
-    """np.ndarray, shape (4, 4): the TCP of a tool ``length`` m along ``tool0``'s z axis, expressed in the
-    robot's flange frame (``"ros"``: tool0 itself; ``"kuka"``: x out of the flange, tool0 = flange turned
-    +90° about y)."""
+def tool0_tip(flange: str, length: float, mount: Optional[np.ndarray] = None) -> np.ndarray:
+    """np.ndarray, shape (4, 4): the TCP of a tool ``length`` m along the z axis of its mount frame
+    ``mount`` (shape (4, 4), in ``tool0``; None: ``tool0`` itself), expressed in the robot's flange frame
+    (``"ros"``: tool0 itself; ``"kuka"``: x out of the flange, tool0 = flange turned +90° about y)."""
     t = np.eye(4)
     t[2, 3] = float(length)
+    if mount is not None:
+        t = np.asarray(mount, float) @ t
     if flange == "kuka":
         # tool0 in the KUKA flange frame is Ry(+90 deg): its z axis is the flange's x axis.
         f = np.eye(4)

@@ -241,7 +241,7 @@ def load_job(job: Union[str, "os.PathLike[str]", Mapping[str, Any]],
     problem = schema_error(doc)
     if problem is not None:
         raise rep.line(problem)
-    robot, preset, base, from_file = _robot(doc, folder, rep)
+    robot, model, base, from_file = _robot(doc, folder, rep)
     home = _home(doc, robot, rep)
     tasks = expand_tasks(doc, folder, rep)
     wp = doc.get("workpiece", {})
@@ -249,14 +249,20 @@ def load_job(job: Union[str, "os.PathLike[str]", Mapping[str, Any]],
     if base is not None:
         frame = np.linalg.inv(base) @ frame
     tool = float(doc["tool"]["length"])
+    mount_doc = doc["tool"].get("mount")
+    mount = None if mount_doc is None else pose(mount_doc.get("xyz", (0.0, 0.0, 0.0)),
+                                                 mount_doc.get("rpy_deg", (0.0, 0.0, 0.0)))
     scenario = {
         "name": doc["name"],
-        "robot": preset,
+        "robot": model,
         "tool_length": tool,
         "home_deg": home,
         "workpiece": {"origin": [float(x) for x in frame[:3, 3]], "rpy_deg": list(rpy_deg_of(frame))},
         "tasks": [t.scenario for t in tasks],
     }
+    if mount_doc is not None:
+        scenario["tool_mount"] = {key: [float(v) for v in mount_doc.get(key, (0.0, 0.0, 0.0))]
+                                  for key in ("xyz", "rpy_deg")}
     scenario_yaml = _dump_scenario(scenario, label)
     try:
         _core.scenario_info(scenario_yaml, text=True)
@@ -264,7 +270,7 @@ def load_job(job: Union[str, "os.PathLike[str]", Mapping[str, Any]],
         raise rep.line(core_message(str(e).replace("<scenario>", "<job>", 1), tasks)) from None
     full = None
     if from_file or base is not None:
-        full = robot.with_tool(tool0_tip(robot.flange, tool))
+        full = robot.with_tool(tool0_tip(robot.flange, tool, mount))
         if base is not None:
             full = full.with_base(base)
     formats = doc.get("output", {}).get("formats", list(OUTPUT_FORMATS))

@@ -8,21 +8,35 @@ use crate::kinematics::{IkSolution, Joints, Robot};
 use crate::{Error, Result};
 use nalgebra::{Isometry3, Vector3};
 
-/// The robot and its tool: a straight tool of length `tool_length` m along the flange (`tool0`) z axis,
-/// as the knife of Section 7.2. IK is solved for the flange pose of [`super::get_goal`].
+/// The robot and its tool: a straight tool of length `tool_length` m along the z axis of its mount frame,
+/// as the knife of Section 7.2. The mount frame is `tool0` (z out of the flange) times `mount`, the identity
+/// unless the tool sits on an adapter (offset and/or tilted). IK is solved for the mount-frame pose of
+/// [`super::get_goal`]; below, "flange" means that frame.
 #[derive(Debug, Clone)]
 pub struct Cell {
-    /// The robot with its TCP at `tool0` (z out of the flange, whatever the robot's flange convention).
+    /// The robot with its TCP at the mount frame (`tool0 · mount`, whatever the robot's flange convention).
     robot: Robot,
     /// Tool length R, m.
     pub tool_length: f64,
     /// The configuration the `c1` baseline starts from (rad).
     pub home: Joints,
+    /// The tool's mount frame in `tool0`.
+    pub mount: Isometry3<f64>,
 }
 
 impl Cell {
-    /// The cell of `robot` (its own tool is replaced) with a tool of `tool_length` m and home `home` rad.
+    /// The cell of `robot` (its own tool is replaced) with a tool of `tool_length` m on the flange and home
+    /// `home` rad.
     pub fn new(robot: &Robot, tool_length: f64, home: Joints) -> Result<Cell> {
+        Cell::with_mount(robot, Isometry3::identity(), tool_length, home)
+    }
+    /// [`Cell::new`] with the tool on the mount frame `mount` (in `tool0`).
+    pub fn with_mount(
+        robot: &Robot,
+        mount: Isometry3<f64>,
+        tool_length: f64,
+        home: Joints,
+    ) -> Result<Cell> {
         if !(tool_length.is_finite() && tool_length >= 0.0) {
             return Err(Error::invalid(
                 "tool_length",
@@ -31,14 +45,24 @@ impl Cell {
                 "must be a finite length >= 0 in m",
             ));
         }
-        let robot = robot.with_tool(robot.spec().flange.in_tool0().inverse())?;
+        let m = mount.to_homogeneous();
+        if !m.iter().all(|x| x.is_finite()) {
+            return Err(Error::invalid(
+                "tool_mount",
+                None,
+                format!("{m:?}"),
+                "must be finite",
+            ));
+        }
+        let robot = robot.with_tool(robot.spec().flange.in_tool0().inverse() * mount)?;
         Ok(Cell {
             robot,
             tool_length,
             home,
+            mount,
         })
     }
-    /// The robot (TCP = `tool0`).
+    /// The robot (TCP = the mount frame, `tool0` without a mount).
     pub fn robot(&self) -> &Robot {
         &self.robot
     }

@@ -5,7 +5,8 @@
 //! name: plastic-cover
 //! robot: kr30l16                    # a preset name (kinematics::PRESET_NAMES), or a robot model inline:
 //!                                   # the mapping of a robot file (docs/robot-format.md), base and tool identity
-//! tool_length: 0.25                 # m, along the flange z axis
+//! tool_length: 0.25                 # m, along the flange z axis (of the mount frame with tool_mount)
+//! tool_mount: {xyz: [0, 0, 0.05], rpy_deg: [10, 0, 0]}   # optional: the tool's adapter, a frame in tool0
 //! home_deg: [0, -90, 90, 0, 0, 0]   # optional; where the c1 baseline starts
 //! workpiece:                        # optional frame of the task coordinates in the robot base frame
 //!   origin: [1.9, 0.0, 0.5]         # m
@@ -33,7 +34,7 @@ use super::window::{Window, WindowDeg};
 use crate::geometry::{Contour, Curve, Frame, Rotation};
 use crate::kinematics::{preset, Joints, Robot};
 use crate::{Error, Result};
-use nalgebra::Vector3;
+use nalgebra::{Isometry3, Vector3};
 use serde::Deserialize;
 use serde_norway::Value;
 use std::path::Path;
@@ -70,12 +71,24 @@ struct RawScenario {
     robot: Value,
     tool_length: f64,
     #[serde(default)]
+    tool_mount: Option<RawMount>,
+    #[serde(default)]
     home_deg: Option<[f64; 6]>,
     #[serde(default)]
     workpiece: Option<RawFrame>,
     #[serde(default)]
     defaults: Option<Defaults>,
     tasks: Vec<Value>,
+}
+
+/// The tool's mount frame in `tool0` as written: m, roll-pitch-yaw in degrees.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawMount {
+    #[serde(default)]
+    xyz: [f64; 3],
+    #[serde(default)]
+    rpy_deg: [f64; 3],
 }
 
 /// The workpiece frame as written: origin in m, roll-pitch-yaw in degrees (`R = Rz(yaw)·Ry(pitch)·Rx(roll)`).
@@ -216,8 +229,20 @@ impl Scenario {
                 "must be within the joint limits",
             ));
         }
-        let cell = Cell::new(&robot, raw.tool_length, home)
-            .map_err(|e| Error::parse(path, 0, "tool_length", raw.tool_length, reason(&e)))?;
+        let mount = raw.tool_mount.map_or_else(Isometry3::identity, |m| {
+            let [r, p, y] = m.rpy_deg.map(f64::to_radians);
+            // R = Rz(yaw)·Ry(pitch)·Rx(roll), as the workpiece frame.
+            Isometry3::from_parts(
+                Vector3::from(m.xyz).into(),
+                nalgebra::UnitQuaternion::from_euler_angles(r, p, y),
+            )
+        });
+        let cell = Cell::with_mount(&robot, mount, raw.tool_length, home).map_err(|e| match e {
+            Error::InvalidInput { ref field, .. } if field == "tool_mount" => {
+                Error::parse(path, 0, "tool_mount", "", reason(&e))
+            }
+            _ => Error::parse(path, 0, "tool_length", raw.tool_length, reason(&e)),
+        })?;
         let frame = raw.workpiece.map_or_else(
             || Frame::new([0.0; 3], Default::default()),
             |w| {
@@ -648,6 +673,42 @@ mod tests {
                 ),
             "{e}"
         );
+    }
+
+    #[test]
+    fn a_mounted_tool_reaches_its_tasks_by_the_mount() {
+        // A tool on an adapter 0.05 m out of the flange and 0.02 m aside, tilted 10 deg about tool0's x axis
+        // (at 30 deg the knife cannot turn round the circle within its window: the scenario says so).
+        let text = "name: t\nrobot: kr30l16\ntool_length: 0.25\ntool_mount: {xyz: [0, 0.02, 0.05], rpy_deg: [10, 0, 0]}\n\
+                    workpiece: {origin: [1.9, 0, 0.5]}\ntasks:\n  - name: c\n    kind: contour\n\
+                    \x20   curve: {type: circle, center: [0, 0], radius: 0.05}\n    window_deg: {a: [30, 150], b: [-15, 15], c: [-5, 5]}\n";
+        let sc = Scenario::from_yaml(text, "s.yaml").unwrap();
+        let ep = sc.reachable_entry(0).expect("reachable");
+        let q = ep.q.unwrap();
+        // Independently: tool0 of the bare preset, then the adapter, then R along its z axis.
+        let bare = preset("kr30l16").unwrap();
+        let tool0 = bare.fk_flange(&q) * bare.spec().flange.in_tool0().inverse();
+        let mount = Isometry3::from_parts(
+            Vector3::new(0.0, 0.02, 0.05).into(),
+            nalgebra::UnitQuaternion::from_euler_angles(10f64.to_radians(), 0.0, 0.0),
+        );
+        let tip = (tool0 * mount * nalgebra::Point3::new(0.0, 0.0, 0.25)).coords;
+        assert!(
+            (tip - ep.point(&sc.tasks[0])).norm() < 1e-9,
+            "{tip:?} vs {:?}",
+            ep.point(&sc.tasks[0])
+        );
+        assert!((tip - sc.cell.tip(&q)).norm() < 1e-12);
+        // Without the adapter the same configuration puts the tip elsewhere.
+        let plain = (tool0 * nalgebra::Point3::new(0.0, 0.0, 0.25)).coords;
+        assert!((plain - tip).norm() > 0.05);
+        let e = Scenario::from_yaml(
+            &text.replace("rpy_deg: [10, 0, 0]}", "rpy_deg: [10, 0, 0], z: 1}"),
+            "s.yaml",
+        )
+        .unwrap_err()
+        .to_string();
+        assert!(e.contains("unknown field `z`"), "{e}");
     }
 
     fn model_lines(yaml: &str) -> Vec<&str> {

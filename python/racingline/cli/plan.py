@@ -14,6 +14,7 @@ import time
 from pathlib import Path
 from typing import Any, List, Optional
 
+from ..sequence import STRATEGY_NAMES
 from ._common import EXIT_INTERRUPTED, EXIT_OK, CliError, positive_float
 
 
@@ -26,7 +27,7 @@ def add_parser(subparsers: Any) -> None:
                    help="comma-separated outputs (json,csv,ros,krl,rapid,urscript,report,png); default: the job's")
     p.add_argument("--time-limit", metavar="SEC", type=positive_float, default=None,
                    help="budget of the whole run, s (overrides the job's plan.time_limit)")
-    p.add_argument("--strategy", choices=("c1", "c1-c2", "c1+c2"), default=None, help="override the job's strategy")
+    p.add_argument("--strategy", choices=STRATEGY_NAMES, default=None, help="override the job's strategy")
     p.add_argument("--metric", choices=("time", "cspace"), default=None, help="override the job's metric")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
     p.set_defaults(func=run_plan)

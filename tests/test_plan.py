@@ -122,6 +122,30 @@ def test_bad_job_is_one_line_and_writes_nothing(tmp_path, capsys):
     assert not out.exists()
 
 
+def test_check_lists_the_tasks_and_writes_nothing(tmp_path, capsys, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    assert main(["plan", str(COVER), "--check"]) == 0
+    out = capsys.readouterr().out.splitlines()
+    assert out[0].startswith("racingline plan --check: plastic-cover: ok, 6 tasks, robot kr30l16, tool 0.250 m")
+    rows = {ln.split()[0]: ln.split() for ln in out[2:-1]}
+    assert set(rows) == {t["name"] for t in yaml.safe_load(COVER.read_text())["tasks"]}
+    # hole-d100: a circle of 0.1 m at 0.05 m/s.
+    assert rows["hole-d100"][1] == "contour" and float(rows["hole-d100"][3]) == pytest.approx(np.pi * 0.1, abs=1e-3)
+    assert float(rows["hole-d100"][5]) == pytest.approx(np.pi * 0.1 / 0.05, abs=0.01)
+    total = sum(float(r[5]) for r in rows.values())
+    assert out[-1].startswith("effective time") and float(out[-1].split()[2]) == pytest.approx(total, abs=0.02)
+    assert list(tmp_path.iterdir()) == [], "nothing written"
+    # A bad job: one line, exit 2; no --out without --check: exit 2.
+    d = yaml.safe_load(COVER.read_text())
+    d["tasks"][0]["speed"] = -1
+    (tmp_path / "bad.yaml").write_text(yaml.safe_dump(d))
+    assert main(["plan", str(tmp_path / "bad.yaml"), "--check"]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "tasks[0].speed" in err[0], err
+    assert main(["plan", str(COVER)]) == 2
+    assert "--out DIR is required" in capsys.readouterr().err
+
+
 def test_too_fast_a_task_names_it(tmp_path, capsys):
     d = small_job()
     for t in d["tasks"]:

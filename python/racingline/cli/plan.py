@@ -15,14 +15,17 @@ from pathlib import Path
 from typing import Any, List, Optional
 
 from ..sequence import STRATEGY_NAMES
-from ._common import EXIT_INTERRUPTED, EXIT_OK, CliError, positive_float
+from ._common import EXIT_INTERRUPTED, EXIT_OK, CliError, fmt_seconds, positive_float
 
 
 def add_parser(subparsers: Any) -> None:
     p = subparsers.add_parser("plan", help="plan a whole job: program, exports and report",
                               description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("job", metavar="JOB", help="job file (.yaml/.json) or packaged example job name")
-    p.add_argument("--out", metavar="DIR", required=True, help="output directory")
+    p.add_argument("--out", metavar="DIR", default=None, help="output directory (required unless --check)")
+    p.add_argument("--check", action="store_true",
+                   help="only check the job (schema, referenced files, every task reachable) and list its tasks; "
+                        "plans and writes nothing")
     p.add_argument("--formats", metavar="LIST", default=None,
                    help="comma-separated outputs (json,csv,ros,krl,rapid,urscript,report,png); default: the job's")
     p.add_argument("--time-limit", metavar="SEC", type=positive_float, default=None,
@@ -106,5 +109,37 @@ def execute(job_arg: Any, out: Path, args: argparse.Namespace, label: str = "rac
     return EXIT_OK
 
 
+def check(job_arg: Any, label: str = "racingline plan --check") -> int:
+    """Loads and checks a job like a plan does, then prints its tasks (the processing times follow from the
+    speeds). Returns the exit code."""
+    from .._core import scenario_info
+    from ..job import load_job
+
+    job = load_job(job_arg)
+    info = scenario_info(job.scenario_yaml, text=True)
+    st = job.settings
+    print(f"{label}: {job.name}: ok, {len(info['tasks'])} tasks, robot {info['robot']}, tool "
+          f"{info['tool_length']:.3f} m; strategy {st['strategy']}, metric {st['metric']}, "
+          f"time limit {'none' if st['time_limit'] is None else fmt_seconds(st['time_limit'])}")
+    print(f"{'task':<22} {'kind':<8} {'direction':<9} {'length [m]':>10} {'speed [m/s]':>11} {'time [s]':>9}")
+    total = 0.0
+    for t, s in zip(info["tasks"], st["tasks"]):
+        if s["duration"] is not None:
+            seconds, speed = float(s["duration"]), "-"
+        elif s["speed"] is not None and t["length_m"] > 0:
+            seconds, speed = t["length_m"] / float(s["speed"]), f"{float(s['speed']):.3f}"
+        else:
+            seconds, speed = float(s["dwell"]), "-"
+        total += seconds
+        direction = t["direction"] if t["kind"] == "contour" else "-"
+        print(f"{t['name']:<22} {t['kind']:<8} {direction:<9} {t['length_m']:>10.3f} {speed:>11} {seconds:>9.2f}")
+    print(f"effective time  {total:.2f} s (the supporting motions are what `racingline plan` adds and optimises)")
+    return EXIT_OK
+
+
 def run_plan(args: argparse.Namespace) -> int:
+    if args.check:
+        return check(args.job)
+    if args.out is None:
+        raise CliError("plan: --out DIR is required (or --check to only check the job)")
     return execute(args.job, Path(args.out), args)

@@ -295,3 +295,41 @@ fn vias_spaced_in_the_laws_time_stay_inside() {
         );
     }
 }
+
+#[test]
+fn a_scenario_may_carry_its_robot_model_inline() {
+    use racingline::kinematics::{preset, AngleUnit};
+    // The C-arm on a KR 30 L16 whose A4 is limited to +-100 deg: the nominal path, which needs A4 at
+    // about -64 deg at its start, is still feasible; at +-40 deg the scenario's entry is out of reach.
+    let model = |lim: &str| {
+        let y = preset("kr30l16")
+            .unwrap()
+            .to_yaml(AngleUnit::Deg)
+            .replace("name: \"KUKA KR 30 L16\"", "name: \"kr30 a4\"");
+        let (lo, hi) = (
+            format!("[-185, -135, -120, -{lim},"),
+            format!("[185, 35, 158, {lim},"),
+        );
+        let y = y
+            .replace("[-185, -135, -120, -350,", &lo)
+            .replace("[185, 35, 158, 350,", &hi);
+        assert!(y.contains(&lo) && y.contains(&hi), "{y}");
+        y.lines()
+            .filter(|l| !l.starts_with('#'))
+            .map(|l| format!("  {l}\n"))
+            .collect::<String>()
+    };
+    let carm = include_str!("../data/smooth/c-arm.yaml");
+    let text = carm.replace("robot: kr30l16\n", &format!("robot:\n{}", model("100")));
+    let sc = SmoothScenario::parse(&text, "carm.yaml").unwrap();
+    assert_eq!(sc.robot.name(), "kr30 a4");
+    assert_eq!(sc.robot.spec().max[3], 100f64.to_radians());
+    let mut ev = Evaluator::new(&sc.robot, tip_offset(&sc.task), &sc.law, 50.0).unwrap();
+    let (q, e) = nominal_start(&sc.robot, &sc.task, &mut ev, sc.vias, None, None).unwrap();
+    assert!(e.feasible());
+    assert!(q.iter().all(|q| q[3].abs() <= 100f64.to_radians()));
+    let text = carm.replace("robot: kr30l16\n", &format!("robot:\n{}", model("40")));
+    let sc = SmoothScenario::parse(&text, "carm.yaml").unwrap();
+    let mut ev = Evaluator::new(&sc.robot, tip_offset(&sc.task), &sc.law, 50.0).unwrap();
+    assert!(nominal_start(&sc.robot, &sc.task, &mut ev, sc.vias, None, None).is_err());
+}

@@ -4,7 +4,7 @@
 //!
 //! ```yaml
 //! name: plastic-cover/circle
-//! robot: kr30l16             # preset name
+//! robot: kr30l16             # preset name, or a robot model inline (as in relaxed-task scenarios)
 //! duration: 12.0             # T, s
 //! vias: 24                   # m via intervals (m + 1 via points)
 //! frequency: 500             # Hz of the output trajectory
@@ -21,7 +21,7 @@ use serde::Deserialize;
 
 use super::task::{Neighbourhood, NominalPath, SmoothTask};
 use crate::geometry::{Contour, Curve, Frame, Rotation};
-use crate::kinematics::{preset, Robot};
+use crate::kinematics::Robot;
 use crate::motion::MotionLaw;
 use crate::{Error, Result};
 
@@ -59,7 +59,7 @@ pub struct SmoothScenario {
 #[serde(deny_unknown_fields)]
 struct Raw {
     name: String,
-    robot: String,
+    robot: serde_norway::Value,
     duration: f64,
     vias: usize,
     frequency: f64,
@@ -150,7 +150,7 @@ impl SmoothScenario {
             let line = e.location().map_or(0, |l| l.line());
             Error::parse(origin, line, "scenario", "", e.to_string())
         })?;
-        let base = preset(&raw.robot)?;
+        let base = crate::task::scenario_robot(&raw.robot, origin)?;
         let robot = base.with_tool(base.spec().flange.in_tool0().inverse())?;
         let law = match raw.law {
             RawLaw::Trapezoidal {

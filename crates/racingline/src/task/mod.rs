@@ -47,6 +47,6 @@ pub mod window;
 
 pub use entry::{Cell, EntryPoint};
 pub use model::{Dir, Direction, Relaxation, Task, TaskKind};
-pub use scenario::{default_home, Scenario, BUILTIN_SCENARIOS};
+pub use scenario::{default_home, scenario_robot, Scenario, BUILTIN_SCENARIOS};
 pub use track::{apply_winding, track_exit, winding, TrackSettings, Tracked};
 pub use window::{angles_of, get_goal, Window, WindowDeg, WINDOW_TOLERANCE};

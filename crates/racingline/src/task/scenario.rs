@@ -355,7 +355,7 @@ impl Scenario {
 
 /// The scenario's robot: a preset by name, or an inline robot model (the mapping of a robot file) whose
 /// base and tool must be the identity (tasks are in the robot base frame; the tool is `tool_length`).
-fn scenario_robot(v: &Value, path: &str) -> Result<Robot> {
+pub fn scenario_robot(v: &Value, path: &str) -> Result<Robot> {
     match v {
         Value::String(name) => {
             preset(name).map_err(|e| Error::parse(path, 0, "robot", name, reason(&e)))
@@ -381,7 +381,7 @@ fn scenario_robot(v: &Value, path: &str) -> Result<Robot> {
                     0,
                     "robot",
                     robot.name(),
-                    "an inline robot must have no base or tool transform (tasks are in its base frame; the tool is tool_length)",
+                    "an inline robot must have no base or tool transform (tasks are in its base frame; the scenario gives the tool)",
                 ));
             }
             Ok(robot)

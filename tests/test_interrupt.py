@@ -73,3 +73,29 @@ def test_sigint_during_plan_writes_the_best_plan_so_far(tmp_path):
     assert any("interrupted" in n for n in plan["notes"])
     assert (out / "trajectory.csv").exists()
     assert not [f for f in out.iterdir() if f.name.startswith(".")], "no temporary file is left"
+
+
+@pytest.mark.skipif(sys.platform == "win32", reason="SIGINT to a child process is POSIX")
+def test_sigint_during_smooth_prints_the_best_path_so_far():
+    # The C-arm with a large iteration budget searches for about a minute; stop it after a few seconds.
+    p = subprocess.Popen(
+        [sys.executable, "-m", "racingline", "smooth", "c-arm", "--iterations", "100000", "--time-limit", "100",
+         "--frequency", "100", "--json"],
+        stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+        preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL),
+    )
+    try:
+        time.sleep(4.0)
+        sent = time.perf_counter()
+        p.send_signal(signal.SIGINT)
+        out, err = p.communicate(timeout=60)
+    finally:
+        if p.poll() is None:
+            p.kill()
+    assert time.perf_counter() - sent < 10, "the search did not stop promptly"
+    assert p.returncode == 130, err
+    assert "interrupted after" in err and "Traceback" not in err
+    obj = json.loads(out)
+    assert obj["status"] == "interrupted" and obj["feasible"] is True
+    assert obj["final_max_jerk"] <= obj["initial_max_jerk"] and obj["seconds"] < 30
+    assert obj["max_deviation_m"] == 0.0 and len(obj["q"]) == 801

@@ -55,6 +55,9 @@ class SmoothResult:
         Tool tip (knife) or source (C-arm) positions from FK of the returned and initial q.
     max_deviation_m, max_deviation_rad : float
         Largest excess of the sampled tool path over the relaxation (0: inside everywhere).
+    interrupted : bool
+        Ctrl-C stopped the search (``status`` is then ``"interrupted"``): the best path found so far, as
+        feasible and as checked as a finished one.
     """
 
     scenario: str
@@ -87,6 +90,7 @@ class SmoothResult:
     initial_tool_path: np.ndarray
     max_deviation_m: float
     max_deviation_rad: float
+    interrupted: bool = False
 
     @property
     def t(self) -> np.ndarray:

@@ -3,6 +3,7 @@
 
 use crate::conversions::guard;
 use crate::errors::CoreError;
+use crate::interrupt::run_interruptible;
 use numpy::ndarray::{Array1, Array2};
 use numpy::{IntoPyArray, PyArray2};
 use pyo3::prelude::*;
@@ -52,17 +53,21 @@ fn smooth_scenario<'py>(
             threads,
             ..Default::default()
         };
-        // The progress callback (iteration, max jerk) runs with the GIL re-acquired; its errors are ignored.
-        let report = |it: usize, cost: f64| {
-            if let Some(cb) = &progress {
-                Python::attach(|py| {
-                    let _ = cb.call1(py, (it, cost));
-                });
-            }
-        };
-        let run = py
-            .detach(|| run_scenario(&sc, choice, &settings, report))
-            .map_err(CoreError::from)?;
+        // Progress reports (iteration, max jerk) reach the callback on this thread; Ctrl-C (a signal, or a
+        // KeyboardInterrupt raised in the callback) stops the search, which returns its best path so far.
+        let (run, interrupted) = run_interruptible(
+            py,
+            |stop, report| {
+                run_scenario(&sc, choice, &settings, Some(stop), |it, cost| {
+                    report((it, cost))
+                })
+            },
+            |py, (it, cost): (usize, f64)| match &progress {
+                Some(cb) => cb.call1(py, (it, cost)).map(|_| ()),
+                None => Ok(()),
+            },
+        )?;
+        let run = run.map_err(CoreError::from)?;
         let r = &run.result;
         let d = PyDict::new(py);
         d.set_item("scenario", &sc.name)?;
@@ -92,7 +97,16 @@ fn smooth_scenario<'py>(
         d.set_item("iterations", r.iterations)?;
         d.set_item("evaluations", r.evaluations)?;
         d.set_item("seconds", r.seconds)?;
-        d.set_item("status", r.status.name())?;
+        let interrupted = interrupted || r.interrupted;
+        d.set_item(
+            "status",
+            if interrupted {
+                "interrupted"
+            } else {
+                r.status.name()
+            },
+        )?;
+        d.set_item("interrupted", interrupted)?;
         d.set_item("feasible", true)?;
         d.set_item("dt", r.trajectory.dt)?;
         d.set_item("max_deviation_m", r.max_deviation.0)?;

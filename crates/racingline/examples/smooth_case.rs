@@ -46,7 +46,7 @@ fn main() -> racingline::Result<()> {
         }
         i += 2;
     }
-    let run = run_scenario(&sc, law, &st, |_, _| {})?;
+    let run = run_scenario(&sc, law, &st, None, |_, _| {})?;
     let r = &run.result;
     let within = r.trajectory.check_limits(&sc.robot).is_none();
     println!(

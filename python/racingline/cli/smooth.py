@@ -14,7 +14,7 @@ from typing import Any
 
 import numpy as np
 
-from ._common import CliError, positive_float
+from ._common import EXIT_INTERRUPTED, EXIT_OK, CliError, positive_float
 
 
 def add_parser(subparsers: Any) -> None:
@@ -116,4 +116,8 @@ def run(args: argparse.Namespace) -> int:
         for p in save_smooth_plots(r, args.plot):
             if not args.json:
                 print(f"wrote {p}")
-    return 0
+    if r.interrupted:
+        print(f"racingline smooth: interrupted after {r.iterations} iterations: the best path found so far",
+              file=sys.stderr)
+        return EXIT_INTERRUPTED
+    return EXIT_OK

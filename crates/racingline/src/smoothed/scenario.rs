@@ -340,9 +340,10 @@ pub fn run_scenario(
     sc: &SmoothScenario,
     choice: LawChoice,
     settings: &super::SmoothSettings,
+    stop: Option<&std::sync::atomic::AtomicBool>,
     progress: impl FnMut(usize, f64),
 ) -> Result<ScenarioRun> {
-    use super::{nominal_start, optimise_law, smooth, tip_offset, Evaluator, GUARD_MARGIN};
+    use super::{nominal_start, optimise_law, smooth_until, tip_offset, Evaluator, GUARD_MARGIN};
     let base = sc.law.clone();
     let mut ev = Evaluator::new(&sc.robot, tip_offset(&sc.task), &base, settings.frequency)?;
     ev.set_guard(&sc.task, GUARD_MARGIN);
@@ -360,7 +361,7 @@ pub fn run_scenario(
         time_limit: (settings.time_limit - spent).max(0.0),
         ..*settings
     };
-    let result = smooth(&sc.robot, &sc.task, &law, None, None, &s, progress)?;
+    let result = smooth_until(&sc.robot, &sc.task, &law, None, None, &s, stop, progress)?;
     Ok(ScenarioRun {
         law,
         unoptimised_initial_max_jerk: e0.max_jerk,

@@ -1,4 +1,5 @@
-"""Ctrl-C during a solve: the CLI stops the Rust solver, prints the best tour so far and exits with 130."""
+"""Ctrl-C during a solve, a plan or a Smoothed RBA run: the CLI stops the Rust core, keeps the best result so
+far (printed or written) and exits with 130."""
 
 from __future__ import annotations
 
@@ -17,28 +18,38 @@ from conftest import MENNELL, assert_feasible
 BIG = MENNELL / "bonus1000.cetsp"
 
 
-@pytest.mark.skipif(sys.platform == "win32", reason="SIGINT to a child process is POSIX")
-def test_sigint_returns_the_best_tour_so_far():
-    # `cih` on 1001 regions runs for tens of seconds without a time limit.
+def interrupt(args, ready, timeout):
+    """Runs ``python -m racingline ARGS``, calls ``ready(process)`` (it returns once the work is under way),
+    sends SIGINT; returns (exit code, stdout, stderr, seconds from the signal to the exit)."""
     p = subprocess.Popen(
-        [sys.executable, "-m", "racingline", "-v", "tspn", "solve", str(BIG), "--algorithm", "cih", "--json"],
+        [sys.executable, "-m", "racingline", *args],
         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
         # A shell without job control starts background jobs with SIGINT ignored; restore the default so the
         # child's Python installs its KeyboardInterrupt handler.
         preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL),
     )
     try:
-        line = p.stderr.readline()  # "racingline: solving bonus1000 ...": the solve has started
-        assert "solving bonus1000" in line, line
-        time.sleep(0.5)
+        ready(p)
         sent = time.perf_counter()
         p.send_signal(signal.SIGINT)
-        out, err = p.communicate(timeout=60)
+        out, err = p.communicate(timeout=timeout)
     finally:
         if p.poll() is None:
             p.kill()
-    assert time.perf_counter() - sent < 10, "the solver did not stop promptly"
-    assert p.returncode == 130, err
+    return p.returncode, out, err, time.perf_counter() - sent
+
+
+@pytest.mark.skipif(sys.platform == "win32", reason="SIGINT to a child process is POSIX")
+def test_sigint_returns_the_best_tour_so_far():
+    # `cih` on 1001 regions runs for tens of seconds without a time limit.
+    def started(p):
+        line = p.stderr.readline()  # "racingline: solving bonus1000 ...": the solve has started
+        assert "solving bonus1000" in line, line
+        time.sleep(0.5)
+
+    code, out, err, stop = interrupt(["-v", "tspn", "solve", str(BIG), "--algorithm", "cih", "--json"], started, 60)
+    assert stop < 10, "the solver did not stop promptly"
+    assert code == 130, err
     assert "interrupted" in err and "Traceback" not in err
     obj = json.loads(out)
     inst = read_instance(BIG)
@@ -50,23 +61,15 @@ def test_sigint_returns_the_best_tour_so_far():
 def test_sigint_during_plan_writes_the_best_plan_so_far(tmp_path):
     # The plastic-cover demo job smooths for tens of seconds; stop it while it smooths.
     out = tmp_path / "out"
-    p = subprocess.Popen(
-        [sys.executable, "-m", "racingline", "plan", "plastic-cover", "--out", str(out), "--no-progress",
-         "--formats", "json,csv"],
-        stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
-        preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL),
-    )
-    try:
+
+    def smoothing(p):
         time.sleep(6.0)  # past loading and sequencing (about 1 s), inside the Smoothed RBA
         assert p.poll() is None, p.communicate()
-        sent = time.perf_counter()
-        p.send_signal(signal.SIGINT)
-        stdout, err = p.communicate(timeout=120)
-    finally:
-        if p.poll() is None:
-            p.kill()
-    assert time.perf_counter() - sent < 30, "the plan did not stop at an iteration boundary"
-    assert p.returncode == 130, err
+
+    code, _, err, stop = interrupt(["plan", "plastic-cover", "--out", str(out), "--no-progress", "--formats",
+                                    "json,csv"], smoothing, 120)
+    assert stop < 30, "the plan did not stop at an iteration boundary"
+    assert code == 130, err
     assert "interrupted: wrote the best plan found so far" in err and "Traceback" not in err
     plan = json.loads((out / "plan.json").read_text())
     assert plan["status"] == "interrupted"
@@ -78,22 +81,10 @@ def test_sigint_during_plan_writes_the_best_plan_so_far(tmp_path):
 @pytest.mark.skipif(sys.platform == "win32", reason="SIGINT to a child process is POSIX")
 def test_sigint_during_smooth_prints_the_best_path_so_far():
     # The C-arm with a large iteration budget searches for about a minute; stop it after a few seconds.
-    p = subprocess.Popen(
-        [sys.executable, "-m", "racingline", "smooth", "c-arm", "--iterations", "100000", "--time-limit", "100",
-         "--frequency", "100", "--json"],
-        stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
-        preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL),
-    )
-    try:
-        time.sleep(4.0)
-        sent = time.perf_counter()
-        p.send_signal(signal.SIGINT)
-        out, err = p.communicate(timeout=60)
-    finally:
-        if p.poll() is None:
-            p.kill()
-    assert time.perf_counter() - sent < 10, "the search did not stop promptly"
-    assert p.returncode == 130, err
+    code, out, err, stop = interrupt(["smooth", "c-arm", "--iterations", "100000", "--time-limit", "100",
+                                      "--frequency", "100", "--json"], lambda p: time.sleep(4.0), 60)
+    assert stop < 10, "the search did not stop promptly"
+    assert code == 130, err
     assert "interrupted after" in err and "Traceback" not in err
     obj = json.loads(out)
     assert obj["status"] == "interrupted" and obj["feasible"] is True

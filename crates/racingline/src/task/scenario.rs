@@ -647,21 +647,14 @@ mod tests {
         assert_eq!(sc.cell.robot().spec().min[0], (-120.0f64).to_radians());
         assert_eq!(sc.cell.robot().spec().opw, kr30.spec().opw);
         // A robot with a base transform, a bad field, and neither a name nor a mapping.
-        let based = model.replace("base: {xyz: [0, 0, 0]", "base: {xyz: [0, 0, 1]");
-        let e = Scenario::from_yaml(
-            &format!("name: t\nrobot:\n{}{tasks}", inline(&based)),
-            "s.yaml",
-        )
-        .unwrap_err()
-        .to_string();
+        let error_of = |m: &str| {
+            Scenario::from_yaml(&format!("name: t\nrobot:\n{}{tasks}", inline(m)), "s.yaml")
+                .unwrap_err()
+                .to_string()
+        };
+        let e = error_of(&model.replace("base: {xyz: [0, 0, 0]", "base: {xyz: [0, 0, 1]"));
         assert!(e.starts_with("s.yaml:0: robot = kr30-narrow: an inline robot must have no base or tool transform"), "{e}");
-        let bad = model.replace("max_velocity: [", "max_velocity: [-1, ");
-        let e = Scenario::from_yaml(
-            &format!("name: t\nrobot:\n{}{tasks}", inline(&bad)),
-            "s.yaml",
-        )
-        .unwrap_err()
-        .to_string();
+        let e = error_of(&model.replace("max_velocity: [", "max_velocity: [-1, "));
         assert!(e.starts_with("s.yaml:0: robot.max_velocity"), "{e}");
         let e = Scenario::from_yaml(&format!("name: t\nrobot: [1, 2]\n{tasks}"), "s.yaml")
             .unwrap_err()

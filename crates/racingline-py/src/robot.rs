@@ -429,15 +429,7 @@ impl PyRobot {
     fn opw<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let o = self.inner.spec().opw;
         let d = PyDict::new(py);
-        for (k, v) in [
-            ("a1", o.a1),
-            ("a2", o.a2),
-            ("b", o.b),
-            ("c1", o.c1),
-            ("c2", o.c2),
-            ("c3", o.c3),
-            ("c4", o.c4),
-        ] {
+        for (k, v) in o.named() {
             d.set_item(k, v)?;
         }
         Ok(d)

@@ -1,25 +1,19 @@
 //! Property tests of `racingline` (issue 7): the iterated local search returns feasible permutations and is
 //! never worse than its CIH start; exact SOCP placement is feasible and never longer than RBA's.
 
+mod common;
+
+use common::disk_or_ellipse;
 use proptest::prelude::*;
 use racingline::geometry::{
-    BoxRegion, Disk, Ellipse, Ellipsoid, PointRegion, Polygon, Region, Rotation, Shape, Sphere,
+    BoxRegion, Ellipsoid, PointRegion, Polygon, Region, Rotation, Shape, Sphere,
 };
 use racingline::tpp::socp::{rba_placement, socp_placement, SocpStatus};
 use racingline::tspn::{solve, verify_tour, Algorithm, SolveSettings};
 
 fn region() -> impl Strategy<Value = Shape> {
     prop_oneof![
-        (0.0..100.0f64, 0.0..100.0f64, 0.5..12.0f64)
-            .prop_map(|(x, y, r)| Shape::Disk(Disk::new(x, y, r))),
-        (
-            0.0..100.0f64,
-            0.0..100.0f64,
-            0.5..12.0f64,
-            0.5..12.0f64,
-            -3.2..3.2f64
-        )
-            .prop_map(|(x, y, a, b, t)| Shape::Ellipse(Ellipse::rotated(x, y, a, b, t))),
+        disk_or_ellipse(),
         (0.0..100.0f64, 0.0..100.0f64).prop_map(|(x, y)| Shape::Point(PointRegion::new_2d(x, y))),
     ]
 }

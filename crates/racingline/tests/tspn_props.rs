@@ -1,26 +1,18 @@
 //! Property tests of the sequencing algorithms: every tour is a permutation with every point in its region
 //! and a correctly reported length; RBA and C3-Opt never lengthen their input.
 
+mod common;
+
+use common::disk_or_ellipse;
 use proptest::prelude::*;
-use racingline::geometry::{Disk, Ellipse, Point, Region, Shape};
+use racingline::geometry::{Disk, Point, Region, Shape};
 use racingline::tpp::{mrba, Euclidean, RbaSettings, Tour};
 use racingline::tspn::{
     c3opt, solve, verify_tour, Budget, C3OptSettings, Counts, SolveSettings, ALGORITHM_NAMES,
 };
 
 fn region() -> impl Strategy<Value = Shape> {
-    prop_oneof![
-        (0.0..100.0f64, 0.0..100.0f64, 0.5..12.0f64)
-            .prop_map(|(x, y, r)| Shape::Disk(Disk::new(x, y, r))),
-        (
-            0.0..100.0f64,
-            0.0..100.0f64,
-            0.5..12.0f64,
-            0.5..12.0f64,
-            -3.2..3.2f64
-        )
-            .prop_map(|(x, y, a, b, t)| Shape::Ellipse(Ellipse::rotated(x, y, a, b, t))),
-    ]
+    disk_or_ellipse()
 }
 
 fn config() -> ProptestConfig {

@@ -123,7 +123,9 @@ def check(job_arg: Any, label: str = "racingline plan --check") -> int:
           f"time limit {'none' if st['time_limit'] is None else fmt_seconds(st['time_limit'])}")
     print(f"{'task':<22} {'kind':<8} {'direction':<9} {'length [m]':>10} {'speed [m/s]':>11} {'time [s]':>9}")
     total = 0.0
-    for t, s in zip(info["tasks"], st["tasks"]):
+    settings = {s["name"]: s for s in st["tasks"]}
+    for t in info["tasks"]:
+        s = settings[t["name"]]
         if s["duration"] is not None:
             seconds, speed = float(s["duration"]), "-"
         elif s["speed"] is not None and t["length_m"] > 0:

@@ -30,6 +30,21 @@ pub struct OpwParameters {
     pub c4: f64,
 }
 
+impl OpwParameters {
+    /// The seven lengths with their names, in the order `a1, a2, b, c1, c2, c3, c4`.
+    pub fn named(&self) -> [(&'static str, f64); 7] {
+        [
+            ("a1", self.a1),
+            ("a2", self.a2),
+            ("b", self.b),
+            ("c1", self.c1),
+            ("c2", self.c2),
+            ("c3", self.c3),
+            ("c4", self.c4),
+        ]
+    }
+}
+
 /// Which frame the robot calls its flange; the tool is given relative to it.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum FlangeFrame {
@@ -341,15 +356,7 @@ fn isometry_is_finite(iso: &Isometry3<f64>) -> bool {
 
 fn validate(s: &RobotSpec) -> Result<()> {
     let o = &s.opw;
-    for (field, v) in [
-        ("a1", o.a1),
-        ("a2", o.a2),
-        ("b", o.b),
-        ("c1", o.c1),
-        ("c2", o.c2),
-        ("c3", o.c3),
-        ("c4", o.c4),
-    ] {
+    for (field, v) in o.named() {
         if !v.is_finite() {
             return Err(Error::invalid(
                 format!("opw.{field}"),

@@ -46,9 +46,7 @@ pub fn open_at_home(
 ) -> CycleCost {
     let n = entries.len();
     let edge = |a: &Joints, b: &Joints| robot.metric(metric, a, b);
-    let tour: f64 = (0..n)
-        .map(|i| edge(&entries[i].q_exit, &entries[(i + 1) % n].q))
-        .sum();
+    let tour = closed_tour(robot, metric, entries);
     let mut best = (f64::INFINITY, 0);
     for j in 0..n {
         let last = &entries[(j + n - 1) % n];
@@ -128,6 +126,14 @@ pub fn best_cycle(
     best
 }
 
+/// The closed tour of `entries` in the metric: each exit to the next entry, the last back to the first.
+fn closed_tour(robot: &Robot, metric: &Metric, entries: &[SequenceEntry]) -> f64 {
+    let n = entries.len();
+    (0..n)
+        .map(|i| robot.metric(metric, &entries[i].q_exit, &entries[(i + 1) % n].q))
+        .sum()
+}
+
 /// The costs of `entries` taken as a cycle in the given order (the first is visited first).
 pub fn cycle_cost(
     robot: &Robot,
@@ -135,11 +141,8 @@ pub fn cycle_cost(
     entries: &[SequenceEntry],
     home: &Joints,
 ) -> CycleCost {
-    let n = entries.len();
     let edge = |a: &Joints, b: &Joints| robot.metric(metric, a, b);
-    let tour = (0..n)
-        .map(|i| edge(&entries[i].q_exit, &entries[(i + 1) % n].q))
-        .sum();
+    let tour = closed_tour(robot, metric, entries);
     let motions = supporting_motions(entries, 0, home);
     let cycle = motions.iter().map(|(a, b)| edge(a, b)).sum();
     let cycle_time = motions.iter().map(|(a, b)| robot.ptp_time(a, b)).sum();

@@ -45,12 +45,16 @@ impl Cell {
                 "must be a finite length >= 0 in m",
             ));
         }
-        let m = mount.to_homogeneous();
-        if !m.iter().all(|x| x.is_finite()) {
+        let t = mount.translation.vector;
+        if !t
+            .iter()
+            .chain(mount.rotation.coords.iter())
+            .all(|x| x.is_finite())
+        {
             return Err(Error::invalid(
                 "tool_mount",
                 None,
-                format!("{m:?}"),
+                format!("{:?}", t.as_slice()),
                 "must be finite",
             ));
         }

@@ -229,20 +229,28 @@ impl Scenario {
                 "must be within the joint limits",
             ));
         }
-        let mount = raw.tool_mount.map_or_else(Isometry3::identity, |m| {
-            let [r, p, y] = m.rpy_deg.map(f64::to_radians);
-            // R = Rz(yaw)·Ry(pitch)·Rx(roll), as the workpiece frame.
-            Isometry3::from_parts(
-                Vector3::from(m.xyz).into(),
-                nalgebra::UnitQuaternion::from_euler_angles(r, p, y),
-            )
-        });
-        let cell = Cell::with_mount(&robot, mount, raw.tool_length, home).map_err(|e| match e {
-            Error::InvalidInput { ref field, .. } if field == "tool_mount" => {
-                Error::parse(path, 0, "tool_mount", "", reason(&e))
+        let mount = match raw.tool_mount {
+            None => Isometry3::identity(),
+            Some(m) if !m.xyz.iter().chain(&m.rpy_deg).all(|v| v.is_finite()) => {
+                return Err(Error::parse(
+                    path,
+                    0,
+                    "tool_mount",
+                    format!("{{xyz: {:?}, rpy_deg: {:?}}}", m.xyz, m.rpy_deg),
+                    "must be finite numbers (m, degrees)",
+                ));
             }
-            _ => Error::parse(path, 0, "tool_length", raw.tool_length, reason(&e)),
-        })?;
+            Some(m) => {
+                let [r, p, y] = m.rpy_deg.map(f64::to_radians);
+                // R = Rz(yaw)·Ry(pitch)·Rx(roll), as the workpiece frame.
+                Isometry3::from_parts(
+                    Vector3::from(m.xyz).into(),
+                    nalgebra::UnitQuaternion::from_euler_angles(r, p, y),
+                )
+            }
+        };
+        let cell = Cell::with_mount(&robot, mount, raw.tool_length, home)
+            .map_err(|e| Error::parse(path, 0, "tool_length", raw.tool_length, reason(&e)))?;
         let frame = raw.workpiece.map_or_else(
             || Frame::new([0.0; 3], Default::default()),
             |w| {
@@ -702,6 +710,16 @@ mod tests {
         .unwrap_err()
         .to_string();
         assert!(e.contains("unknown field `z`"), "{e}");
+        let e = Scenario::from_yaml(
+            &text.replace("xyz: [0, 0.02, 0.05]", "xyz: [.nan, 0.02, 0.05]"),
+            "s.yaml",
+        )
+        .unwrap_err()
+        .to_string();
+        assert_eq!(
+            e,
+            "s.yaml:0: tool_mount = {xyz: [NaN, 0.02, 0.05], rpy_deg: [10.0, 0.0, 0.0]}: must be finite numbers (m, degrees)"
+        );
     }
 
     fn model_lines(yaml: &str) -> Vec<&str> {

@@ -46,6 +46,7 @@
 //! by the C++ `opw_kinematics`.
 
 mod branch;
+pub mod chain;
 pub mod file;
 pub mod metrics;
 mod opw;
@@ -53,6 +54,7 @@ pub mod presets;
 mod robot;
 
 pub use branch::{Branch, Elbow, Shoulder, Wrist};
+pub use chain::{ChainJoint, SerialChain};
 pub use file::AngleUnit;
 pub use metrics::Metric;
 pub use presets::{preset, PRESET_NAMES};

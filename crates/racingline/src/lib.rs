@@ -18,8 +18,10 @@
 //! - [`task`]: relaxed effective tasks, neighbourhoods, orientation windows, entry points, GetGoal, scenarios.
 //! - [`nested`]: Component2, the Nested RBA (Algorithms 5.1–5.4) — `kinematics` ← `task` ← `nested`.
 //! - [`strategy`]: the strategies `c1`, `c1-c2`, `c1+c2` of Table 7.4, composing `tspn` and `nested`.
+//! - [`budget`]: time limits, stop requests and the one [`budget::Termination`] vocabulary of every solver.
 //! - [`motion`]: motion laws, joint-space cubic splines, C-space trajectories and their jerk cost.
 
+pub mod budget;
 pub mod error;
 pub mod geometry;
 pub mod io;

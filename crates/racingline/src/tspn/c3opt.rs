@@ -10,8 +10,8 @@
 //! does not depend on `j, k` and is computed once per tour; the state after the second loop
 //! (`T_{j+1}..T_k`) is extended by one point as `k` grows.
 
-use super::budget::Budget;
 use super::Counts;
+use crate::budget::Budget;
 use crate::tpp::{mrba, Constrict, RbaSettings, Tour};
 
 /// Settings of C3-Opt.

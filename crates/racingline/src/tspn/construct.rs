@@ -1,8 +1,8 @@
 //! Tour constructions: the Constricting Insertion Heuristic (Algorithm 4.3), Nearest Neighbour, file order
 //! and the convex-hull start tour.
 
-use super::budget::Budget;
 use super::Counts;
+use crate::budget::Budget;
 use crate::geometry::Point;
 use crate::tpp::rba::{mrba_dirty, Undo};
 use crate::tpp::{mrba, Constrict, RbaSettings, Tour};

@@ -3,8 +3,8 @@
 //!
 //! Edge costs are assumed symmetric here (reversing a segment keeps its internal cost).
 
-use super::budget::Budget;
 use super::Counts;
+use crate::budget::Budget;
 use crate::tpp::{mrba, Constrict, RbaSettings, Tour};
 
 fn reverse<P>(tour: &mut Tour<P>, from: usize, to: usize) {

@@ -11,7 +11,6 @@
 //! - [`ils`] (with [`neighbours`]): `racingline`, the anytime iterated local search beyond the
 //!   dissertation, finished by exact placement ([`crate::tpp::socp`]) where every region is convex.
 
-pub mod budget;
 pub mod c3opt;
 pub mod construct;
 pub mod ils;
@@ -19,7 +18,7 @@ pub mod kopt;
 pub mod neighbours;
 pub mod verify;
 
-pub use budget::Budget;
+pub use crate::budget::Budget;
 pub use c3opt::{c3opt, C3OptSettings};
 pub use construct::{cih, convex_hull_order, nearest_neighbour_order, CihSettings};
 pub use ils::{ils, IlsSettings, IlsStats, Overlap};

@@ -11,19 +11,11 @@ use numpy::IntoPyArray;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use racingline::geometry::{Region, Shape};
-use racingline::tspn::{self, Algorithm, SolveSettings, TspnResult, TspnStatus};
+use racingline::tspn::{self, Algorithm, SolveSettings, TspnResult};
 
 /// Largest dimension of the regions (2 for planar instances, 3 otherwise).
 fn instance_dim(regions: &[Shape]) -> usize {
     regions.iter().map(|r| r.dim()).max().unwrap_or(2)
-}
-
-fn status_name(status: TspnStatus) -> String {
-    match status {
-        TspnStatus::Converged => "converged".into(),
-        TspnStatus::TimeLimit => "time_limit".into(),
-        other => format!("{other:?}").to_ascii_lowercase(),
-    }
 }
 
 /// Runs `solve_with_stop` on a Rust thread without the GIL. Returns the result and whether it was
@@ -79,9 +71,9 @@ fn solve_tspn<'py>(
             .expect("rows of dim coordinates")
             .into_pyarray(py);
         let status = if interrupted {
-            "interrupted".to_string()
+            tspn::Termination::Interrupted.name()
         } else {
-            status_name(r.status)
+            r.status.name()
         };
         let counts = PyDict::new(py);
         counts.set_item("constrictions", r.counts.constrictions)?;

@@ -1,7 +1,8 @@
-//! Filled disks in the plane z = 0 (the regions of the Close-Enough TSP).
+//! Filled disks in the plane z = 0 (the regions of the Close-Enough TSP). A disk of radius 0 is its centre
+//! (a point target, issue 16): every method then answers for that point.
 
 use super::ellipse::Conic;
-use super::{check_finite, check_positive, detour, Aabb, Point, Region};
+use super::{check_finite, check_nonnegative, detour, Aabb, Point, Region};
 use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
 
@@ -142,6 +143,9 @@ impl Region for Disk {
         Some(self.conic().at(2.0 * PI * t))
     }
     fn constrict(&self, a: &Point, b: &Point, current: &Point, mu: f64) -> Point {
+        if self.radius == 0.0 {
+            return self.c();
+        }
         if a.z == 0.0 && b.z == 0.0 {
             if let Some(p) = self.constrict_planar(a, b, current, mu) {
                 return p;
@@ -152,7 +156,7 @@ impl Region for Disk {
     fn validate(&self) -> crate::Result<()> {
         check_finite("center.x", None, self.center[0])?;
         check_finite("center.y", None, self.center[1])?;
-        check_positive("radius", None, self.radius)
+        check_nonnegative("radius", None, self.radius)
     }
 }
 
@@ -203,10 +207,25 @@ mod tests {
     }
 
     #[test]
-    fn zero_radius_is_rejected() {
+    fn zero_radius_is_a_point_and_negative_is_rejected() {
+        let d = Disk::new(2.0, 3.0, 0.0);
+        d.validate().unwrap();
+        let c = Point::new(2.0, 3.0, 0.0);
+        let (a, b) = (Point::new(-3.0, 2.0, 0.0), Point::new(3.0, -2.0, 0.0));
+        assert_eq!(d.constrict(&a, &b, &a, 1e-9), c);
+        assert_eq!(d.closest_point(&a), c);
+        assert!((d.distance(&a) - (a - c).norm()).abs() < 1e-15);
+        assert!(d.contains(&c, 0.0) && !d.contains(&Point::new(2.0, 3.1, 0.0), 1e-3));
+        assert_eq!(d.boundary_point(0.3), Some(c));
         assert_eq!(
-            Disk::new(0.0, 0.0, 0.0).validate().unwrap_err().to_string(),
-            "radius: 0: must be positive"
+            Disk::new(0.0, 0.0, -1.0)
+                .validate()
+                .unwrap_err()
+                .to_string(),
+            "radius: -1: must not be negative"
         );
+        for bad in [f64::NAN, f64::INFINITY] {
+            assert!(Disk::new(0.0, 0.0, bad).validate().is_err());
+        }
     }
 }

@@ -5,8 +5,13 @@
 //! over the angle parameter `t` by bracketing the sign change of `g'(t)` and the Illinois variant of regula
 //! falsi (a safeguarded bisection, as Section 4.4 of the dissertation suggests, converging superlinearly).
 //! Neighbours off the plane are handled by reflecting one of them through the plane.
+//!
+//! A zero semi-axis (issue 16) makes the ellipse a segment along the other axis, two zero semi-axes (a
+//! disk of radius 0) its centre: [`Conic`] then measures, projects and constricts on that segment (the
+//! exact segment minimiser of [`super::minimise::segment_detour`]).
 
-use super::{check_finite, check_positive, detour, Aabb, Point, Region};
+use super::minimise::{segment_closest, segment_detour, Best};
+use super::{check_finite, check_nonnegative, detour, Aabb, Point, Region};
 use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
 
@@ -86,8 +91,8 @@ impl Region for Ellipse {
     fn validate(&self) -> crate::Result<()> {
         check_finite("center.x", None, self.center[0])?;
         check_finite("center.y", None, self.center[1])?;
-        check_positive("a", None, self.a)?;
-        check_positive("b", None, self.b)?;
+        check_nonnegative("a", None, self.a)?;
+        check_nonnegative("b", None, self.b)?;
         check_finite("angle", None, self.angle)
     }
 }
@@ -155,9 +160,27 @@ impl Conic {
         (u / self.a, v / self.b)
     }
 
+    /// The end points of the segment a conic with a zero semi-axis degenerates to (equal for a point),
+    /// `None` for a proper ellipse.
+    #[inline]
+    fn segment(&self) -> Option<(Point, Point)> {
+        if self.a > 0.0 && self.b > 0.0 {
+            return None;
+        }
+        let (u, v) = if self.a > 0.0 {
+            (self.a, 0.0)
+        } else {
+            (0.0, self.b)
+        };
+        Some((self.global(-u, -v), self.global(u, v)))
+    }
+
     pub(crate) fn contains(&self, p: &Point, tol: f64) -> bool {
         if p.z.abs() > tol {
             return false;
+        }
+        if let Some((p0, p1)) = self.segment() {
+            return (p - segment_closest(p, &p0, &p1).1).norm() <= tol;
         }
         let (s, t) = self.scaled(p);
         let r2 = s * s + t * t;
@@ -172,6 +195,9 @@ impl Conic {
 
     /// Closest point in the filled ellipse (Eberly's robust bisection on the Lagrange multiplier).
     pub(crate) fn closest_point(&self, p: &Point) -> Point {
+        if let Some((p0, p1)) = self.segment() {
+            return segment_closest(&Point::new(p.x, p.y, 0.0), &p0, &p1).1;
+        }
         let (u, v) = self.local(p);
         if (u / self.a).powi(2) + (v / self.b).powi(2) <= 1.0 {
             return Point::new(p.x, p.y, 0.0);
@@ -211,6 +237,11 @@ impl Conic {
 
     /// Point constriction: see the module documentation.
     pub(crate) fn constrict(&self, a: &Point, b: &Point, current: &Point, mu: f64) -> Point {
+        if let Some((p0, p1)) = self.segment() {
+            let mut best = Best::new(current);
+            segment_detour(a, b, &p0, &p1, &mut best);
+            return best.p;
+        }
         // Reflect b through the plane when both neighbours lie on the same side of it.
         let b_ref = if a.z * b.z > 0.0 {
             Point::new(b.x, b.y, -b.z)
@@ -479,7 +510,32 @@ mod tests {
         let e = Ellipse::axis_aligned(0.0, 0.0, -1.0, 1.0);
         assert_eq!(
             e.validate().unwrap_err().to_string(),
-            "a: -1: must be positive"
+            "a: -1: must not be negative"
         );
+    }
+
+    #[test]
+    fn zero_semi_axis_is_a_segment_and_both_zero_a_point() {
+        // b = 0: the segment from (1 - 2 cos 0.5, 2 - 2 sin 0.5) to (1 + 2 cos 0.5, 2 + 2 sin 0.5).
+        let e = Ellipse::rotated(1.0, 2.0, 2.0, 0.0, 0.5);
+        e.validate().unwrap();
+        let end = |t: f64| p(1.0 + t * 2.0 * 0.5f64.cos(), 2.0 + t * 2.0 * 0.5f64.sin());
+        for (a, b) in [(p(6.0, 0.0), p(5.0, 7.0)), (p(-4.0, 1.0), p(4.0, 5.0))] {
+            let q = e.constrict(&a, &b, &e.center(), 1e-12);
+            assert!(e.contains(&q, 1e-9), "{q:?}");
+            let best = (0..=100_000)
+                .map(|k| detour(&a, &end(-1.0 + 2.0 * k as f64 / 100_000.0), &b))
+                .fold(f64::INFINITY, f64::min);
+            assert!(detour(&a, &q, &b) <= best + 1e-9);
+        }
+        assert!(!e.contains(&p(1.0, 2.5), 1e-6));
+        assert!((e.closest_point(&p(10.0, 2.0)) - end(1.0)).norm() < 1e-12);
+        let pt = Ellipse::axis_aligned(1.0, 2.0, 0.0, 0.0);
+        pt.validate().unwrap();
+        assert_eq!(
+            pt.constrict(&p(5.0, 5.0), &p(-5.0, 5.0), &p(0.0, 0.0), 1e-9),
+            p(1.0, 2.0)
+        );
+        assert!((pt.distance(&p(4.0, 6.0)) - 5.0).abs() < 1e-12);
     }
 }

@@ -8,11 +8,14 @@
 //! halving it after a failed poll, until the step moves the surface point by less than `mu`. It starts
 //! from the best of the current point's direction, the direction of the segment point nearest the centre,
 //! and 26 fixed directions.
+//!
+//! Three zero semi-axes make the ellipsoid its centre (a point target, issue 16); one or two zero
+//! semi-axes (a flat ellipse or a segment in 3-D) are refused — write a planar ellipse or a point.
 
 use super::frame::Rotation;
 use super::minimise::{chord_midpoint, keep_better, unit_ball_chord};
 use super::sphere::perpendicular;
-use super::{check_finite, check_positive, detour, Aabb, Point, Region};
+use super::{check_finite, check_nonnegative, detour, Aabb, Point, Region};
 use serde::{Deserialize, Serialize};
 
 /// A solid ellipsoid `|D^-1 R^T (p - center)| <= 1`, `D = diag(semi_axes)`.
@@ -47,6 +50,11 @@ impl Ellipsoid {
             semi_axes,
             rotation,
         }
+    }
+    /// Whether all three semi-axes are 0 (the ellipsoid is its centre).
+    #[inline]
+    fn is_point(&self) -> bool {
+        self.semi_axes == [0.0; 3]
     }
     #[inline]
     fn c(&self) -> Point {
@@ -176,6 +184,9 @@ impl Region for Ellipsoid {
         (p - self.closest_point(p)).norm()
     }
     fn closest_point(&self, p: &Point) -> Point {
+        if self.is_point() {
+            return self.c();
+        }
         if self.scaled(p).norm_squared() <= 1.0 {
             return *p;
         }
@@ -183,12 +194,18 @@ impl Region for Ellipsoid {
         self.c() + self.rotation.matrix() * x
     }
     fn contains(&self, p: &Point, tol: f64) -> bool {
+        if self.is_point() {
+            return (p - self.c()).norm() <= tol;
+        }
         self.scaled(p).norm_squared() <= 1.0 || self.distance(p) <= tol
     }
     fn boundary_point(&self, _t: f64) -> Option<Point> {
         None
     }
     fn constrict(&self, a: &Point, b: &Point, current: &Point, mu: f64) -> Point {
+        if self.is_point() {
+            return self.c();
+        }
         let (sa, sb) = (self.scaled(a), self.scaled(b));
         if let Some((s0, s1)) = unit_ball_chord(&sa, &sb) {
             return chord_midpoint(a, b, s0, s1);
@@ -228,7 +245,15 @@ impl Region for Ellipsoid {
             .iter()
             .zip(&self.semi_axes)
         {
-            check_positive(name, None, *x)?;
+            check_nonnegative(name, None, *x)?;
+            if *x == 0.0 && !self.is_point() {
+                return Err(crate::Error::invalid(
+                    *name,
+                    None,
+                    x,
+                    "must be positive unless all three semi-axes are 0 (a point)",
+                ));
+            }
         }
         self.rotation.validate("rotation")
     }
@@ -311,12 +336,17 @@ mod tests {
         let err = |e: Ellipsoid| e.validate().unwrap_err().to_string();
         assert_eq!(
             err(Ellipsoid::axis_aligned([0.0; 3], [1.0, 0.0, 1.0])),
-            "semi_axes.b: 0: must be positive"
+            "semi_axes.b: 0: must be positive unless all three semi-axes are 0 (a point)"
         );
         assert_eq!(
             err(Ellipsoid::axis_aligned([0.0; 3], [1.0, 1.0, -2.0])),
-            "semi_axes.c: -2: must be positive"
+            "semi_axes.c: -2: must not be negative"
         );
+        let pt = Ellipsoid::axis_aligned([1.0, 2.0, 3.0], [0.0; 3]);
+        pt.validate().unwrap();
+        let (a, b) = (Point::new(5.0, 0.0, 0.0), Point::new(0.0, 5.0, 1.0));
+        assert_eq!(pt.constrict(&a, &b, &a, 1e-9), Point::new(1.0, 2.0, 3.0));
+        assert!(pt.contains(&Point::new(1.0, 2.0, 3.0), 0.0) && !pt.contains(&a, 1e-6));
         assert_eq!(
             err(Ellipsoid::axis_aligned([f64::NAN, 0.0, 0.0], [1.0; 3])),
             "center.x: NaN: must be a finite number"

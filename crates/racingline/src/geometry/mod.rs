@@ -225,6 +225,21 @@ pub(crate) fn check_positive(field: &str, index: Option<usize>, x: f64) -> crate
     }
 }
 
+/// Checks that `x` is finite and not negative (a radius or semi-axis of 0 makes a point or a segment).
+pub(crate) fn check_nonnegative(field: &str, index: Option<usize>, x: f64) -> crate::Result<()> {
+    check_finite(field, index, x)?;
+    if x >= 0.0 {
+        Ok(())
+    } else {
+        Err(crate::Error::invalid(
+            field,
+            index,
+            x,
+            "must not be negative",
+        ))
+    }
+}
+
 /// Validates every region of a set; errors name the region index.
 pub fn validate_all(regions: &[Shape]) -> crate::Result<()> {
     for (i, r) in regions.iter().enumerate() {

@@ -188,10 +188,10 @@ mod tests {
             r#"{"region":{"kind":"sphere","center":[0,0,0],"radius":1},"frame":{"origin":[0,0,1]}}"#
         )
         .is_err());
-        let bad = Planar::new(PlaneRegion::Disk(Disk::new(0.0, 0.0, 0.0)), tilted());
+        let bad = Planar::new(PlaneRegion::Disk(Disk::new(0.0, 0.0, -1.0)), tilted());
         assert_eq!(
             bad.validate().unwrap_err().to_string(),
-            "region.radius: 0: must be positive"
+            "region.radius: -1: must not be negative"
         );
         let bad = Planar::new(
             PlaneRegion::Disk(Disk::new(0.0, 0.0, 1.0)),

@@ -1,4 +1,4 @@
-//! Solid spheres (balls) in 3-D.
+//! Solid spheres (balls) in 3-D; radius 0 is the centre (a point target, issue 16).
 //!
 //! Point constriction: when the segment between the neighbours crosses the ball every chord point is
 //! optimal and its midpoint is taken. Otherwise the optimum lies on the sphere, in
@@ -9,7 +9,7 @@
 
 use super::arc::Arc;
 use super::minimise::{chord_midpoint, keep_better, unit_ball_chord, Best};
-use super::{check_finite, check_positive, Aabb, Point, Region};
+use super::{check_finite, check_nonnegative, Aabb, Point, Region};
 use serde::{Deserialize, Serialize};
 
 /// A solid sphere of radius `radius` around `center`.
@@ -79,6 +79,9 @@ impl Region for Sphere {
     }
     fn constrict(&self, a: &Point, b: &Point, current: &Point, mu: f64) -> Point {
         let (c, r) = (self.c(), self.radius);
+        if r == 0.0 {
+            return c;
+        }
         let (wa, wb) = (a - c, b - c);
         if let Some((s0, s1)) = unit_ball_chord(&(wa / r), &(wb / r)) {
             return chord_midpoint(a, b, s0, s1);
@@ -112,7 +115,7 @@ impl Region for Sphere {
         {
             check_finite(name, None, *x)?;
         }
-        check_positive("radius", None, self.radius)
+        check_nonnegative("radius", None, self.radius)
     }
 }
 
@@ -203,12 +206,18 @@ pub(crate) mod tests {
     #[test]
     fn invalid_parameters_are_named() {
         assert_eq!(
-            Sphere::new(0.0, 0.0, 0.0, 0.0)
+            Sphere::new(0.0, 0.0, 0.0, -2.0)
                 .validate()
                 .unwrap_err()
                 .to_string(),
-            "radius: 0: must be positive"
+            "radius: -2: must not be negative"
         );
+        // Radius 0: the centre (a point target).
+        let s = Sphere::new(1.0, 2.0, 3.0, 0.0);
+        s.validate().unwrap();
+        let (a, b) = (Point::new(5.0, 0.0, 0.0), Point::new(-5.0, 1.0, 2.0));
+        assert_eq!(s.constrict(&a, &b, &a, 1e-9), Point::new(1.0, 2.0, 3.0));
+        assert_eq!(s.closest_point(&a), Point::new(1.0, 2.0, 3.0));
         assert_eq!(
             Sphere::new(0.0, 0.0, f64::NAN, 1.0)
                 .validate()

@@ -45,7 +45,7 @@ pub fn parse_gentilini(text: &str, path: &str) -> Result<Instance> {
     let mut line_of = Vec::new();
     for line in lines {
         let c = Columns::read(path, line, &NAMES, LAYOUT)?;
-        let (a, b) = (c.positive(path, 2)?, c.positive(path, 3)?);
+        let (a, b) = (c.non_negative(path, 2)?, c.non_negative(path, 3)?);
         regions.push(Shape::Ellipse(Ellipse::axis_aligned(
             c.values[0],
             c.values[1],
@@ -120,6 +120,18 @@ mod tests {
     use crate::geometry::Region;
 
     #[test]
+    fn crlf_and_zero_semi_axes() {
+        let lf = "ellipse\n1 2 3 0\n4 5 0 0\n7 8 1 2\n";
+        let a = parse_gentilini(lf, "t.dat").unwrap();
+        let b = parse_gentilini(&lf.replace('\n', "\r\n"), "t.dat").unwrap();
+        assert_eq!(a.regions, b.regions);
+        assert_eq!(
+            a.regions[1],
+            Shape::Ellipse(Ellipse::axis_aligned(4.0, 5.0, 0.0, 0.0))
+        );
+    }
+
+    #[test]
     fn parses_header_and_axis_aligned_ellipses() {
         let inst = parse_gentilini("ellipse\r\n1 2 3 4\r\n\r\n5.5 6 0.5 1e1", "dir/t.dat").unwrap();
         assert_eq!(inst.name, "t");
@@ -157,8 +169,7 @@ mod tests {
             ("ellipse\n1 y 3 4\n", "t.dat:2: y = y: not a number"),
             ("ellipse\nNaN 2 3 4\n", "t.dat:2: x = NaN: must be a finite number"),
             ("ellipse\n1 2 inf 4\n", "t.dat:2: a = inf: must be a finite number"),
-            ("ellipse\n1 2 3 -1\n", "t.dat:2: b = -1: must be positive"),
-            ("ellipse\n1 2 0 1\n", "t.dat:2: a = 0: must be positive"),
+            ("ellipse\n1 2 3 -1\n", "t.dat:2: b = -1: must not be negative"),
         ];
         super::super::assert_errors(|t| parse_gentilini(t, "t.dat"), &cases);
     }

@@ -292,6 +292,23 @@ regions:
     }
 
     #[test]
+    fn crlf_line_ends_and_zero_radius() {
+        let crlf = YAML.replace("radius: 1", "radius: 0").replace('\n', "\r\n");
+        let inst = parse_instance_yaml(&crlf, "m.yaml").unwrap();
+        assert_eq!(inst.regions[1], Shape::Disk(Disk::new(5.0, 0.0, 0.0)));
+        let json = instance_to_json(&inst).unwrap().replace('\n', "\r\n");
+        assert_eq!(
+            parse_instance_json(&json, "m.json").unwrap().regions,
+            inst.regions
+        );
+        let bad = crlf.replace("radius: 0", "radius: -1");
+        assert_eq!(
+            parse_instance_yaml(&bad, "m.yaml").unwrap_err().to_string(),
+            "m.yaml:7: regions[1].radius = -1: must not be negative"
+        );
+    }
+
+    #[test]
     fn yaml_and_json_read_every_field() {
         let inst = parse_instance_yaml(YAML, "m.yaml").unwrap();
         assert_eq!(
@@ -336,7 +353,7 @@ regions:
         inst.regions.push(Shape::Disk(Disk::new(0.0, 0.0, -1.0)));
         assert_eq!(
             instance_to_json(&inst).unwrap_err().to_string(),
-            "radius of item 3: -1: must be positive"
+            "radius of item 3: -1: must not be negative"
         );
     }
 
@@ -441,7 +458,7 @@ regions:
             ),
             (
                 YAML.replace("radius: 1", "radius: -1"),
-                "m.yaml:7: regions[1].radius = -1: must be positive".into(),
+                "m.yaml:7: regions[1].radius = -1: must not be negative".into(),
             ),
             (
                 YAML.replace("b: 1,", "b: .nan,"),
@@ -469,8 +486,8 @@ regions:
                 "m.json:3: regions[1] = ellipse: missing field `b`",
             ),
             (
-                doc.replace("\"a\": 1}", "\"a\": 1, \"b\": 0}"),
-                "m.json:3: regions[1].b = 0: must be positive",
+                doc.replace("\"a\": 1}", "\"a\": 1, \"b\": -0.5}"),
+                "m.json:3: regions[1].b = -0.5: must not be negative",
             ),
         ];
         assert_errors(json, &cases);
@@ -500,7 +517,7 @@ regions:
             ),
             (
                 text.replacen("radius: 1.0", "radius: -1", 1),
-                "mixed.yaml:12: regions[2].radius = -1: must be positive".into(),
+                "mixed.yaml:12: regions[2].radius = -1: must not be negative".into(),
             ),
             (
                 text.replacen("depot: 4", "depot: 5", 1),

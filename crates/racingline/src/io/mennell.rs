@@ -5,10 +5,12 @@
 //!
 //! Format (`<name>.cetsp`): one line `x y z radius demand` per target; lines starting with `//` are
 //! comments; blank lines are ignored. The depot is given in a comment, `//Depot is X, Y, Z` or
-//! `//Depot: X, Y, Z`; a file without one is rejected (every published file has one).
+//! `//Depot: X, Y, Z`; a file without one has no depot (the TSPLIB-based scale instances such as
+//! `usa13509.cetsp`). Line ends may be LF or CRLF.
 //!
 //! Conventions of the literature, followed here: the instance is 2-D (z is dropped), `demand` is ignored
-//! (it belongs to the vehicle-routing variant), every target is a [`Disk`] of its radius, and the depot
+//! (it belongs to the vehicle-routing variant), every target is a [`Disk`] of its radius (radius 0: a
+//! point target, issue 16; a negative radius is an error), and the depot
 //! is an extra radius-0 region ([`PointRegion`]) placed **last**, so n targets give n + 1 regions and
 //! `depot == Some(n)`. Reference values are in `best_known.csv`, read by [`read_mennell_best_known`].
 
@@ -41,7 +43,7 @@ pub fn parse_mennell(text: &str, path: &str) -> Result<Instance> {
             continue;
         }
         let c = Columns::read(path, line, &NAMES, LAYOUT)?;
-        let radius = c.positive(path, 3)?;
+        let radius = c.non_negative(path, 3)?;
         regions.push(Shape::Disk(Disk::new(c.values[0], c.values[1], radius)));
         line_of.push(line.no);
     }
@@ -55,13 +57,7 @@ pub fn parse_mennell(text: &str, path: &str) -> Result<Instance> {
         ));
     }
     let Some(([x, y], depot_line)) = depot else {
-        return Err(Error::parse(
-            path,
-            0,
-            "depot",
-            "(none)",
-            format!("no depot comment {DEPOT_FORMS}"),
-        ));
+        return Instance::from_parsed(path, regions, &line_of, None, Format::Mennell);
     };
     let n = regions.len();
     regions.push(Shape::Point(PointRegion::new_2d(x, y)));
@@ -215,18 +211,37 @@ mod tests {
     }
 
     #[test]
+    fn crlf_radius_zero_and_no_depot() {
+        let lf = "// a comment\n1 2 7 0 1\n4.5 5 0 1 1\n//Depot is 100, 100, 0\n";
+        let crlf = lf.replace('\n', "\r\n");
+        let (a, b) = (
+            parse_mennell(lf, "m.cetsp").unwrap(),
+            parse_mennell(&crlf, "m.cetsp").unwrap(),
+        );
+        assert_eq!(a.regions, b.regions);
+        assert_eq!(a.regions[0], Shape::Disk(Disk::new(1.0, 2.0, 0.0)));
+        assert_eq!(a.depot, Some(2));
+        let e = parse_mennell("1 2 0 1 1\r\n1 2 0 -1 1\r\n", "m.cetsp").unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            "m.cetsp:2: radius = -1: must not be negative"
+        );
+        // The scale instances carry no depot comment: no depot.
+        let inst = parse_mennell("1 2 0 3 1\r\n5 6 0 3 1\r\n", "usa.cetsp").unwrap();
+        assert_eq!((inst.regions.len(), inst.depot), (2, None));
+    }
+
+    #[test]
     fn every_malformed_input_names_file_line_field_and_value() {
         let cases = [
             ("", "m.cetsp:0: targets = 0: no target lines `x y z radius demand`"),
             ("//Depot is 1, 2, 0\n", "m.cetsp:0: targets = 0: no target lines `x y z radius demand`"),
-            ("1 2 0 3 1\n", "m.cetsp:0: depot = (none): no depot comment `//Depot is X, Y, Z` or `//Depot: X, Y, Z`"),
             ("1 2 0 3\n", "m.cetsp:1: columns = 4: expected 5 columns `x y z radius demand`"),
             ("1 2 0 3 1 1\n", "m.cetsp:1: columns = 6: expected 5 columns `x y z radius demand`"),
             ("\n1 2 0 r 1\n", "m.cetsp:2: radius = r: not a number"),
             ("1 2 0 3 inf\n", "m.cetsp:1: demand = inf: must be a finite number"),
             ("1 nan 0 3 1\n", "m.cetsp:1: y = nan: must be a finite number"),
-            ("1 2 0 0 1\n", "m.cetsp:1: radius = 0: must be positive"),
-            ("1 2 0 -2.5 1\n", "m.cetsp:1: radius = -2.5: must be positive"),
+            ("1 2 0 -2.5 1\n", "m.cetsp:1: radius = -2.5: must not be negative"),
             ("//Depot = 1, 2, 0\n", "m.cetsp:1: depot = Depot = 1, 2, 0: expected `//Depot is X, Y, Z` or `//Depot: X, Y, Z`"),
             ("//Depot is 1, 2\n", "m.cetsp:1: depot = Depot is 1, 2: expected 3 comma-separated coordinates: `//Depot is X, Y, Z` or `//Depot: X, Y, Z`"),
             ("//Depot: 1, y, 0\n", "m.cetsp:1: depot.y = y: not a number"),

@@ -374,7 +374,7 @@ mod tests {
         );
         assert_eq!(Instance::new("t", inst.regions.clone()).dim, 3);
         inst.regions = vec![Shape::Ellipse(Ellipse::axis_aligned(0.0, 0.0, 1.0, -1.0))];
-        assert_eq!(e(&inst), "b of item 0: -1: must be positive");
+        assert_eq!(e(&inst), "b of item 0: -1: must not be negative");
         inst.regions.clear();
         assert_eq!(
             e(&inst),

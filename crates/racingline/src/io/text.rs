@@ -63,17 +63,18 @@ impl<'a, const N: usize> Columns<'a, N> {
         })
     }
 
-    /// Checks that column `k` is strictly positive.
-    pub fn positive(&self, path: &str, k: usize) -> Result<f64> {
-        if self.values[k] > 0.0 {
-            Ok(self.values[k])
+    /// Checks that column `k` is not negative (a radius or semi-axis of 0 is a point or a segment;
+    /// `-0` reads as 0).
+    pub fn non_negative(&self, path: &str, k: usize) -> Result<f64> {
+        if self.values[k] >= 0.0 {
+            Ok(self.values[k].abs())
         } else {
             Err(Error::parse(
                 path,
                 self.line,
                 self.names[k],
                 self.tokens[k],
-                "must be positive",
+                "must not be negative",
             ))
         }
     }
@@ -251,9 +252,11 @@ mod tests {
         assert_eq!(e("NaN 1"), "f:7: x = NaN: must be a finite number");
         assert_eq!(e("1 1e999"), "f:7: r = 1e999: must be a finite number");
         let c = Columns::read("f", l("1 -0.0"), &NAMES, "`x r`").unwrap();
+        assert_eq!(c.non_negative("f", 1).unwrap().to_bits(), 0.0f64.to_bits());
+        let c = Columns::read("f", l("1 -1e-300"), &NAMES, "`x r`").unwrap();
         assert_eq!(
-            c.positive("f", 1).unwrap_err().to_string(),
-            "f:7: r = -0.0: must be positive"
+            c.non_negative("f", 1).unwrap_err().to_string(),
+            "f:7: r = -1e-300: must not be negative"
         );
     }
 

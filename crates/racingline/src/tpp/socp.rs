@@ -96,23 +96,39 @@ fn substitute(blocks: &mut [Block], m: &nalgebra::Matrix3<f64>, t: &Point) {
 /// Cone blocks of a planar region in its own plane coordinates (x, y); `None` for non-convex kinds.
 fn planar_blocks(shape: &Shape) -> Option<Vec<Block>> {
     Some(match shape {
+        Shape::Disk(d) if d.radius == 0.0 => vec![Block::Zero(axis_rows(&d.center, 2))],
         Shape::Disk(d) => vec![Block::Soc(d.radius, axis_rows(&d.center, 2))],
-        Shape::Ellipse(e) => vec![ellipse_block(e)],
+        Shape::Ellipse(e) => ellipse_blocks(e),
         Shape::Polygon(p) => vec![polygon_block(p)],
         _ => return None,
     })
 }
 
-/// `‖S⁻¹ Rᵀ (p − c)‖ ≤ 1` in the ellipse's plane.
-fn ellipse_block(e: &crate::geometry::Ellipse) -> Block {
+/// `‖S⁻¹ Rᵀ (p − c)‖ ≤ 1` in the ellipse's plane; with a zero semi-axis (a segment, or a point when both
+/// are 0) the local coordinate along a zero axis is fixed at 0 and the other bounded by its semi-axis.
+fn ellipse_blocks(e: &crate::geometry::Ellipse) -> Vec<Block> {
     let (c, s) = (e.angle.cos(), e.angle.sin());
     let (cx, cy) = (e.center[0], e.center[1]);
+    if e.a == 0.0 || e.b == 0.0 {
+        let mut zero = Vec::new();
+        let mut out = Vec::new();
+        for (r, h) in [([c, s, 0.0], e.a), ([-s, c, 0.0], e.b)] {
+            let row = (r, r[0] * cx + r[1] * cy);
+            if h == 0.0 {
+                zero.push(row);
+            } else {
+                out.push(Block::Soc(h, vec![row]));
+            }
+        }
+        out.push(Block::Zero(zero));
+        return out;
+    }
     let r1 = [c / e.a, s / e.a, 0.0];
     let r2 = [-s / e.b, c / e.b, 0.0];
-    Block::Soc(
+    vec![Block::Soc(
         1.0,
         vec![(r1, r1[0] * cx + r1[1] * cy), (r2, r2[0] * cx + r2[1] * cy)],
-    )
+    )]
 }
 
 /// One half-plane `n · p ≤ n · v_i` per edge of a counter-clockwise convex polygon.
@@ -132,11 +148,15 @@ fn polygon_block(p: &crate::geometry::Polygon) -> Block {
 fn global_blocks(shape: &Shape, dim: usize) -> Option<Vec<Block>> {
     let mut out = match shape {
         Shape::Point(p) => return Some(vec![Block::Zero(axis_rows(&p.at, dim))]),
+        Shape::Sphere(s) if s.radius == 0.0 => vec![Block::Zero(axis_rows(&s.center, 3))],
         Shape::Sphere(s) => vec![Block::Soc(s.radius, axis_rows(&s.center, 3))],
         Shape::Box(b) => {
             let mut rows: Vec<Row> = (0..3).map(|k| (unit(k), b.max[k])).collect();
             rows.extend((0..3).map(|k| ([-unit(k)[0], -unit(k)[1], -unit(k)[2]], -b.min[k])));
             vec![Block::Le(rows)]
+        }
+        Shape::Ellipsoid(e) if e.semi_axes == [0.0; 3] => {
+            vec![Block::Zero(axis_rows(&e.center, 3))]
         }
         Shape::Ellipsoid(e) => {
             // u = Rᵀ (p − c) scaled by the semi-axes: rows (R_k / e_k) · p − (R_k · c) / e_k.
@@ -188,6 +208,15 @@ pub fn all_convex(regions: &[Shape]) -> bool {
 /// The exactly optimal points for visiting `regions` in `order` (every region once), or `None` when a
 /// region is not convex.
 pub fn socp_placement(regions: &[Shape], order: &[usize]) -> Option<SocpResult> {
+    socp_placement_within(regions, order, None)
+}
+
+/// [`socp_placement`] stopped after `seconds` (`None`: no limit); a solve cut short is `Failed`.
+pub fn socp_placement_within(
+    regions: &[Shape],
+    order: &[usize],
+    seconds: Option<f64>,
+) -> Option<SocpResult> {
     let t0 = std::time::Instant::now();
     let n = order.len();
     let dim = if regions.iter().all(|r| r.dim() == 2) {
@@ -295,6 +324,9 @@ pub fn socp_placement(regions: &[Shape], order: &[usize]) -> Option<SocpResult> 
     let mut settings = DefaultSettings::default();
     settings.verbose = false;
     settings.max_iter = 400;
+    if let Some(s) = seconds {
+        settings.time_limit = s.max(0.0);
+    }
     settings.tol_gap_abs = 1e-10;
     settings.tol_gap_rel = 1e-10;
     settings.tol_feas = 1e-10;
@@ -340,7 +372,16 @@ pub fn socp_placement(regions: &[Shape], order: &[usize]) -> Option<SocpResult> 
 /// The tour with exactly optimal placement for its order when that is shorter and feasible; `None` when
 /// a region is not convex, the solve failed or RBA's placement is already as short.
 pub fn polish(regions: &[Shape], tour: &Tour<Point>) -> Option<Tour<Point>> {
-    let res = socp_placement(regions, &tour.order)?;
+    polish_within(regions, tour, None)
+}
+
+/// [`polish`] with Clarabel stopped after `seconds` (`None`: no limit).
+pub fn polish_within(
+    regions: &[Shape],
+    tour: &Tour<Point>,
+    seconds: Option<f64>,
+) -> Option<Tour<Point>> {
+    let res = socp_placement_within(regions, &tour.order, seconds)?;
     if res.status == SocpStatus::Failed {
         return None;
     }

@@ -153,6 +153,15 @@ pub fn cih<C: Constrict, G: Rng>(
     let mut undo: Undo<C::Place> = Vec::new();
     let mut dirty: Vec<bool> = Vec::new();
     while !rest.is_empty() {
+        if budget.expired() && rest.len() * tour.len() > CHEAP_WORK {
+            // Out of time with too much left for cheap insertion: the Hilbert-curve tour of all regions.
+            tour = Tour {
+                order: super::spacefill::hilbert_order(&pos),
+                places: Vec::new(),
+            };
+            tour.places = tour.order.iter().map(|&r| starts[r].clone()).collect();
+            break;
+        }
         if budget.expired() {
             // Out of time: append the rest greedily so the tour stays complete.
             for &r in &rest {
@@ -213,9 +222,20 @@ pub fn cih<C: Constrict, G: Rng>(
         counts.constrictions += res.constrictions;
         counts.rba_sweeps += res.sweeps;
     }
-    counts.add(&mrba(step, &mut tour, &s.rba));
+    let mut last = s.rba;
+    if budget.expired() {
+        last.max_sweeps = last.max_sweeps.min(EXPIRED_SWEEPS);
+    }
+    counts.add(&mrba(step, &mut tour, &last));
     tour
 }
+
+/// Cheap insertions (remaining regions × tour positions) CIH still does when its budget runs out; beyond
+/// it the Hilbert-curve tour replaces the partial one (10⁵ regions would otherwise take minutes).
+const CHEAP_WORK: usize = 20_000_000;
+
+/// mRBA sweeps of the final placement once the budget has run out.
+const EXPIRED_SWEEPS: usize = 20;
 
 /// The position (insert before) with the least added cost for `p`, without constriction.
 fn best_cheap_position<C: Constrict>(step: &C, tour: &Tour<C::Place>, p: &C::Place) -> usize {

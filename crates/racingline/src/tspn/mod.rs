@@ -7,6 +7,7 @@
 //! - [`construct`]: Constricting Insertion Heuristic (Algorithm 4.3), Nearest Neighbour, file order, hull.
 //! - [`c3opt`]: Constricting 3-Opt (Algorithms 4.4, 4.5).
 //! - [`kopt`]: 2-Opt / 3-Opt on fixed points and 2-Impr. / 3-Impr.
+//! - [`spacefill`]: the Hilbert-curve first tour of large instances (from 3 000 regions).
 //! - [`verify`]: the independent feasibility check of a tour.
 //! - [`ils`] (with [`neighbours`]): `racingline`, the anytime iterated local search beyond the
 //!   dissertation, finished by exact placement ([`crate::tpp::socp`]) where every region is convex.
@@ -16,9 +17,10 @@ pub mod construct;
 pub mod ils;
 pub mod kopt;
 pub mod neighbours;
+pub mod spacefill;
 pub mod verify;
 
-pub use crate::budget::Budget;
+pub use crate::budget::{Budget, Termination};
 pub use c3opt::{c3opt, C3OptSettings};
 pub use construct::{cih, convex_hull_order, nearest_neighbour_order, CihSettings};
 pub use ils::{ils, IlsSettings, IlsStats, Overlap};
@@ -206,16 +208,6 @@ impl Default for SolveSettings {
     }
 }
 
-/// Why the solver stopped.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-#[non_exhaustive]
-pub enum TspnStatus {
-    /// The algorithm ran to its end (no further improving move).
-    Converged,
-    /// The time limit ran out or a stop was requested; the best tour so far is returned.
-    TimeLimit,
-}
-
 /// Work counters.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub struct Counts {
@@ -248,7 +240,9 @@ pub struct TspnResult {
     /// Wall-clock seconds.
     pub seconds: f64,
     /// Why the solver stopped.
-    pub status: TspnStatus,
+    /// Why the solver stopped ([`Termination::Converged`], [`Termination::TimeLimit`] or
+    /// [`Termination::Interrupted`]).
+    pub status: Termination,
     /// Work counters.
     pub counts: Counts,
     /// The algorithm that ran.
@@ -317,8 +311,17 @@ pub fn solve_with_stop(
     let alg = settings.algorithm;
 
     let random_pick = settings.random_pick.unwrap_or(n > 100);
+    let large = n >= spacefill::SPACEFILL_FROM && alg.improvement == Improvement::Ils;
     let construct = |rng: &mut rand_chacha::ChaCha8Rng, counts: &mut Counts| -> Tour<Point> {
         match alg.construction {
+            Construction::Cih if large => {
+                let mut quick = rba;
+                quick.max_sweeps = QUICK_SWEEPS;
+                let pos: Vec<Point> = regions.iter().map(|r| r.center()).collect();
+                let mut t = Tour::from_order(&step, spacefill::hilbert_order(&pos));
+                counts.add(&mrba(&step, &mut t, &quick));
+                t
+            }
             Construction::Cih => {
                 let s = CihSettings {
                     rba,
@@ -346,7 +349,7 @@ pub fn solve_with_stop(
             settings,
             &budget,
             construct,
-            random_pick,
+            random_pick && !large,
             scale,
             mu,
             polish,
@@ -390,10 +393,10 @@ impl TspnResult {
         algorithm: Algorithm,
     ) -> Self {
         let length = crate::geometry::closed_length(&tour.places);
-        let status = if timed_out {
-            TspnStatus::TimeLimit
-        } else {
-            TspnStatus::Converged
+        let status = match budget.reason() {
+            Some(r) => r,
+            None if timed_out => Termination::TimeLimit,
+            None => Termination::Converged,
         };
         TspnResult {
             order: tour.order,
@@ -413,6 +416,20 @@ fn log_stats(stats: &IlsStats) {
         eprintln!("{stats:?}");
     }
 }
+
+/// Sweeps of the mRBA after the Hilbert-curve start of a large instance (the local search constricts
+/// every region it touches anyway).
+const QUICK_SWEEPS: usize = 20;
+
+/// Seconds the search leaves for the exact placement of `n` regions (Clarabel's interior point, about
+/// 25 iterations of a sparse factorisation linear in n; a guess on the safe side, and Clarabel is stopped
+/// at the limit anyway).
+fn socp_reserve(n: usize) -> f64 {
+    0.01 + 2e-4 * n as f64
+}
+
+/// At most this share of the time left is reserved for the exact placement.
+const SOCP_SHARE: f64 = 0.25;
 
 /// Neighbour-list length of `racingline`'s local search.
 const ILS_NEIGHBOURS: usize = 10;
@@ -466,20 +483,35 @@ where
     };
     let nb = neighbour_lists(regions, ILS_NEIGHBOURS);
     let lb = BoundingSpheres::new(regions);
-    let (mut tour, stats) = ils(&step, starts, &nb, &lb, &s, budget);
+    // The search leaves time for the exact placement inside the limit.
+    let search = match budget.remaining() {
+        Some(left) => {
+            let left = left.as_secs_f64();
+            budget.sub((left - socp_reserve(n).min(SOCP_SHARE * left)).max(0.0))
+        }
+        None => *budget,
+    };
+    let (mut tour, stats) = ils(&step, starts, &nb, &lb, &s, &search);
     log_stats(&stats);
     let tc = thread_counts.into_inner().expect("counts lock");
     counts.constrictions += tc.constrictions + stats.constrictions;
     counts.rba_sweeps += tc.rba_sweeps;
     counts.candidates += stats.evaluations;
     counts.improvements += tc.improvements + stats.moves;
-    // Exact placement where every region is convex (RBA's fine polish is then only the fallback).
-    match crate::tpp::socp::polish(regions, &tour) {
+    // Exact placement where every region is convex (RBA's fine polish is then only the fallback), both
+    // inside the limit: Clarabel gets the time left, and nothing runs once the budget is spent (the
+    // search's placements are feasible already).
+    let left = budget.remaining().map(|d| d.as_secs_f64());
+    let exact = (!budget.expired())
+        .then(|| crate::tpp::socp::polish_within(regions, &tour, left))
+        .flatten();
+    match exact {
         Some(exact) => tour = exact,
-        None => counts.add(&mrba(&step, &mut tour, &polish)),
+        None if !budget.expired() => counts.add(&mrba(&step, &mut tour, &polish)),
+        None => {}
     }
     // Never worse than the (shared) start with the same polish.
-    if let Some(mut start) = shared {
+    if let Some(mut start) = shared.filter(|_| !budget.expired()) {
         counts.add(&mrba(&step, &mut start, &polish));
         if start.cost(&step) < tour.cost(&step) {
             tour = start;

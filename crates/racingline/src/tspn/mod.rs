@@ -25,7 +25,9 @@ pub use c3opt::{c3opt, C3OptSettings};
 pub use construct::{cih, convex_hull_order, nearest_neighbour_order, CihSettings};
 pub use ils::{ils, IlsSettings, IlsStats, Overlap};
 pub use kopt::{k_impr, three_opt, two_opt, KOpt};
-pub use neighbours::{neighbour_lists, BoundingSpheres, Neighbour, NeighbourLists};
+pub use neighbours::{
+    neighbour_lists, neighbour_lists_within, BoundingSpheres, Neighbour, NeighbourLists,
+};
 pub use verify::verify_tour;
 
 use crate::geometry::{validate_all, Point, Region, Shape};
@@ -410,6 +412,14 @@ impl TspnResult {
     }
 }
 
+/// Seconds since the budget started at the end of a stage of `racingline` (RACINGLINE_ILS_STATS=1 prints
+/// them to stderr: where the time goes on large instances).
+fn log_stage(budget: &Budget, stage: &str) {
+    if std::env::var_os("RACINGLINE_ILS_STATS").is_some() {
+        eprintln!("{stage}: {:.3} s", budget.elapsed());
+    }
+}
+
 fn log_stats(stats: &IlsStats) {
     // Work counters of the search for benchmarks (RACINGLINE_ILS_STATS=1 prints them to stderr).
     if std::env::var_os("RACINGLINE_ILS_STATS").is_some() {
@@ -467,6 +477,7 @@ where
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(settings.seed);
         construct(&mut rng, &mut counts)
     });
+    log_stage(budget, "construction");
     let thread_counts = std::sync::Mutex::new(Counts::default());
     let starts = |t: usize| -> Tour<Point> {
         if let Some(t0) = &shared {
@@ -481,8 +492,9 @@ where
         all.improvements += c.improvements;
         tour
     };
-    let nb = neighbour_lists(regions, ILS_NEIGHBOURS);
+    let nb = neighbour_lists_within(regions, ILS_NEIGHBOURS, budget);
     let lb = BoundingSpheres::new(regions);
+    log_stage(budget, "neighbour lists");
     // The search leaves time for the exact placement inside the limit.
     let search = match budget.remaining() {
         Some(left) => {
@@ -492,6 +504,7 @@ where
         None => *budget,
     };
     let (mut tour, stats) = ils(&step, starts, &nb, &lb, &s, &search);
+    log_stage(budget, "search");
     log_stats(&stats);
     let tc = thread_counts.into_inner().expect("counts lock");
     counts.constrictions += tc.constrictions + stats.constrictions;
@@ -505,6 +518,7 @@ where
     let exact = (!budget.expired())
         .then(|| crate::tpp::socp::polish_within(regions, &tour, left))
         .flatten();
+    log_stage(budget, "exact placement");
     match exact {
         Some(exact) => tour = exact,
         None if !budget.expired() => counts.add(&mrba(&step, &mut tour, &polish)),

@@ -6,6 +6,7 @@
 //! the two regions (exact in the limit for convex regions; for disks with equal radii the ranking equals
 //! the ranking by centre distance). No k-d tree dependency is needed for the sizes of this field.
 
+use crate::budget::Budget;
 use crate::geometry::{Point, Region};
 
 /// One entry of a neighbour list: the region and its (approximate) distance, a lower-bound-like estimate
@@ -165,6 +166,17 @@ pub fn region_distance<R: Region>(a: &R, b: &R) -> f64 {
 /// Candidates: the `3k` regions with the nearest centres (grid search), then every region whose bounding
 /// sphere could still be closer; ranked by [`region_distance`].
 pub fn neighbour_lists<R: Region + Sync>(regions: &[R], k: usize) -> NeighbourLists {
+    neighbour_lists_within(regions, k, &Budget::unlimited())
+}
+
+/// [`neighbour_lists`] on two threads, stopped by `budget`: once it is spent, the regions not reached yet
+/// get empty lists (the search, out of time too, then leaves them where they are). 10⁵ regions take
+/// seconds, so a time limit of a few seconds must be able to cut this short.
+pub fn neighbour_lists_within<R: Region + Sync>(
+    regions: &[R],
+    k: usize,
+    budget: &Budget,
+) -> NeighbourLists {
     let n = regions.len();
     if n == 0 {
         return Vec::new();
@@ -183,23 +195,82 @@ pub fn neighbour_lists<R: Region + Sync>(regions: &[R], k: usize) -> NeighbourLi
         .collect();
     let rmax = radius.iter().cloned().fold(0.0, f64::max);
     let grid = Grid::new(&centres);
-    let pool = (3 * k).max(k + 4).min(n - 1);
-    let mut lists = Vec::with_capacity(n);
-    let mut cand: Vec<usize> = Vec::new();
-    for i in 0..n {
+    let ctx = ListContext {
+        regions,
+        centres: &centres,
+        radius: &radius,
+        rmax,
+        grid: &grid,
+        k,
+        pool: (3 * k).max(k + 4).min(n - 1),
+    };
+    let half = n.div_ceil(2);
+    if n < 2000 {
+        return ctx.lists(0..n, budget);
+    }
+    let (mut a, b) = std::thread::scope(|sc| {
+        let h = sc.spawn(|| ctx.lists(half..n, budget));
+        let a = ctx.lists(0..half, budget);
+        (a, h.join().expect("neighbour-list thread panicked"))
+    });
+    a.extend(b);
+    a
+}
+
+/// What the neighbour-list threads share.
+struct ListContext<'a, R> {
+    regions: &'a [R],
+    centres: &'a [Point],
+    radius: &'a [f64],
+    rmax: f64,
+    grid: &'a Grid,
+    k: usize,
+    pool: usize,
+}
+
+impl<R: Region> ListContext<'_, R> {
+    /// The lists of the regions in `range`, empty from the moment `budget` is spent.
+    fn lists(&self, range: std::ops::Range<usize>, budget: &Budget) -> NeighbourLists {
+        let mut out = Vec::with_capacity(range.len());
+        let mut cand = Vec::new();
+        let mut spent = false;
+        for i in range {
+            if i % 256 == 0 && !spent {
+                spent = budget.expired();
+            }
+            out.push(if spent {
+                Vec::new()
+            } else {
+                self.list(i, &mut cand)
+            });
+        }
+        out
+    }
+
+    /// The list of region `i` (`cand`: a reused buffer).
+    fn list(&self, i: usize, cand: &mut Vec<usize>) -> Vec<Neighbour> {
+        let (regions, centres, radius, rmax, grid, k, pool) = (
+            self.regions,
+            self.centres,
+            self.radius,
+            self.rmax,
+            self.grid,
+            self.k,
+            self.pool,
+        );
         cand.clear();
         let c = grid.cell(&centres[i]);
         let mut ring = 0;
         // Rings until `pool` candidates lie within the searched radius, plus the bounding-sphere margin.
         loop {
-            let inside = grid.ring(c, ring, &mut cand);
+            let inside = grid.ring(c, ring, cand);
             let reach = ring as f64 * grid.h;
             let enough = cand
                 .iter()
                 .filter(|&&j| j != i && (centres[j] - centres[i]).norm() <= reach)
                 .count();
             if !inside
-                || (enough >= pool && reach >= pool_radius(&centres, i, &cand, pool) + 2.0 * rmax)
+                || (enough >= pool && reach >= pool_radius(centres, i, cand, pool) + 2.0 * rmax)
             {
                 break;
             }
@@ -231,9 +302,8 @@ pub fn neighbour_lists<R: Region + Sync>(regions: &[R], k: usize) -> NeighbourLi
                 .then(a.0.region.cmp(&b.0.region))
         });
         nb.truncate(k);
-        lists.push(nb.into_iter().map(|x| x.0).collect());
+        nb.into_iter().map(|x| x.0).collect()
     }
-    lists
 }
 
 /// Centre distance of the `pool`-th nearest candidate of `i`.

@@ -141,3 +141,28 @@ fn negative_nan_and_infinite_radii_stay_errors() {
         assert!(e.to_string().starts_with("radius of item 1: "), "{e}");
     }
 }
+
+/// Out of time at once on a large instance: every algorithm still returns a complete feasible tour through
+/// its budget-expired paths (Hilbert start, cut neighbour lists, bounded polish), with status time_limit.
+#[test]
+fn expired_budget_on_a_large_instance_gives_a_feasible_tour() {
+    let regions: Vec<Shape> = (0..8000u64)
+        .map(|i| {
+            let h = i.wrapping_mul(0x9E37_79B9_7F4A_7C15);
+            let (x, y) = (
+                (h >> 44) as f64 / 16.0,
+                ((h >> 20) & 0xF_FFFF) as f64 / 1024.0,
+            );
+            Shape::Disk(Disk::new(x, y, (i % 4) as f64 * 0.5))
+        })
+        .collect();
+    for name in ["racingline", "cih", "nn+c3opt", "tsp-tpp+3impr"] {
+        let s = SolveSettings {
+            time_limit: Some(1e-3),
+            ..settings(name)
+        };
+        let r = solve(&regions, &s).unwrap();
+        verify_tour(&regions, &r.order, &r.points, r.length).unwrap();
+        assert_eq!(r.status, Termination::TimeLimit, "{name}");
+    }
+}

@@ -97,6 +97,12 @@ fn project_2d(points: &[Point]) -> Vec<(f64, f64)> {
 
 /// Nearest Neighbour on the start positions, from region 0.
 pub fn nearest_neighbour_order<C: Constrict>(step: &C) -> Vec<usize> {
+    nearest_neighbour_order_within(step, &Budget::unlimited())
+}
+
+/// [`nearest_neighbour_order`] (O(n²)) stopped by `budget`: once it is spent, the regions left follow in
+/// Hilbert-curve order.
+pub fn nearest_neighbour_order_within<C: Constrict>(step: &C, budget: &Budget) -> Vec<usize> {
     let n = step.len();
     if n == 0 {
         return Vec::new();
@@ -105,6 +111,15 @@ pub fn nearest_neighbour_order<C: Constrict>(step: &C) -> Vec<usize> {
     let mut left: Vec<usize> = (1..n).collect();
     let mut order = vec![0];
     while !left.is_empty() {
+        if left.len() % 64 == 0 && budget.expired() {
+            let rest: Vec<Point> = left.iter().map(|&r| pos[r]).collect();
+            order.extend(
+                super::spacefill::hilbert_order(&rest)
+                    .into_iter()
+                    .map(|k| left[k]),
+            );
+            break;
+        }
         let last = pos[*order.last().unwrap()];
         let (k, _) = left
             .iter()
@@ -153,7 +168,7 @@ pub fn cih<C: Constrict, G: Rng>(
     let mut undo: Undo<C::Place> = Vec::new();
     let mut dirty: Vec<bool> = Vec::new();
     while !rest.is_empty() {
-        if budget.expired() && rest.len() * tour.len() > CHEAP_WORK {
+        if budget.expired() && rest.len() * (tour.len() + rest.len() / 2) > CHEAP_WORK {
             // Out of time with too much left for cheap insertion: the Hilbert-curve tour of all regions.
             tour = Tour {
                 order: super::spacefill::hilbert_order(&pos),
@@ -222,20 +237,13 @@ pub fn cih<C: Constrict, G: Rng>(
         counts.constrictions += res.constrictions;
         counts.rba_sweeps += res.sweeps;
     }
-    let mut last = s.rba;
-    if budget.expired() {
-        last.max_sweeps = last.max_sweeps.min(EXPIRED_SWEEPS);
-    }
-    counts.add(&mrba(step, &mut tour, &last));
+    counts.add(&mrba(step, &mut tour, &super::expiring(s.rba, budget)));
     tour
 }
 
 /// Cheap insertions (remaining regions × tour positions) CIH still does when its budget runs out; beyond
 /// it the Hilbert-curve tour replaces the partial one (10⁵ regions would otherwise take minutes).
 const CHEAP_WORK: usize = 20_000_000;
-
-/// mRBA sweeps of the final placement once the budget has run out.
-const EXPIRED_SWEEPS: usize = 20;
 
 /// The position (insert before) with the least added cost for `p`, without constriction.
 fn best_cheap_position<C: Constrict>(step: &C, tour: &Tour<C::Place>, p: &C::Place) -> usize {

@@ -22,7 +22,9 @@ pub mod verify;
 
 pub use crate::budget::{Budget, Termination};
 pub use c3opt::{c3opt, C3OptSettings};
-pub use construct::{cih, convex_hull_order, nearest_neighbour_order, CihSettings};
+pub use construct::{
+    cih, convex_hull_order, nearest_neighbour_order, nearest_neighbour_order_within, CihSettings,
+};
 pub use ils::{ils, IlsSettings, IlsStats, Overlap};
 pub use kopt::{k_impr, three_opt, two_opt, KOpt};
 pub use neighbours::{
@@ -333,14 +335,14 @@ pub fn solve_with_stop(
                 cih(&step, &s, rng, &budget, counts)
             }
             Construction::NearestNeighbour => {
-                Tour::from_order(&step, nearest_neighbour_order(&step))
+                Tour::from_order(&step, nearest_neighbour_order_within(&step, &budget))
             }
             Construction::FileOrder => Tour::from_order(&step, (0..n).collect()),
             Construction::TspTpp => {
-                let mut t = Tour::from_order(&step, nearest_neighbour_order(&step));
+                let mut t = Tour::from_order(&step, nearest_neighbour_order_within(&step, &budget));
                 counts.improvements += three_opt(&step, &mut t, &budget);
                 let mut t = Tour::from_order(&step, t.order);
-                counts.add(&mrba(&step, &mut t, &rba));
+                counts.add(&mrba(&step, &mut t, &expiring(rba, &budget)));
                 t
             }
         }
@@ -374,8 +376,9 @@ pub fn solve_with_stop(
         }
         Improvement::Ils => unreachable!("handled by ils_solve above"),
     }
-    // Final polish: mRBA at fine accuracy, so every algorithm reports converged placements.
-    counts.add(&mrba(&step, &mut tour, &polish));
+    // Final polish: mRBA at fine accuracy, so every algorithm reports converged placements (a few sweeps
+    // only once the budget is spent).
+    counts.add(&mrba(&step, &mut tour, &expiring(polish, &budget)));
     Ok(TspnResult::new(
         tour,
         budget.expired(),
@@ -425,6 +428,17 @@ fn log_stats(stats: &IlsStats) {
     if std::env::var_os("RACINGLINE_ILS_STATS").is_some() {
         eprintln!("{stats:?}");
     }
+}
+
+/// mRBA sweeps once the budget is spent (the placements are feasible from the start; sweeps only shorten).
+const EXPIRED_SWEEPS: usize = 3;
+
+/// `s`, limited to [`EXPIRED_SWEEPS`] sweeps when `budget` is spent.
+fn expiring(mut s: RbaSettings, budget: &Budget) -> RbaSettings {
+    if budget.expired() {
+        s.max_sweeps = s.max_sweeps.min(EXPIRED_SWEEPS);
+    }
+    s
 }
 
 /// Sweeps of the mRBA after the Hilbert-curve start of a large instance (the local search constricts

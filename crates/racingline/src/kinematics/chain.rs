@@ -11,7 +11,7 @@
 
 use nalgebra::{Isometry3, Translation3, Unit, UnitQuaternion, Vector3};
 
-use super::{Joints, RobotSpec};
+use super::{Joints, RobotSpec, UrParameters};
 
 /// One revolute joint: the joint frame is `parent · origin · Rot(axis, sign · q − offset)`.
 #[derive(Debug, Clone, PartialEq)]
@@ -60,6 +60,34 @@ impl SerialChain {
         SerialChain {
             joints,
             tip: at(0.0, 0.0, g.c4),
+        }
+    }
+
+    /// The chain of a Universal Robots arm from its DH table ([`UrParameters::dh`]): joint `i + 1` sits at
+    /// `Tz(d_i) Tx(a_i) Rx(α_i)` in the frame of joint `i` and turns about its z axis; the flange (`tool0`)
+    /// is `Tz(d6)` beyond joint 6. Controller angles are the DH angles (no offsets or sign corrections).
+    pub fn from_ur(ur: &UrParameters) -> SerialChain {
+        let dh = ur.dh();
+        let link = |(d, a, alpha): (f64, f64, f64)| {
+            Isometry3::from_parts(Translation3::new(0.0, 0.0, d), UnitQuaternion::identity())
+                * Isometry3::from_parts(
+                    Translation3::new(a, 0.0, 0.0),
+                    UnitQuaternion::from_axis_angle(&Vector3::x_axis(), alpha),
+                )
+        };
+        let joints = std::array::from_fn(|i| ChainJoint {
+            origin: if i == 0 {
+                Isometry3::identity()
+            } else {
+                link(dh[i - 1])
+            },
+            axis: Vector3::z_axis(),
+            sign: 1.0,
+            offset: 0.0,
+        });
+        SerialChain {
+            joints,
+            tip: link(dh[5]),
         }
     }
 

@@ -18,6 +18,10 @@
 //! base: {xyz: [0, 0, 0], rpy: [0, 0, 0]}   # in the world frame
 //! tool: {xyz: [0, 0, 0.2], abc: [0, 90, 0]}  # TCP in the flange frame
 //! ```
+//! A Universal Robots arm gives `ur: {d1, a2, a3, d4, d5, d6}` (its DH lengths, [`super::ur`]) instead of
+//! `opw`; its `offsets` and `sign_corrections` may be left out and must otherwise be 0 and 1 (the controller's
+//! joint values are the DH angles).
+//!
 //! Rotations are `rpy: [rx, ry, rz]` (fixed axes X, then Y, then Z: R = Rz·Ry·Rx, as in URDF) or KUKA's
 //! `abc: [a, b, c]` (the same rotation written [rz, ry, rx]).
 //!
@@ -32,7 +36,7 @@ use std::path::Path;
 use nalgebra::{Isometry3, Translation3, UnitQuaternion};
 use serde_norway::{Mapping, Value};
 
-use super::{FlangeFrame, Joints, OpwParameters, Robot, RobotSpec};
+use super::{FlangeFrame, Joints, KinematicModel, OpwParameters, Robot, RobotSpec, UrParameters};
 use crate::{Error, Result};
 
 /// Unit of the angles in a racingline robot file.
@@ -44,10 +48,11 @@ pub enum AngleUnit {
     Rad,
 }
 
-const KEYS: [&str; 11] = [
+const KEYS: [&str; 12] = [
     "name",
     "angle_unit",
     "opw",
+    "ur",
     "offsets",
     "sign_corrections",
     "flange",
@@ -133,13 +138,23 @@ impl Robot {
             )
         };
         let o = &s.opw;
+        let geometry = match s.kinematics {
+            KinematicModel::Opw => format!(
+                "opw: {{a1: {}, a2: {}, b: {}, c1: {}, c2: {}, c3: {}, c4: {}}}",
+                o.a1, o.a2, o.b, o.c1, o.c2, o.c3, o.c4
+            ),
+            KinematicModel::Ur(u) => format!(
+                "ur: {{d1: {}, a2: {}, a3: {}, d4: {}, d5: {}, d6: {}}}",
+                u.d1, u.a2, u.a3, u.d4, u.d5, u.d6
+            ),
+        };
         format!(
-            "# racingline robot file\nname: {:?}\nangle_unit: {}\nopw: {{a1: {}, a2: {}, b: {}, c1: {}, c2: {}, c3: {}, c4: {}}}\n\
+            "# racingline robot file\nname: {:?}\nangle_unit: {}\n{}\n\
              offsets: [{}]\nsign_corrections: [{}]\nflange: {}\njoint_limits:\n  min: [{}]\n  max: [{}]\n\
              max_velocity: [{}]\nmax_acceleration: [{}]\nbase: {}\ntool: {}\n",
             s.name,
             if unit == AngleUnit::Deg { "deg" } else { "rad" },
-            o.a1, o.a2, o.b, o.c1, o.c2, o.c3, o.c4,
+            geometry,
             angles(&s.offsets),
             s.sign_corrections.map(|x| x.to_string()).join(", "),
             if s.flange == FlangeFrame::Kuka { "kuka" } else { "ros" },
@@ -325,6 +340,25 @@ impl File<'_> {
         })
     }
 
+    fn ur(&self, top: &Mapping) -> Result<UrParameters> {
+        let Value::Mapping(m) = self.get(top, &["ur"])? else {
+            return Err(self.err(&["ur"], "", "must be a mapping with d1, a2, a3, d4, d5, d6"));
+        };
+        let mut v = [0.0; 6];
+        for (i, k) in ["d1", "a2", "a3", "d4", "d5", "d6"].iter().enumerate() {
+            v[i] = self.number(self.get(m, &["ur", k])?, &["ur", k])?;
+        }
+        let [d1, a2, a3, d4, d5, d6] = v;
+        Ok(UrParameters {
+            d1,
+            a2,
+            a3,
+            d4,
+            d5,
+            d6,
+        })
+    }
+
     fn ros_spec(
         &self,
         prefix: String,
@@ -351,6 +385,7 @@ impl File<'_> {
         let pi = std::f64::consts::PI;
         Ok(RobotSpec {
             name: default_name.to_string(),
+            kinematics: KinematicModel::Opw,
             opw,
             offsets,
             sign_corrections,
@@ -361,6 +396,7 @@ impl File<'_> {
             max_acceleration: [1.0; 6],
             base: Isometry3::identity(),
             tool: Isometry3::identity(),
+            urdf: None,
         })
     }
 
@@ -408,12 +444,22 @@ impl File<'_> {
                 Some(v) => self.frame(v, key, &ang),
             }
         };
+        let (kinematics, opw) = match top.get("ur") {
+            Some(_) => (KinematicModel::Ur(self.ur(top)?), OpwParameters::default()),
+            None => (KinematicModel::Opw, self.opw(top, "opw", &[])?),
+        };
         Ok(RobotSpec {
             name,
-            opw: self.opw(top, "opw", &[])?,
-            offsets: angles(&["offsets"], self.get(top, &["offsets"])?)?,
-            sign_corrections: self
-                .signs(self.get(top, &["sign_corrections"])?, &["sign_corrections"])?,
+            kinematics,
+            opw,
+            offsets: match (kinematics, top.get("offsets")) {
+                (KinematicModel::Ur(_), None) => [0.0; 6],
+                _ => angles(&["offsets"], self.get(top, &["offsets"])?)?,
+            },
+            sign_corrections: match (kinematics, top.get("sign_corrections")) {
+                (KinematicModel::Ur(_), None) => [1; 6],
+                _ => self.signs(self.get(top, &["sign_corrections"])?, &["sign_corrections"])?,
+            },
             flange,
             min: angles(
                 &["joint_limits", "min"],
@@ -427,6 +473,7 @@ impl File<'_> {
             max_acceleration: angles(&["max_acceleration"], self.get(top, &["max_acceleration"])?)?,
             base: frame("base")?,
             tool: frame("tool")?,
+            urdf: None,
         })
     }
 

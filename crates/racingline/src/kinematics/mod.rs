@@ -52,6 +52,9 @@ pub mod metrics;
 mod opw;
 pub mod presets;
 mod robot;
+mod solver;
+pub mod ur;
+pub mod urdf;
 
 pub use branch::{Branch, Elbow, Shoulder, Wrist};
 pub use chain::{ChainJoint, SerialChain};
@@ -62,6 +65,8 @@ pub use robot::{
     rotation_angle, FlangeFrame, IkSolution, OpwParameters, Robot, RobotSpec,
     IK_POSITION_TOLERANCE, IK_ROTATION_TOLERANCE, LIMIT_TOLERANCE,
 };
+pub use solver::KinematicModel;
+pub use ur::UrParameters;
 
 /// Six joint values (rad, or rad/s, rad/s² for bounds), axis 1 first.
 pub type Joints = [f64; 6];

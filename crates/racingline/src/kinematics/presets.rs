@@ -8,6 +8,12 @@
 //! | `kr10r1420` | KUKA KR 10 R1420 | `kuka_kr10_support/config/opw_parameters_kr10r1420.yaml` | `kuka_kr10_support/urdf/kr10r1420_macro.xacro` | assumed |
 //! | `kr150r3100-2` | KUKA KR 150 R3100-2 | `kuka_kr150_support/config/opw_parameters_kr150r3100_2.yaml` | `kuka_kr150_support/urdf/kr150r3100_2_macro.xacro` | assumed |
 //! | `irb2400` | ABB IRB 2400/10 | opw_kinematics' test parameters for the IRB 2400 (also `rs-opw-kinematics`' `irb2400_10`) | ROS-Industrial `abb_irb2400_support` URDF (ABB product specification) | assumed |
+//! | `ur3e`, `ur5e`, `ur10e`, `ur16e` | Universal Robots e-Series | DH table of Universal Robots' support article "DH parameters for calculations of kinematics and dynamics" ([`super::ur`]) | ±360° on every joint (e-Series user manuals, technical specifications); speeds of the technical specifications, as in `Universal_Robots_ROS2_Description/config/<model>/joint_limits.yaml` | assumed |
+//!
+//! UR presets: base frame = the controller's `base` (the URDF's `base_link` turned by π about z), flange =
+//! the controller's tool flange (`tool0`, [`FlangeFrame::Ros`]), joint values = DH angles. Speeds: UR3e
+//! 180°/s on joints 1–3 and 360°/s on the wrists; UR5e 180°/s on every joint; UR10e and UR16e 120°/s on
+//! joints 1–2 and 180°/s on joints 3–6.
 //!
 //! The KUKA files are from ROS-Industrial's `kuka_experimental` repository; copies of the three KUKA URDF
 //! macros ship in `rs-opw-kinematics`' test data, against which the limits and speeds here were checked.
@@ -23,16 +29,20 @@ use std::f64::consts::FRAC_PI_2;
 
 use nalgebra::Isometry3;
 
-use super::{FlangeFrame, Joints, OpwParameters, Robot, RobotSpec};
+use super::{FlangeFrame, Joints, KinematicModel, OpwParameters, Robot, RobotSpec, UrParameters};
 use crate::{Error, Result};
 
 /// Names accepted by [`preset`] (case, spaces, `-`, `_` and `/` are ignored when matching).
-pub const PRESET_NAMES: [&str; 5] = [
+pub const PRESET_NAMES: [&str; 9] = [
     "kr30l16",
     "kr6r700sixx",
     "kr10r1420",
     "kr150r3100-2",
     "irb2400",
+    "ur3e",
+    "ur5e",
+    "ur10e",
+    "ur16e",
 ];
 
 const KUKA_OFFSETS: Joints = [0.0, -FRAC_PI_2, 0.0, 0.0, 0.0, 0.0];
@@ -102,6 +112,26 @@ pub fn preset(name: &str) -> Result<Robot> {
             ],
             [150.0, 150.0, 150.0, 360.0, 360.0, 450.0],
         ),
+        "ur3e" => ur(
+            "Universal Robots UR3e",
+            [0.15185, -0.24355, -0.2132, 0.13105, 0.08535, 0.0921],
+            [180.0, 180.0, 180.0, 360.0, 360.0, 360.0],
+        ),
+        "ur5e" => ur(
+            "Universal Robots UR5e",
+            [0.1625, -0.425, -0.3922, 0.1333, 0.0997, 0.0996],
+            [180.0; 6],
+        ),
+        "ur10e" => ur(
+            "Universal Robots UR10e",
+            [0.1807, -0.6127, -0.57155, 0.17415, 0.11985, 0.11655],
+            [120.0, 120.0, 180.0, 180.0, 180.0, 180.0],
+        ),
+        "ur16e" => ur(
+            "Universal Robots UR16e",
+            [0.1807, -0.4784, -0.36, 0.17415, 0.11985, 0.11655],
+            [120.0, 120.0, 180.0, 180.0, 180.0, 180.0],
+        ),
         _ => {
             return Err(Error::invalid(
                 "robot",
@@ -123,6 +153,7 @@ fn kr30l16() -> RobotSpec {
     let deg = |d: f64| d.to_radians();
     RobotSpec {
         name: "KUKA KR 30 L16".into(),
+        kinematics: KinematicModel::Opw,
         opw: OpwParameters {
             a1: 0.350,
             a2: -0.145,
@@ -155,6 +186,7 @@ fn kr30l16() -> RobotSpec {
         max_acceleration: [4.36, 4.36, 4.36, 8.72, 8.72, 17.45],
         base: Isometry3::identity(),
         tool: Isometry3::identity(),
+        urdf: None,
     }
 }
 
@@ -170,6 +202,29 @@ fn kuka(name: &str, opw: [f64; 7], limits_deg: [(f64, f64); 6], velocity_deg: Jo
     )
 }
 
+/// A UR e-Series arm: DH lengths `[d1, a2, a3, d4, d5, d6]`, ±360° on every joint, speeds in °/s.
+fn ur(name: &str, dh: [f64; 6], velocity_deg: Joints) -> RobotSpec {
+    let [d1, a2, a3, d4, d5, d6] = dh;
+    let mut spec = spec_deg(
+        name,
+        [0.0; 7],
+        [0.0; 6],
+        [1; 6],
+        FlangeFrame::Ros,
+        [(-360.0, 360.0); 6],
+        velocity_deg,
+    );
+    spec.kinematics = KinematicModel::Ur(UrParameters {
+        d1,
+        a2,
+        a3,
+        d4,
+        d5,
+        d6,
+    });
+    spec
+}
+
 fn spec_deg(
     name: &str,
     opw: [f64; 7],
@@ -183,6 +238,7 @@ fn spec_deg(
     let max_velocity = velocity_deg.map(f64::to_radians);
     RobotSpec {
         name: name.into(),
+        kinematics: KinematicModel::Opw,
         opw: OpwParameters {
             a1,
             a2,
@@ -201,6 +257,7 @@ fn spec_deg(
         max_acceleration: max_velocity.map(|v| 2.5 * v),
         base: Isometry3::identity(),
         tool: Isometry3::identity(),
+        urdf: None,
     }
 }
 

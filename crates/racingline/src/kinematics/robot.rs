@@ -3,16 +3,20 @@
 
 use std::f64::consts::{PI, TAU};
 
+use std::sync::Arc;
+
 use nalgebra::{Isometry3, Point3, Quaternion, Translation3, UnitQuaternion, Vector3};
 
 use super::branch::{ArmShape, Branch};
+use super::chain::SerialChain;
 use super::metrics::{self, Metric};
-use super::opw::OpwSolver;
+use super::solver::{KinematicModel, Solver};
+use super::urdf::UrdfModel;
 use super::Joints;
 use crate::{Error, Result};
 
 /// The seven OPW lengths of Brandstötter, Angerer and Hofbaur (2014), in metres.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct OpwParameters {
     /// Offset of axis 2 from axis 1 along x.
     pub a1: f64,
@@ -70,7 +74,9 @@ impl FlangeFrame {
 pub struct RobotSpec {
     /// Human-readable name.
     pub name: String,
-    /// Arm geometry.
+    /// Which analytic kinematics the arm has (OPW, with the geometry in `opw`, or UR).
+    pub kinematics: KinematicModel,
+    /// OPW arm geometry (unused, conventionally zero, for a UR arm).
     pub opw: OpwParameters,
     /// Joint offsets, rad, each within ±2π: model angle `θ_i = q_i · sign_i − offset_i`.
     pub offsets: Joints,
@@ -90,6 +96,9 @@ pub struct RobotSpec {
     pub base: Isometry3<f64>,
     /// Tool centre point (TCP) in the flange frame.
     pub tool: Isometry3<f64>,
+    /// The URDF description the model was detected from, if any: its chain gives the link frames
+    /// ([`Robot::chain`]) and its tip link is the robot's `tool0`.
+    pub urdf: Option<Arc<UrdfModel>>,
 }
 
 /// One inverse-kinematics solution: joint values (rad, within the limits) and configuration branch.
@@ -112,12 +121,14 @@ pub const IK_ROTATION_TOLERANCE: f64 = 1e-10;
 #[derive(Debug, Clone)]
 pub struct Robot {
     spec: RobotSpec,
-    solver: OpwSolver,
+    solver: Solver,
     arm: ArmShape,
-    /// `tool0` → TCP.
+    /// The model's `tool0` → TCP (the URDF tip link, the flange convention and the tool).
     tool0_tcp: Isometry3<f64>,
-    /// TCP → `tool0`.
+    /// TCP → the model's `tool0`.
     tcp_tool0: Isometry3<f64>,
+    /// The model's `tool0` → the robot's flange.
+    tool0_flange: Isometry3<f64>,
     base_inverse: Isometry3<f64>,
 }
 
@@ -125,13 +136,19 @@ impl Robot {
     /// Validates `spec` and builds the solver.
     pub fn new(spec: RobotSpec) -> Result<Robot> {
         validate(&spec)?;
-        let solver = OpwSolver::new(&spec.opw, &spec.offsets, &spec.sign_corrections);
-        let tool0_tcp = spec.flange.in_tool0() * spec.tool;
+        let solver = Solver::new(&spec);
+        let tip = spec
+            .urdf
+            .as_ref()
+            .map_or(Isometry3::identity(), |u| u.tip_in_tool0);
+        let tool0_flange = tip * spec.flange.in_tool0();
+        let tool0_tcp = tool0_flange * spec.tool;
         Ok(Robot {
             solver,
             arm: ArmShape::new(&spec.opw),
             tool0_tcp,
             tcp_tool0: tool0_tcp.inverse(),
+            tool0_flange,
             base_inverse: spec.base.inverse(),
             spec,
         })
@@ -173,7 +190,7 @@ impl Robot {
     /// Flange pose in the world frame. Joint limits are not checked; non-finite joints give a NaN pose.
     pub fn fk_flange(&self, q: &Joints) -> Isometry3<f64> {
         match self.solver.forward(q) {
-            Some(tool0) => self.spec.base * tool0 * self.spec.flange.in_tool0(),
+            Some(tool0) => self.spec.base * tool0 * self.tool0_flange,
             None => nan_isometry(),
         }
     }
@@ -194,6 +211,9 @@ impl Robot {
     /// are [`Robot::fk_flange`] and [`Robot::fk`]. The wrist centre is `c4` behind the flange along axis 6
     /// (checked in the tests against the solver's FK).
     pub fn link_points(&self, q: &Joints) -> [Point3<f64>; 8] {
+        if self.spec.urdf.is_some() || self.spec.kinematics != KinematicModel::Opw {
+            return self.chain_points(q);
+        }
         let g = &self.spec.opw;
         let th: [f64; 6] = std::array::from_fn(|i| {
             q[i] * f64::from(self.spec.sign_corrections[i]) - self.spec.offsets[i]
@@ -227,6 +247,24 @@ impl Robot {
         ]
     }
 
+    /// [`Robot::link_points`] from the chain: the base origin, the origins of the frames after joints 2..6,
+    /// the flange and the TCP.
+    fn chain_points(&self, q: &Joints) -> [Point3<f64>; 8] {
+        let f = self.chain().frames(q);
+        let b = &self.spec.base;
+        let at = |iso: &Isometry3<f64>| Point3::from((b * iso).translation.vector);
+        [
+            Point3::from(b.translation.vector),
+            at(&f[1]),
+            at(&f[2]),
+            at(&f[3]),
+            at(&f[4]),
+            at(&f[5]),
+            Point3::from(self.fk_flange(q).translation.vector),
+            Point3::from(self.fk(q).translation.vector),
+        ]
+    }
+
     /// Every joint vector within the limits whose TCP is at `pose` (world frame), including the ±2π
     /// variants of joints whose range allows them; empty if the pose is unreachable. Sorted by branch,
     /// then by joint values. At a singular pose the family of solutions is represented by a few members.
@@ -236,7 +274,7 @@ impl Robot {
 
     /// As [`Robot::ik`] for a flange pose (world frame), ignoring the tool.
     pub fn ik_flange(&self, pose: &Isometry3<f64>) -> Vec<IkSolution> {
-        self.ik_tool0(&(self.base_inverse * pose * self.spec.flange.in_tool0().inverse()))
+        self.ik_tool0(&(self.base_inverse * pose * self.tool0_flange.inverse()))
     }
 
     fn ik_tool0(&self, tool0: &Isometry3<f64>) -> Vec<IkSolution> {
@@ -306,9 +344,20 @@ impl Robot {
 
     /// The configuration branch of `q` (see [`Branch`]).
     pub fn branch(&self, q: &Joints) -> Branch {
-        let s = &self.spec;
-        let theta = std::array::from_fn(|i| q[i] * f64::from(s.sign_corrections[i]) - s.offsets[i]);
-        Branch::of_model_angles(&theta, &self.arm)
+        self.solver.branch(&self.spec, &self.arm, q)
+    }
+
+    /// The robot as a serial chain, for link poses and as an FK that shares no code with the analytic
+    /// solver: `spec.base · chain.frames(q)[i]` is the world pose of the link after joint `i + 1`, and
+    /// `spec.base · chain.fk(q) · spec.flange.in_tool0()` is [`Robot::fk_flange`]. For a URDF robot the
+    /// frames are the URDF's link frames (its tip link is the chain's end), so link meshes attach directly;
+    /// otherwise the chain of the OPW or DH model ([`SerialChain::from_opw`], [`SerialChain::from_ur`]).
+    pub fn chain(&self) -> SerialChain {
+        match (&self.spec.urdf, self.spec.kinematics) {
+            (Some(u), _) => u.chain.clone(),
+            (None, KinematicModel::Opw) => SerialChain::from_opw(&self.spec),
+            (None, KinematicModel::Ur(ur)) => SerialChain::from_ur(&ur),
+        }
     }
 
     /// Euclidean joint distance, rad (Section 7.2).
@@ -355,7 +404,24 @@ fn isometry_is_finite(iso: &Isometry3<f64>) -> bool {
 }
 
 fn validate(s: &RobotSpec) -> Result<()> {
-    let o = &s.opw;
+    match s.kinematics {
+        KinematicModel::Opw => validate_opw(&s.opw)?,
+        KinematicModel::Ur(ur) => {
+            super::ur::validate(&ur)?;
+            if s.offsets != [0.0; 6] || s.sign_corrections != [1; 6] {
+                return Err(Error::invalid(
+                    "offsets",
+                    None,
+                    format!("{:?} / {:?}", s.offsets, s.sign_corrections),
+                    "a UR arm's joint values are its DH angles: offsets must be 0 and sign corrections 1",
+                ));
+            }
+        }
+    }
+    validate_joints(s)
+}
+
+fn validate_opw(o: &OpwParameters) -> Result<()> {
     for (field, v) in o.named() {
         if !v.is_finite() {
             return Err(Error::invalid(
@@ -382,6 +448,10 @@ fn validate(s: &RobotSpec) -> Result<()> {
             "a2 and c3 must not both be zero",
         ));
     }
+    Ok(())
+}
+
+fn validate_joints(s: &RobotSpec) -> Result<()> {
     for i in 0..6 {
         let off = s.offsets[i];
         if !(off.is_finite() && off.abs() <= TAU) {

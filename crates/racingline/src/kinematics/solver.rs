@@ -1,0 +1,71 @@
+//! The analytic solver behind a [`super::Robot`]: OPW ([`super::opw`]) or Universal Robots ([`super::ur`]),
+//! chosen by [`KinematicModel`]. Both work in the model's own base and `tool0` frames and return every
+//! solution with joints in (−π, π]; the robot's IK post-processing (exactness re-check, limits, ±2π turns,
+//! sorting) is shared.
+
+use nalgebra::Isometry3;
+
+use super::branch::{ArmShape, Branch};
+use super::opw::OpwSolver;
+use super::ur::UrParameters;
+use super::{Joints, RobotSpec};
+
+/// Which closed-form kinematics a robot has.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum KinematicModel {
+    /// Ortho-parallel basis and spherical wrist, geometry in [`RobotSpec::opw`].
+    Opw,
+    /// The Universal Robots layout (no spherical wrist); [`RobotSpec::opw`] is not used.
+    Ur(UrParameters),
+}
+
+#[derive(Debug, Clone)]
+pub(crate) enum Solver {
+    Opw(OpwSolver),
+    Ur(UrParameters),
+}
+
+impl Solver {
+    pub(crate) fn new(spec: &RobotSpec) -> Solver {
+        match spec.kinematics {
+            KinematicModel::Opw => Solver::Opw(OpwSolver::new(
+                &spec.opw,
+                &spec.offsets,
+                &spec.sign_corrections,
+            )),
+            KinematicModel::Ur(ur) => Solver::Ur(ur),
+        }
+    }
+
+    /// `tool0` of the model in its base frame; `None` for non-finite joints.
+    #[inline]
+    pub(crate) fn forward(&self, q: &Joints) -> Option<Isometry3<f64>> {
+        match self {
+            Solver::Opw(s) => s.forward(q),
+            Solver::Ur(s) => s.forward(q),
+        }
+    }
+
+    /// Every solution for a model `tool0` pose.
+    #[inline]
+    pub(crate) fn inverse(&self, tool0: &Isometry3<f64>) -> Vec<Joints> {
+        match self {
+            Solver::Opw(s) => s.inverse(tool0),
+            Solver::Ur(s) => s.inverse(tool0),
+        }
+    }
+
+    /// The branch of `q`: OPW's from the model angles, UR's from the DH angles.
+    #[inline]
+    pub(crate) fn branch(&self, spec: &RobotSpec, arm: &ArmShape, q: &Joints) -> Branch {
+        match self {
+            Solver::Opw(_) => {
+                let theta = std::array::from_fn(|i| {
+                    q[i] * f64::from(spec.sign_corrections[i]) - spec.offsets[i]
+                });
+                Branch::of_model_angles(&theta, arm)
+            }
+            Solver::Ur(s) => s.branch(q),
+        }
+    }
+}

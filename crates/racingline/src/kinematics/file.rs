@@ -19,8 +19,8 @@
 //! tool: {xyz: [0, 0, 0.2], abc: [0, 90, 0]}  # TCP in the flange frame
 //! ```
 //! A Universal Robots arm gives `ur: {d1, a2, a3, d4, d5, d6}` (its DH lengths, [`super::ur`]) instead of
-//! `opw`; its `offsets` and `sign_corrections` may be left out and must otherwise be 0 and 1 (the controller's
-//! joint values are the DH angles).
+//! `opw`; its `offsets` and `sign_corrections` may be left out (0 and 1: a UR controller's joint values are
+//! the DH angles).
 //!
 //! Rotations are `rpy: [rx, ry, rz]` (fixed axes X, then Y, then Z: R = Rz·Ry·Rx, as in URDF) or KUKA's
 //! `abc: [a, b, c]` (the same rotation written [rz, ry, rx]).

@@ -47,6 +47,7 @@
 
 mod branch;
 pub mod chain;
+pub mod detect;
 pub mod file;
 pub mod metrics;
 mod opw;
@@ -55,6 +56,8 @@ mod robot;
 mod solver;
 pub mod ur;
 pub mod urdf;
+mod urdf_limits;
+mod urdf_paths;
 
 pub use branch::{Branch, Elbow, Shoulder, Wrist};
 pub use chain::{ChainJoint, SerialChain};

@@ -406,17 +406,7 @@ fn isometry_is_finite(iso: &Isometry3<f64>) -> bool {
 fn validate(s: &RobotSpec) -> Result<()> {
     match s.kinematics {
         KinematicModel::Opw => validate_opw(&s.opw)?,
-        KinematicModel::Ur(ur) => {
-            super::ur::validate(&ur)?;
-            if s.offsets != [0.0; 6] || s.sign_corrections != [1; 6] {
-                return Err(Error::invalid(
-                    "offsets",
-                    None,
-                    format!("{:?} / {:?}", s.offsets, s.sign_corrections),
-                    "a UR arm's joint values are its DH angles: offsets must be 0 and sign corrections 1",
-                ));
-            }
-        }
+        KinematicModel::Ur(ur) => super::ur::validate(&ur)?,
     }
     validate_joints(s)
 }

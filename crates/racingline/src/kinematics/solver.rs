@@ -7,7 +7,7 @@ use nalgebra::Isometry3;
 
 use super::branch::{ArmShape, Branch};
 use super::opw::OpwSolver;
-use super::ur::UrParameters;
+use super::ur::{wrap, UrParameters};
 use super::{Joints, RobotSpec};
 
 /// Which closed-form kinematics a robot has.
@@ -22,7 +22,8 @@ pub enum KinematicModel {
 #[derive(Debug, Clone)]
 pub(crate) enum Solver {
     Opw(OpwSolver),
-    Ur(UrParameters),
+    /// UR geometry with the offsets and signs `θ = s · q − o` (zero and one for the presets).
+    Ur(UrParameters, Joints, [f64; 6]),
 }
 
 impl Solver {
@@ -33,7 +34,9 @@ impl Solver {
                 &spec.offsets,
                 &spec.sign_corrections,
             )),
-            KinematicModel::Ur(ur) => Solver::Ur(ur),
+            KinematicModel::Ur(ur) => {
+                Solver::Ur(ur, spec.offsets, spec.sign_corrections.map(f64::from))
+            }
         }
     }
 
@@ -42,7 +45,7 @@ impl Solver {
     pub(crate) fn forward(&self, q: &Joints) -> Option<Isometry3<f64>> {
         match self {
             Solver::Opw(s) => s.forward(q),
-            Solver::Ur(s) => s.forward(q),
+            Solver::Ur(s, o, sg) => s.forward(&std::array::from_fn(|i| sg[i] * q[i] - o[i])),
         }
     }
 
@@ -51,7 +54,15 @@ impl Solver {
     pub(crate) fn inverse(&self, tool0: &Isometry3<f64>) -> Vec<Joints> {
         match self {
             Solver::Opw(s) => s.inverse(tool0),
-            Solver::Ur(s) => s.inverse(tool0),
+            Solver::Ur(s, o, sg) => {
+                let mut out = s.inverse(tool0);
+                if *o != [0.0; 6] || *sg != [1.0; 6] {
+                    for q in &mut out {
+                        *q = std::array::from_fn(|i| wrap((q[i] + o[i]) * sg[i]));
+                    }
+                }
+                out
+            }
         }
     }
 
@@ -65,7 +76,7 @@ impl Solver {
                 });
                 Branch::of_model_angles(&theta, arm)
             }
-            Solver::Ur(s) => s.branch(q),
+            Solver::Ur(s, o, sg) => s.branch(&std::array::from_fn(|i| sg[i] * q[i] - o[i])),
         }
     }
 }

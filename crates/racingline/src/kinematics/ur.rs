@@ -184,7 +184,7 @@ impl UrParameters {
         }
     }
 
-    /// The configuration branch of `q` (module documentation).
+    /// The configuration branch of the DH angles `q` (module documentation).
     pub fn branch(&self, q: &Joints) -> Branch {
         let t23 = q[1] + q[2];
         let reach = self.a2 * q[1].cos() + self.a3 * t23.cos() + self.d5 * (t23 + q[3]).sin();
@@ -246,7 +246,7 @@ fn dh_matrix(theta: f64, d: f64, a: f64, alpha: f64) -> (Matrix3<f64>, Vector3<f
 
 /// `x` wrapped to (−π, π].
 #[inline]
-fn wrap(x: f64) -> f64 {
+pub(crate) fn wrap(x: f64) -> f64 {
     let y = x.rem_euclid(2.0 * PI);
     if y > PI {
         y - 2.0 * PI

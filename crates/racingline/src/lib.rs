@@ -20,8 +20,11 @@
 //! - [`strategy`]: the strategies `c1`, `c1-c2`, `c1+c2` of Table 7.4, composing `tspn` and `nested`.
 //! - [`budget`]: time limits, stop requests and the one [`budget::Termination`] vocabulary of every solver.
 //! - [`motion`]: motion laws, joint-space cubic splines, C-space trajectories and their jerk cost.
+//! - [`collision`]: the cell, the robot and its tool as solids; configuration and certified motion
+//!   checks (parry3d), the RRT-Connect planner of supporting motions.
 
 pub mod budget;
+pub mod collision;
 pub mod error;
 pub mod geometry;
 pub mod io;

@@ -5,7 +5,8 @@
 //! - [`mennell`]: the Close-Enough TSP instances of Mennell (2009), `.cetsp` (Table 7.3), and their
 //!   `best_known.csv`;
 //! - [`instance`]: racingline's own instance file, JSON or YAML, any [`Shape`] kind
-//!   (`docs/instance-format.md`).
+//!   (`docs/instance-format.md`);
+//! - [`stl`]: triangle meshes, binary or ASCII STL (collision solids, link meshes).
 //!
 //! [`read_instance`] picks the reader by the file extension. Every malformed input gives an
 //! [`Error::Parse`] naming the file, the 1-based line (0 when the problem concerns the whole file), the
@@ -15,6 +16,7 @@ pub mod gentilini;
 pub mod instance;
 pub mod mennell;
 mod probe;
+pub mod stl;
 mod text;
 
 pub use gentilini::{

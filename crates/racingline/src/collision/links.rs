@@ -1,0 +1,212 @@
+//! Link models of the preset robots: per link a few capsules (one box for the base) in the frames of
+//! [`SerialChain::from_opw`](crate::kinematics::chain::SerialChain::from_opw) — link 0 the base frame,
+//! link *i* the frame of joint *i* after its rotation — built from the robot's OPW lengths and a handful
+//! of widths per robot ([`Dims`]).
+//!
+//! Layout (every preset is an OPW arm; the frames put joint 2 at `(a1, b, c1)`, the lower arm along the
+//! local z of frame 2 up to joint 3 at `c2`, the forearm along the line `x = a2` of frame 3 up to the
+//! wrist centre at `z = c3`, the flange `c4` beyond the wrist centre along frame 6's z):
+//! - `base` (link 0): a box `base_size` on the floor, centred on the axis of joint 1;
+//! - `link1`: the carousel, a capsule from above the base up to joint 2;
+//! - `link2`: the lower arm, a capsule from joint 2 to joint 3, shifted sideways by `arm_side` along the
+//!   joint axes (KUKA arms carry the lower arm beside the kinematic plane);
+//! - `link3`: the elbow housing and forearm, a capsule along the forearm axis from `forearm_back` behind
+//!   the elbow to a gap before the wrist (so that it never touches the wrist housing, its non-neighbour);
+//! - `link4`: the wrist fork, a capsule on the forearm axis up to the wrist housing;
+//! - `link5`: the wrist housing, a ball at the wrist centre;
+//! - `link6`: the flange, a disc (cylinder) ending at the flange face.
+//!
+//! Where the widths come from is stated per preset in [`dims`].
+
+use nalgebra::{Isometry3, Point3, Translation3};
+
+use super::{Shape, Solid};
+use crate::error::Result;
+use crate::kinematics::{preset, OpwParameters};
+
+/// The solids of each link: `links[0]` the base (base frame), `links[i]` link *i* (frame of joint *i*).
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct LinkModel {
+    /// Seven lists of solids (names are the link's: `base`, `link1` … `link6`).
+    pub links: [Vec<Solid>; 7],
+}
+
+/// The widths of a link model (m), see the module docs.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Dims {
+    /// Base box edge lengths.
+    pub base_size: [f64; 3],
+    /// Carousel radius.
+    pub r1: f64,
+    /// Lower-arm radius and its sideways shift (along the joint-2 axis, frame 2's y).
+    pub r2: f64,
+    /// Sideways shift of the lower arm, m.
+    pub arm_side: f64,
+    /// Forearm radius.
+    pub r3: f64,
+    /// How far the forearm reaches behind the elbow (counterweight, motors), m.
+    pub forearm_back: f64,
+    /// Wrist-fork radius.
+    pub r4: f64,
+    /// Wrist-housing radius (ball at the wrist centre).
+    pub r5: f64,
+    /// Flange radius and thickness.
+    pub r6: f64,
+    /// Flange disc thickness, m.
+    pub flange_width: f64,
+}
+
+impl LinkModel {
+    /// No solids at all (a bare kinematic chain; tools and cells may still be checked).
+    pub fn empty() -> LinkModel {
+        LinkModel::default()
+    }
+
+    /// The link model of the preset `name` (any spelling [`preset`] accepts).
+    pub fn preset(name: &str) -> Result<LinkModel> {
+        let robot = preset(name)?;
+        let d = dims(robot.name()).expect("every preset has link dimensions");
+        Ok(LinkModel::opw_arm(&robot.spec().opw, &d))
+    }
+
+    /// The capsule model of an OPW arm with widths `d` (module docs).
+    pub fn opw_arm(g: &OpwParameters, d: &Dims) -> LinkModel {
+        let p = Point3::new;
+        let mut m = LinkModel::default();
+        let [bx, by, bz] = d.base_size;
+        m.links[0].push(Solid::new(
+            "base",
+            Shape::Box { size: [bx, by, bz] },
+            Isometry3::from_parts(Translation3::new(0.0, 0.0, bz / 2.0), Default::default()),
+        ));
+        let start = (bz + d.r1).min(g.c1);
+        m.links[1].push(Solid::capsule_between(
+            "link1",
+            p(0.0, 0.0, start),
+            p(g.a1, g.b, g.c1),
+            d.r1,
+        ));
+        let s = d.arm_side;
+        m.links[2].push(Solid::capsule_between(
+            "link2",
+            p(0.0, s, 0.0),
+            p(0.0, s, g.c2),
+            d.r2,
+        ));
+        // The forearm stops where its cap keeps 1 cm from the wrist housing (a non-neighbour).
+        let front = g.c3 - d.r5 - d.r3 - 0.01;
+        m.links[3].push(Solid::capsule_between(
+            "link3",
+            p(g.a2, 0.0, -d.forearm_back),
+            p(g.a2, 0.0, front),
+            d.r3,
+        ));
+        let fork = (front + d.r3 - d.r4).min(g.c3 - d.r5);
+        m.links[4].push(Solid::capsule_between(
+            "link4",
+            p(0.0, 0.0, fork),
+            p(0.0, 0.0, g.c3 - d.r5),
+            d.r4,
+        ));
+        m.links[5].push(Solid::new(
+            "link5",
+            Shape::Sphere { radius: d.r5 },
+            Isometry3::identity(),
+        ));
+        let w = d.flange_width.min(g.c4);
+        m.links[6].push(Solid::new(
+            "link6",
+            Shape::Cylinder {
+                radius: d.r6,
+                length: w,
+            },
+            Isometry3::from_parts(
+                Translation3::new(0.0, 0.0, g.c4 - w / 2.0),
+                Default::default(),
+            ),
+        ));
+        m
+    }
+}
+
+/// The widths of the preset named `robot` (its full name). Sources:
+/// - estimated: outline sizes read off the manufacturers' dimension drawings (KUKA data sheets of the
+///   KR 30 L16, KR 6 R700 sixx, KR 10 R1420, KR 150 R3100-2; ABB IRB 2400 product specification),
+///   rounded up to cover the housings; to be replaced by fits to the collision meshes where public.
+pub fn dims(robot: &str) -> Option<Dims> {
+    let d = |b: [f64; 3], r1, r2, side, r3, back, r4, r5, r6, w| Dims {
+        base_size: b,
+        r1,
+        r2,
+        arm_side: side,
+        r3,
+        forearm_back: back,
+        r4,
+        r5,
+        r6,
+        flange_width: w,
+    };
+    Some(match robot {
+        "KUKA KR 30 L16" => d(
+            [0.85, 0.85, 0.35],
+            0.30,
+            0.17,
+            0.20,
+            0.15,
+            0.45,
+            0.10,
+            0.11,
+            0.065,
+            0.03,
+        ),
+        "KUKA KR 6 R700 sixx" => d(
+            [0.32, 0.32, 0.16],
+            0.13,
+            0.07,
+            0.05,
+            0.065,
+            0.10,
+            0.05,
+            0.055,
+            0.035,
+            0.015,
+        ),
+        "KUKA KR 10 R1420" => d(
+            [0.45, 0.45, 0.2],
+            0.18,
+            0.10,
+            0.10,
+            0.09,
+            0.2,
+            0.065,
+            0.07,
+            0.045,
+            0.02,
+        ),
+        "KUKA KR 150 R3100-2" => d(
+            [1.1, 1.1, 0.4],
+            0.42,
+            0.23,
+            0.23,
+            0.22,
+            0.55,
+            0.15,
+            0.16,
+            0.12,
+            0.06,
+        ),
+        "ABB IRB 2400/10" => d(
+            [0.72, 0.72, 0.2],
+            0.25,
+            0.13,
+            0.18,
+            0.12,
+            0.3,
+            0.07,
+            0.08,
+            0.045,
+            0.02,
+        ),
+        _ => return None,
+    })
+}

@@ -58,6 +58,7 @@ mod engine;
 pub mod links;
 mod model;
 mod motion;
+pub mod planner;
 mod shape;
 
 pub use links::LinkModel;
@@ -114,3 +115,5 @@ impl CollisionSettings {
 
 #[cfg(test)]
 mod tests;
+#[cfg(test)]
+mod tests_planner;

@@ -9,6 +9,7 @@ RAPID 1e-4 deg (the 4 decimals written); URScript 1e-10 rad.
 from __future__ import annotations
 
 import copy
+import functools
 import math
 import os
 import re
@@ -28,7 +29,8 @@ DEG_TOL = 1e-4 + 1e-9
 READERS = {"krl": (export.read_krl, DEG_TOL), "rapid": (export.read_rapid, DEG_TOL),
            "urscript": (export.read_urscript, math.degrees(1e-10) + 1e-9)}
 WRITERS = {"csv": export.write_csv, "ros": export.write_ros, "krl": export.write_krl, "rapid": export.write_rapid,
-           "urscript": export.write_urscript}
+           # The synthetic plan is a KUKA's: URScript only as a simulation-only program.
+           "urscript": functools.partial(export.write_urscript, simulation=True)}
 #: Decimation period of each controller writer's default (s).
 PERIOD = {"krl": 0.012, "rapid": 0.024, "urscript": 0.008}
 
@@ -343,7 +345,9 @@ def test_rapid_structure(plan, tmp_path):
 
 
 def test_urscript_structure(plan, tmp_path):
-    path = export.write_urscript(plan, tmp_path)
+    with pytest.raises(ValueError, match="is not a Universal Robots arm"):
+        export.write_urscript(plan, tmp_path)
+    path = export.write_urscript(plan, tmp_path, simulation=True)
     lines = [ln.split("#", 1)[0].strip() for ln in path.read_text().splitlines()]
     lines = [ln for ln in lines if ln]
     assert lines[0] == "def racingline_program():" and lines[-2:] == ["end", "racingline_program()"]
@@ -351,9 +355,9 @@ def test_urscript_structure(plan, tmp_path):
     n_eff = sum(s["kind"] == "effective" for s in plan["segments"])
     assert sum(ln.startswith("stopj(") for ln in lines) == n_eff
     assert all("lookahead_time=0.1" in ln and "gain=300.0" in ln for ln in lines if ln.startswith("servoj("))
-    assert "a UR's joint ranges and kinematics differ" in re.sub(r"\s*\n\s*#\s*", " ", path.read_text())
+    assert "SIMULATION ONLY: the plan is for" in re.sub(r"\s*\n\s*#\s*", " ", path.read_text())
     with pytest.raises(ValueError, match="lookahead_time = 0.5"):
-        export.write_urscript(plan, tmp_path, lookahead_time=0.5)
+        export.write_urscript(plan, tmp_path, lookahead_time=0.5, simulation=True)
 
 
 def test_dwell_is_a_wait(plan, tmp_path):
@@ -475,7 +479,7 @@ def test_readers_name_the_file_and_line(plan, tmp_path):
     mod.write_text(mod.read_text().replace("ENDMODULE", ""))
     with pytest.raises(ValueError, match="MODULE without ENDMODULE"):
         export.read_rapid(mod)
-    script = export.write_urscript(plan, tmp_path)
+    script = export.write_urscript(plan, tmp_path, simulation=True)
     script.write_text(script.read_text().replace("\nracingline_program()\n", "\n"))
     with pytest.raises(ValueError, match="defined but never called"):
         export.read_urscript(script)

@@ -141,10 +141,11 @@ class Plan:
 
         return _path(write_rapid(self.data, path), path)
 
-    def to_urscript(self, path: Union[str, "os.PathLike[str]"]) -> Path:
+    def to_urscript(self, path: Union[str, "os.PathLike[str]"], simulation: bool = False) -> Path:
+        """URScript for a UR arm; a non-UR plan is refused unless ``simulation`` (docs/robots.md)."""
         from .export import write_urscript
 
-        return _path(write_urscript(self.data, path), path)
+        return _path(write_urscript(self.data, path, simulation=simulation), path)
 
     def to_report(self, path: Union[str, "os.PathLike[str]"]) -> Path:
         from .report import write_report
@@ -176,7 +177,8 @@ class Plan:
                 "ros": lambda: self.to_ros(stage / "joint_trajectory.yaml"),
                 "krl": lambda: self.to_krl(stage),
                 "rapid": lambda: self.to_rapid(stage / "program.mod"),
-                "urscript": lambda: self.to_urscript(stage / "program.script"),
+                # A job that lists urscript for a non-UR arm gets the program marked for simulation only.
+                "urscript": lambda: self.to_urscript(stage / "program.script", simulation=True),
                 "report": lambda: self.to_report(stage / "report.html"),
                 "png": lambda: self.to_figures(stage),
             }

@@ -78,6 +78,50 @@ class Robot:
         return cls(_core.Robot.from_file(os.fspath(path)))
 
     @classmethod
+    def from_urdf(cls, path: _Path, package_path: Sequence[_Path] = (), base_link: Optional[str] = None,
+                  tip_link: Optional[str] = None, joint_limits: Optional[_Path] = None) -> "Robot":
+        """Reads a URDF robot description (or a ``.xacro`` file, with the optional ``xacro`` package).
+
+        The kinematics (OPW or UR-type) are detected from the chain ``base_link`` .. ``tip_link`` and verified
+        by FK against the URDF's joint transforms; limits and speeds come from the URDF, accelerations from a
+        MoveIt ``joint_limits.yaml`` (else assumed, see :attr:`urdf`). The tip link is the flange.
+
+        Parameters
+        ----------
+        path : path-like
+            The ``.urdf`` or ``.xacro`` file.
+        package_path : sequence of path-like
+            Folders holding ROS packages, for ``package://PKG/...`` (``ROS_PACKAGE_PATH`` is searched after).
+        base_link, tip_link : str, optional
+            The chain's ends (default: the root link; ``tool0``, else ``flange``, else the one leaf).
+        joint_limits : path-like, optional
+            MoveIt ``joint_limits.yaml``.
+
+        Raises
+        ------
+        InvalidInputError
+            One line naming the file, the element and what is wrong (``kr.urdf:157: joint joint_a3 =
+            prismatic: a joint of the arm must be revolute (or fixed)``).
+        """
+        from .urdf import load_urdf
+        return cls(load_urdf(path, package_path, base_link, tip_link, joint_limits))
+
+    @property
+    def urdf(self) -> Optional[dict]:
+        """The URDF model (path, links, joint names, meshes, detection, assumed accelerations) or None."""
+        return self._core.urdf
+
+    @property
+    def kinematics(self) -> str:
+        """``"opw"`` or ``"ur"``."""
+        return self._core.kinematics
+
+    @property
+    def ur(self) -> Optional[dict]:
+        """The DH lengths ``d1, a2, a3, d4, d5, d6`` (m) of a UR-type arm, None for an OPW arm."""
+        return self._core.ur
+
+    @classmethod
     def from_yaml(cls, text: str, source: str = "<string>", name: str = "robot") -> "Robot":
         """Parses robot YAML ``text``; ``source`` names it in error messages, ``name`` is the default name."""
         return cls(_core.Robot.from_yaml(text, source, name))

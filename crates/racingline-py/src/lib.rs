@@ -12,6 +12,7 @@ mod sequence;
 mod smooth;
 mod tpp;
 mod tspn;
+mod urdf;
 
 /// The compiled core of the `racingline` Python package.
 #[pymodule]

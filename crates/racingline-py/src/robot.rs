@@ -186,6 +186,55 @@ impl PyRobot {
         })
     }
 
+    /// Reads a URDF robot description; `package_path` lists the folders `package://` names resolve in.
+    #[staticmethod]
+    #[pyo3(signature = (path, package_path = Vec::new(), base_link = None, tip_link = None, joint_limits = None))]
+    fn from_urdf(
+        path: std::path::PathBuf,
+        package_path: Vec<std::path::PathBuf>,
+        base_link: Option<String>,
+        tip_link: Option<String>,
+        joint_limits: Option<std::path::PathBuf>,
+    ) -> PyResult<Self> {
+        let options = kinematics::urdf::UrdfOptions {
+            package_path,
+            base_link,
+            tip_link,
+            joint_limits,
+        };
+        guard(|| {
+            Ok(PyRobot {
+                inner: Robot::from_urdf(&path, &options).map_err(CoreError::from)?,
+            })
+        })
+    }
+
+    /// The URDF model as a dict (None for a robot not read from URDF).
+    #[getter]
+    fn urdf<'py>(&self, py: Python<'py>) -> PyResult<Option<Bound<'py, PyDict>>> {
+        self.inner
+            .spec()
+            .urdf
+            .as_ref()
+            .map(|u| crate::urdf::urdf_dict(py, u))
+            .transpose()
+    }
+
+    /// "opw" or "ur".
+    #[getter]
+    fn kinematics(&self) -> &'static str {
+        match self.inner.spec().kinematics {
+            kinematics::KinematicModel::Opw => "opw",
+            kinematics::KinematicModel::Ur(_) => "ur",
+        }
+    }
+
+    /// The UR DH lengths (None for an OPW arm).
+    #[getter]
+    fn ur<'py>(&self, py: Python<'py>) -> PyResult<Option<Bound<'py, PyDict>>> {
+        Ok(crate::urdf::kinematics(py, &self.inner.spec().kinematics)?.1)
+    }
+
     /// Parses robot YAML text; `source` names it in error messages.
     #[staticmethod]
     #[pyo3(signature = (text, source = "<string>", name = "robot"))]

@@ -298,3 +298,31 @@ fn bad_files_give_one_line_naming_file_element_and_problem() {
         "{e}"
     );
 }
+
+#[test]
+fn kr150_collision_meshes_load_into_a_link_model() {
+    let robot = load("kr150r3100_2.urdf");
+    let model = robot
+        .spec()
+        .urdf
+        .as_ref()
+        .unwrap()
+        .link_model()
+        .unwrap_or_else(|e| panic!("{e}"));
+    for (frame, solids) in model.links.iter().enumerate() {
+        assert_eq!(solids.len(), 1, "frame {frame}");
+        let racingline::collision::Shape::Mesh {
+            vertices,
+            triangles,
+        } = &solids[0].shape
+        else {
+            panic!("frame {frame}: not a mesh")
+        };
+        assert!(vertices.len() > 8 && triangles.len() > 12, "frame {frame}");
+        // The link meshes sit around their frames: within 2 m of the link origin (metres, not mm).
+        assert!(
+            vertices.iter().all(|v| v.coords.norm() < 2.5),
+            "frame {frame}: mesh not in metres?"
+        );
+    }
+}

@@ -3,8 +3,12 @@ the reader.
 
 Supporting motions are ``movej(q, t=<PTP duration>, r=0)``; effective motions are ``servoj`` streams of the
 plan's samples (decimated to ``period``), each ``servoj(q, t=<time since the previous point>, ...)``, closed by
-``stopj``. Joint values in rad. The plan is for the job's robot, a KUKA by default: a UR's joint ranges and
-kinematics differ, so the program only makes sense for a plan made for a UR model (docs/exports.md).
+``stopj``. Joint values in rad.
+
+URScript is for Universal Robots arms: a plan made for a UR model (a preset ``ur3e`` .. ``ur16e``, a robot file
+with ``ur:``, or a URDF detected as UR-type) is written as is. For any other arm the joint values would move a
+UR to other poses, so the writer refuses in one line unless ``simulation=True`` asks for a program marked
+"SIMULATION ONLY" in its header (for URSim or offline viewers; docs/robots.md).
 """
 
 from __future__ import annotations
@@ -34,7 +38,7 @@ def _vec(q: np.ndarray) -> str:
 
 
 def write_urscript(plan: Mapping[str, Any], path: PathLike, period: float = 0.008, lookahead_time: float = 0.1,
-                   gain: float = 300.0, approach_speed: float = 0.5) -> Path:
+                   gain: float = 300.0, approach_speed: float = 0.5, simulation: bool = False) -> Path:
     """Writes the URScript program ``program.script``.
 
     Parameters
@@ -48,14 +52,21 @@ def write_urscript(plan: Mapping[str, Any], path: PathLike, period: float = 0.00
         ``servoj`` parameters (URScript's ranges: 0.03..0.2 s and 100..2000).
     approach_speed : float
         rad/s and rad/s² of the first ``movej`` to home (untimed: where the robot stands is unknown).
+    simulation : bool
+        Write the program of a non-UR plan anyway, marked for simulation only.
 
     Raises
     ------
     ValueError
-        For a malformed plan, a configuration outside the joint limits, or servo parameters outside URScript's
+        For a plan whose robot is not a UR arm (unless ``simulation``), a malformed plan, a configuration outside the joint limits, or servo parameters outside URScript's
         ranges (nothing is written).
     """
     view = PlanView.checked(plan)
+    ur = is_ur_plan(plan)
+    if not ur and not simulation:
+        raise ValueError(f"write_urscript: the plan's robot {ascii_text(view.robot_name)} is not a Universal Robots "
+                         "arm: plan for a UR model (ur3e, ur5e, ur10e, ur16e or a UR URDF), or pass "
+                         "simulation=True for a program marked for simulation only")
     if not (0.03 <= lookahead_time <= 0.2 and 100 <= gain <= 2000):
         raise ValueError(f"write_urscript: lookahead_time = {lookahead_time}, gain = {gain}: URScript accepts "
                          "0.03..0.2 s and 100..2000")
@@ -77,15 +88,28 @@ def write_urscript(plan: Mapping[str, Any], path: PathLike, period: float = 0.00
             times = time_strings(m.durations)
             body += [f"  servoj({_vec(view.q[i])}, t={d}, {servo})" for i, d in zip(m.targets, times)]
             body.append(f"  stopj({stop_acc})")
+    robot_line = (f"The plan is for the UR arm {ascii_text(view.robot_name)}." if ur else
+                  f"SIMULATION ONLY: the plan is for {ascii_text(view.robot_name)}, not a UR arm; a UR controller "
+                  "would move to other poses.")
     header = [f"  # {line}" for line in header_lines(view, "Universal Robots URScript", [
-        f"The plan is for the job's robot, {ascii_text(view.robot_name)} (a KUKA by default): a UR's joint "
-        "ranges and kinematics differ, so run this only if the plan was made for this UR model.",
+        robot_line,
         "Supporting motions: movej with t = the PTP duration; effective motions: servoj streams, t = time "
         "between points, then stopj. Joint values in rad."])]
     text = "\n".join([f"def {FUNCTION}():", *header, *body, "end", f"{FUNCTION}()", ""])
     out = target_path(path, URSCRIPT_NAME)
     write_files({out: text}, encoding="ascii")
     return out
+
+
+def is_ur_plan(plan: Mapping[str, Any]) -> bool:
+    """Whether the plan's robot model (``robot.yaml``) is a Universal Robots arm (its file has ``ur:``)."""
+    import yaml
+
+    try:
+        model = yaml.safe_load(str(plan["robot"]["yaml"]))
+    except (KeyError, TypeError, yaml.YAMLError):
+        return False
+    return isinstance(model, dict) and isinstance(model.get("ur"), dict)
 
 
 _CALL = re.compile(r"^(movej|servoj|sleep|stopj)\((.*)\)$")

@@ -143,6 +143,10 @@ def _robot(doc: Mapping[str, Any], base_dir: Path,
         base = pose(b.get("xyz", (0.0, 0.0, 0.0)), b.get("rpy_deg", (0.0, 0.0, 0.0)))
     if "preset" in spec:
         return Robot.preset(spec["preset"]), spec["preset"], base, False
+    if "urdf" in spec:
+        from .urdf_robot import urdf_robot
+        robot, urdf_model = urdf_robot(spec, base_dir, rep)
+        return robot, urdf_model, base, True
     name = spec["file"]
     p = resolve_file(("robot", "file"), name, base_dir, rep)
     try:

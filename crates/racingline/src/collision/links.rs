@@ -65,7 +65,16 @@ impl LinkModel {
     /// The link model of the preset `name` (any spelling [`preset`] accepts).
     pub fn preset(name: &str) -> Result<LinkModel> {
         let robot = preset(name)?;
-        let d = dims(robot.name()).expect("every preset has link dimensions");
+        // The UR presets (not OPW arms) have no capsule model here: their collision geometry comes from a
+        // URDF description with meshes (`UrdfModel::link_model`).
+        let d = dims(robot.name()).ok_or_else(|| {
+            crate::Error::invalid(
+                "robot",
+                None,
+                name,
+                "no link model for this preset; give the robot as a URDF with collision meshes",
+            )
+        })?;
         Ok(LinkModel::opw_arm(&robot.spec().opw, &d))
     }
 

@@ -284,6 +284,13 @@ fn floor_self_collision_and_unknown_names() {
 fn every_preset_is_free_at_home_with_a_tool() {
     for name in PRESET_NAMES {
         let robot = preset(name).unwrap();
+        if robot.spec().kinematics != crate::kinematics::KinematicModel::Opw {
+            assert!(
+                LinkModel::preset(name).is_err(),
+                "{name}: UR presets have no capsule model"
+            );
+            continue;
+        }
         let m = CollisionModel::new(
             SerialChain::from_opw(robot.spec()),
             Isometry3::identity(),

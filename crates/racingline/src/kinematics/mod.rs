@@ -57,6 +57,7 @@ mod solver;
 pub mod ur;
 pub mod urdf;
 mod urdf_limits;
+mod urdf_meshes;
 mod urdf_paths;
 
 pub use branch::{Branch, Elbow, Shoulder, Wrist};

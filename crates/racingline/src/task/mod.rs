@@ -42,6 +42,7 @@
 pub mod entry;
 pub mod model;
 pub mod scenario;
+mod scenario_urdf;
 pub mod track;
 pub mod window;
 

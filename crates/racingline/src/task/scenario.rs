@@ -361,13 +361,14 @@ impl Scenario {
     }
 }
 
-/// The scenario's robot: a preset by name, or an inline robot model (the mapping of a robot file) whose
-/// base and tool must be the identity (tasks are in the robot base frame; the tool is `tool_length`).
+/// The scenario's robot: a preset by name, a URDF description (`{urdf: FILE, ...}`, [`super::scenario_urdf`]),
+/// or an inline robot model (the mapping of a robot file) whose base and tool must be the identity (tasks are in the robot base frame; the tool is `tool_length`).
 pub fn scenario_robot(v: &Value, path: &str) -> Result<Robot> {
     match v {
         Value::String(name) => {
             preset(name).map_err(|e| Error::parse(path, 0, "robot", name, reason(&e)))
         }
+        Value::Mapping(m) if m.contains_key("urdf") => super::scenario_urdf::urdf_robot(m, path),
         Value::Mapping(_) => {
             let text = serde_norway::to_string(v)
                 .map_err(|e| Error::parse(path, 0, "robot", "", e.to_string()))?;

@@ -1,0 +1,86 @@
+//! The collision geometry of a URDF robot as the collision model's [`LinkModel`]: per chain frame (0 the
+//! base, `i` the frame after joint `i`, the frames of [`super::Robot::chain`]) the solids of every link
+//! moving with it — STL meshes read by [`crate::io::stl::read_stl`] (closed and oriented, scaled per axis
+//! as the URDF says), boxes, cylinders, spheres and capsules as they are — posed by the link's offset in
+//! its chain frame and the `<collision><origin>`. Mesh formats other than STL are refused naming the file.
+
+use nalgebra::Point3;
+
+use super::urdf::{Geometry, UrdfModel};
+use crate::collision::{LinkModel, Shape, Solid};
+use crate::io::stl::read_stl;
+use crate::{Error, Result};
+
+impl UrdfModel {
+    /// Loads every collision mesh and returns the link solids per chain frame.
+    pub fn link_model(&self) -> Result<LinkModel> {
+        let mut model = LinkModel::default();
+        for link in &self.links {
+            for (k, c) in link.collision.iter().enumerate() {
+                let shape = match &c.geometry {
+                    Geometry::Mesh { path, scale } => mesh(path, scale)?,
+                    Geometry::Box(s) => Shape::Box {
+                        size: [s.x, s.y, s.z],
+                    },
+                    Geometry::Cylinder { radius, length } => Shape::Cylinder {
+                        radius: *radius,
+                        length: *length,
+                    },
+                    Geometry::Capsule { radius, length } => Shape::Capsule {
+                        radius: *radius,
+                        length: *length,
+                    },
+                    Geometry::Sphere(radius) => Shape::Sphere { radius: *radius },
+                    Geometry::MissingMesh { uri } => {
+                        return Err(Error::parse(
+                            self.path.display().to_string(),
+                            0,
+                            format!("link {}", link.name),
+                            uri,
+                            "collision mesh not found",
+                        ))
+                    }
+                };
+                let name = if k == 0 {
+                    link.name.clone()
+                } else {
+                    format!("{}#{k}", link.name)
+                };
+                model.links[link.frame].push(Solid::new(name, shape, link.offset * c.origin));
+            }
+        }
+        Ok(model)
+    }
+}
+
+fn mesh(path: &std::path::Path, scale: &nalgebra::Vector3<f64>) -> Result<Shape> {
+    let is_stl = path
+        .extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("stl"));
+    if !is_stl {
+        return Err(Error::parse(
+            path.display().to_string(),
+            0,
+            "mesh",
+            path.extension()
+                .map(|e| e.to_string_lossy().into_owned())
+                .unwrap_or_default(),
+            "only STL collision meshes are read; convert it to STL",
+        ));
+    }
+    let uniform = scale.x == scale.y && scale.y == scale.z;
+    let shape = read_stl(path, if uniform { scale.x } else { 1.0 })?;
+    match shape {
+        Shape::Mesh {
+            vertices,
+            triangles,
+        } if !uniform => Ok(Shape::Mesh {
+            vertices: vertices
+                .iter()
+                .map(|v| Point3::new(v.x * scale.x, v.y * scale.y, v.z * scale.z))
+                .collect(),
+            triangles,
+        }),
+        other => Ok(other),
+    }
+}

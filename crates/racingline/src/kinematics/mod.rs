@@ -47,11 +47,18 @@
 
 mod branch;
 pub mod chain;
+pub mod detect;
 pub mod file;
 pub mod metrics;
 mod opw;
 pub mod presets;
 mod robot;
+mod solver;
+pub mod ur;
+pub mod urdf;
+mod urdf_limits;
+mod urdf_meshes;
+mod urdf_paths;
 
 pub use branch::{Branch, Elbow, Shoulder, Wrist};
 pub use chain::{ChainJoint, SerialChain};
@@ -62,6 +69,8 @@ pub use robot::{
     rotation_angle, FlangeFrame, IkSolution, OpwParameters, Robot, RobotSpec,
     IK_POSITION_TOLERANCE, IK_ROTATION_TOLERANCE, LIMIT_TOLERANCE,
 };
+pub use solver::KinematicModel;
+pub use ur::UrParameters;
 
 /// Six joint values (rad, or rad/s, rad/s² for bounds), axis 1 first.
 pub type Joints = [f64; 6];

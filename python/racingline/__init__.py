@@ -31,6 +31,7 @@ from .tspn import (
 )
 
 from .plan import Plan, plan
+from .verify import VerifyResult, verify
 from .sequence import SCENARIO_NAMES, STRATEGY_NAMES, Scenario, SequenceResult, Task, sequence, verify_sequence
 
 _logging.getLogger("racingline").addHandler(_logging.NullHandler())
@@ -63,6 +64,8 @@ __all__ = [
     "SmoothResult",
     "solve",
     "verify_tour",
+    "verify",
+    "VerifyResult",
     "SCENARIO_NAMES",
     "STRATEGY_NAMES",
     "Scenario",

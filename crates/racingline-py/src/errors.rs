@@ -35,7 +35,10 @@ impl From<racingline::Error> for CoreError {
 impl From<CoreError> for PyErr {
     fn from(e: CoreError) -> PyErr {
         match e.0 {
-            racingline::Error::Infeasible(_) => InfeasibleError::new_err(e.0.to_string()),
+            racingline::Error::Infeasible(_) | racingline::Error::BetweenVias { .. } => {
+                InfeasibleError::new_err(e.0.to_string())
+            }
+            racingline::Error::Unverified(_) => RacinglineError::new_err(e.0.to_string()),
             other => InvalidInputError::new_err(other.to_string()),
         }
     }

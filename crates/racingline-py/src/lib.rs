@@ -12,6 +12,7 @@ mod sequence;
 mod smooth;
 mod tpp;
 mod tspn;
+mod verify;
 
 /// The compiled core of the `racingline` Python package.
 #[pymodule]
@@ -25,5 +26,6 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     sequence::register(m)?;
     smooth::register(m)?;
     plan::register(m)?;
+    verify::register(m)?;
     Ok(())
 }

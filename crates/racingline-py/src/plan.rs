@@ -8,99 +8,9 @@ use crate::errors::CoreError;
 use crate::interrupt::run_interruptible;
 use crate::robot::PyRobot;
 use pyo3::prelude::*;
-use racingline::kinematics::AngleUnit;
-use racingline::plan::{
-    plan as run_plan, tool_robot, Plan, PlanProgress, PlanSettings, PlanStatus,
-};
-use racingline::strategy::metric_name;
-use racingline::task::{Cell, Scenario, TaskKind};
-use serde_json::{json, Value};
-
-/// Samples of a task's nominal path (world, m) as processed from its entry; closed paths repeat the
-/// first point.
-fn nominal_path(s: &Scenario, t: &racingline::plan::PlanTask) -> Vec<[f64; 3]> {
-    let task = &s.tasks[t.task];
-    let n = match task.kind {
-        TaskKind::Contour(_) => 128,
-        TaskKind::Segment { .. } => 1,
-        TaskKind::Point { .. } => 0,
-    };
-    (0..=n)
-        .map(|j| {
-            let f = if n == 0 { 0.0 } else { j as f64 / n as f64 };
-            let (p, _) = task.along(t.entry.k, t.entry.dir, f);
-            [p.x, p.y, p.z]
-        })
-        .collect()
-}
-
-fn plan_json(s: &Scenario, p: &Plan) -> PyResult<Value> {
-    let robot = s.cell.robot();
-    let spec = robot.spec();
-    let tip = tool_robot(s).map_err(CoreError::from)?;
-    let tasks: Vec<Value> = p
-        .tasks
-        .iter()
-        .map(|t| {
-            let task = &s.tasks[t.task];
-            let pt = t.entry.point(task);
-            let eff = t.effective.as_ref().map(|e| {
-                json!({"law": e.law, "motion": e.motion.name(), "duration": e.duration,
-                       "initial_max_jerk": e.initial_max_jerk, "final_max_jerk": e.final_max_jerk,
-                       "iterations": e.iterations, "status": e.status,
-                       "max_deviation_m": e.max_deviation.0, "max_deviation_rad": e.max_deviation.1})
-            });
-            json!({
-                "task": t.task, "name": task.name, "kind": task.kind_name(), "direction": t.entry.dir.name(),
-                "k": t.entry.k, "entry_point": [pt.x, pt.y, pt.z],
-                "angles_deg": t.entry.angles.map(f64::to_degrees),
-                "q_entry": t.entry.q, "q_exit": racingline::plan::exit_of(t),
-                "nominal_path": nominal_path(s, t), "tolerance": task.tolerance.radius(), "effective": eff,
-            })
-        })
-        .collect();
-    let dt = p.trajectory.dt;
-    let segments: Vec<Value> = p
-        .segments
-        .iter()
-        .map(|g| {
-            json!({"kind": g.kind.name(), "motion": g.motion, "task": g.task, "from": g.from, "to": g.to,
-                   "start": g.start, "end": g.end, "t_start": g.start as f64 * dt, "t_end": g.end as f64 * dt})
-        })
-        .collect();
-    let tr = &p.trajectory;
-    let t: Vec<f64> = (0..tr.len()).map(|i| i as f64 * dt).collect();
-    let c = &p.cost;
-    let improvement = |plan: f64, base: f64| if base > 0.0 { 1.0 - plan / base } else { 0.0 };
-    Ok(json!({
-        "format": "racingline-plan",
-        "version": 1,
-        "racingline_version": racingline::VERSION,
-        "status": p.status.name(),
-        "notes": p.notes,
-        "seconds": p.seconds,
-        "robot": {
-            "name": s.robot_name, "joint_names": ["a1", "a2", "a3", "a4", "a5", "a6"],
-            "lower": spec.min, "upper": spec.max, "max_velocity": spec.max_velocity,
-            "max_acceleration": spec.max_acceleration, "tool_length": s.cell.tool_length, "home": p.home,
-            "yaml": tip.to_yaml(AngleUnit::Deg),
-        },
-        "strategy": p.strategy.name(),
-        "metric": metric_name(&c.metric),
-        "tasks": tasks,
-        "segments": segments,
-        "trajectory": {"dt": dt, "t": t, "q": tr.q, "qd": tr.qd, "qdd": tr.qdd, "jerk": tr.qddd, "segment": p.segment_of},
-        "cost": {
-            "metric": metric_name(&c.metric),
-            "tour": {"plan": c.plan.tour, "c1": c.c1.tour, "improvement": improvement(c.plan.tour, c.c1.tour)},
-            "supporting": {"plan": c.plan.cycle, "c1": c.c1.cycle, "improvement": improvement(c.plan.cycle, c.c1.cycle)},
-            "supporting_time": {"plan": c.plan.cycle_time, "c1": c.c1.cycle_time},
-            "effective_time": c.effective_time,
-            "cycle_time": c.cycle_time,
-            "max_jerk": {"plan": c.max_jerk, "nominal": c.nominal_max_jerk},
-        },
-    }))
-}
+use racingline::io::plan_file::PlanFile;
+use racingline::plan::{plan as run_plan, PlanProgress, PlanSettings, PlanStatus};
+use racingline::task::{Cell, Scenario};
 
 /// Runs the whole job; see `racingline.plan`. `scenario` is scenario YAML text (`text=True`) or a name
 /// or path; `robot` replaces the scenario's preset (its tool is replaced by the scenario's tool length).
@@ -146,8 +56,9 @@ fn plan(
             p.notes
                 .push("interrupted (Ctrl-C) after the last stage had finished".into());
         }
-        let v = plan_json(&sc, &p)?;
-        Ok(v.to_string())
+        Ok(PlanFile::from_plan(&sc, &p)
+            .and_then(|f| f.to_json())
+            .map_err(CoreError::from)?)
     })
 }
 

@@ -45,6 +45,18 @@ pub enum Error {
     /// The problem has no feasible solution (for example, an unreachable pose).
     #[error("infeasible: {0}")]
     Infeasible(String),
+    /// The nominal path of a task through `vias` via points leaves its relaxation between them (more via
+    /// points help; the planner doubles them).
+    #[error("infeasible: task {task}: the nominal path through {vias} via points leaves the relaxation between them; use more via points")]
+    BetweenVias {
+        /// The task's name.
+        task: String,
+        /// Via points (intervals + 1).
+        vias: usize,
+    },
+    /// A plan the planner assembled fails the independent verifier ([`crate::verify`]): a planner bug.
+    #[error("the plan fails its independent check: {0}")]
+    Unverified(Box<crate::verify::Violation>),
 }
 
 fn fmt_index(index: Option<usize>) -> impl fmt::Display {

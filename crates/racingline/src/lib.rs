@@ -34,6 +34,7 @@ pub mod strategy;
 pub mod task;
 pub mod tpp;
 pub mod tspn;
+pub mod verify;
 
 pub use error::{Error, Result};
 

@@ -1,51 +1,18 @@
 //! The whole job (issue 6): the plan of a built-in scenario passes its independent check, is never worse
 //! than its c1 baseline, and its pieces fit together.
 
+#[path = "common/cover.rs"]
+mod cover;
+
+use cover::{cover, motion, quick};
 use racingline::kinematics::Metric;
-use racingline::plan::{
-    plan, tool_robot, verify_plan, LawSpec, PlanSettings, SegmentKind, TaskMotion,
-};
+use racingline::plan::{plan, tool_robot, LawSpec, SegmentKind, TaskMotion};
 use racingline::strategy::Strategy;
-use racingline::task::Scenario;
+use racingline::verify::{check_plan, ViolationKind};
 
-/// The plastic cover with 10 mm corner radii on the 140 x 80 rectangle: at a sharp corner the knife must
-/// turn about the normal on the spot, which the nominal path from a Component2 entry (offset from the
-/// corner, tilted) cannot do within A6's acceleration bound at any via density.
-fn cover() -> Scenario {
-    let text = include_str!("../data/scenarios/plastic-cover.yaml");
-    let text = text.replace(
-        "width: 0.14, height: 0.08, corner_radius: 0.0}",
-        "width: 0.14, height: 0.08, corner_radius: 0.01}",
-    );
-    assert!(text.contains("corner_radius: 0.01}"));
-    Scenario::from_yaml(&text, "plastic-cover-rounded.yaml").unwrap()
-}
-
-fn quick(strategy: Strategy, metric: Metric) -> PlanSettings {
-    let mut s = PlanSettings::new(strategy, metric);
-    s.smooth.iterations = 2;
-    s.smooth.vias = 44;
-    s.smooth.frequency = 50.0;
-    s.sequence.nested.iterations = Some(5);
-    s.tasks = cover().tasks.iter().map(|t| motion(&t.name)).collect();
-    s
-}
-
-/// 0.05 m/s on the holes, 0.1 m/s on the border, 0.02 m/s on the slot and the sharp-cornered rectangle (the knife turns 90° about the normal at each
-/// corner: faster, the nominal path exceeds A6's acceleration bound).
-fn motion(name: &str) -> TaskMotion {
-    TaskMotion {
-        speed: Some(
-            if name.starts_with("rectangle") || name.starts_with("slot") {
-                0.02
-            } else if name == "border" {
-                0.1
-            } else {
-                0.05
-            },
-        ),
-        ..Default::default()
-    }
+/// The verifier's verdict, the violation's message on failure.
+fn verify_plan(sc: &racingline::task::Scenario, p: &racingline::plan::Plan) -> Result<(), String> {
+    check_plan(sc, p).map(|_| ()).map_err(|v| v.to_string())
 }
 
 #[test]
@@ -123,13 +90,18 @@ fn a_broken_plan_fails_the_check() {
     let mut bad = p.clone();
     let k = bad.trajectory.len() / 2;
     bad.trajectory.q[k][0] += 0.05;
+    let v = check_plan(&sc, &bad).unwrap_err();
     assert!(
-        verify_plan(&sc, &bad).unwrap_err().contains("jumps"),
-        "a jump is found"
+        matches!(
+            v.kind,
+            ViolationKind::Velocity | ViolationKind::Acceleration | ViolationKind::Position
+        ),
+        "a jump is found: {v}"
     );
     let mut bad = p.clone();
     bad.tasks.pop();
-    assert!(verify_plan(&sc, &bad).unwrap_err().contains("not visited"));
+    let e = verify_plan(&sc, &bad).unwrap_err();
+    assert!(e.contains("not visited"), "{e}");
     // The entries' tool tips lie on their contours (tool robot FK), checked directly here too.
     let r = tool_robot(&sc).unwrap();
     for t in &p.tasks {

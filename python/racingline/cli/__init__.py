@@ -22,7 +22,7 @@ __all__ = ["main", "build_parser"]
 log = logging.getLogger("racingline")
 
 #: Sub-command modules, each with ``add_parser(subparsers)``; optional ones are skipped when absent.
-COMMANDS = ("tspn", "demo", "plan", "batch", "smooth")
+COMMANDS = ("tspn", "demo", "plan", "verify", "batch", "smooth")
 OPTIONAL_COMMANDS = ("robot", "sequence")
 
 

@@ -14,6 +14,7 @@
 pub mod gentilini;
 pub mod instance;
 pub mod mennell;
+pub mod plan_file;
 mod probe;
 mod text;
 

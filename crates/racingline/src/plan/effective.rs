@@ -58,8 +58,6 @@ pub struct Effective {
     pub max_deviation: (f64, f64),
 }
 
-/// The Smoothed RBA's message when its start path leaves the relaxation between via points.
-const BETWEEN_VIAS: &str = "leaves the relaxation between them";
 /// The most via intervals a task gets when its start path needs more than the settings give.
 pub const MAX_VIAS: usize = 400;
 
@@ -125,9 +123,7 @@ pub fn effective_motion(
             let mut progress = progress;
             let r = loop {
                 match smooth_entry(cell, task, ep, &law, &settings, stop, &mut progress) {
-                    Err(Error::Infeasible(m))
-                        if m.contains(BETWEEN_VIAS) && 2 * settings.vias <= MAX_VIAS =>
-                    {
+                    Err(Error::BetweenVias { .. }) if 2 * settings.vias <= MAX_VIAS => {
                         settings.vias *= 2;
                     }
                     other => break other.map_err(|e| named(task, e))?,

@@ -11,19 +11,17 @@
 //!    ([`crate::motion::ptp_trajectory`]), from home to the first task and from the last back home.
 //!
 //! The trajectory is sampled uniformly at the job's frequency; its layout is docs/plan-format.md. Every
-//! plan is checked by [`verify_plan`] before it is returned. A stop request (Ctrl-C) ends the current
+//! plan is checked by the independent verifier ([`crate::verify::check_plan`]) before it is returned. A stop request (Ctrl-C) ends the current
 //! stage at its next iteration boundary; the remaining tasks keep their nominal paths and the plan's
 //! status says `interrupted`.
 
 pub mod cycle;
 pub mod effective;
 pub mod settings;
-mod verify;
 
 pub use cycle::{best_cycle, cycle_cost, open_at_home, supporting_motions, CycleCost};
 pub use effective::{effective_motion, nominal_trajectory, smoothable, Effective, EffectiveMotion};
 pub use settings::{LawSpec, PlanSettings, TaskMotion, DEFAULT_SPEED};
-pub use verify::verify_plan;
 
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Instant;
@@ -600,8 +598,7 @@ pub fn plan(
             nominal_max_jerk,
         },
     };
-    verify_plan(scenario, &out)
-        .map_err(|e| Error::Infeasible(format!("the assembled plan fails its check: {e}")))?;
+    crate::verify::check_plan(scenario, &out).map_err(|v| Error::Unverified(Box::new(v)))?;
     Ok(out)
 }
 

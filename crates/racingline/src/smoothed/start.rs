@@ -215,11 +215,10 @@ pub(super) fn start_path(
         (None, Some(v)) => {
             Err(Error::Infeasible(format!("task {}: the nominal path leaves the joint limits ({v})", task.name)))
         }
-        (None, None) if outside => Err(Error::Infeasible(format!(
-            "task {}: the nominal path through {} via points leaves the relaxation between them; use more via points",
-            task.name,
-            m + 1
-        ))),
+        (None, None) if outside => Err(Error::BetweenVias {
+            task: task.name.clone(),
+            vias: m + 1,
+        }),
         (None, None) => Err(Error::Infeasible(format!(
             "task {}: no IK branch follows the nominal path from the entry within the joint limits{}",
             task.name,

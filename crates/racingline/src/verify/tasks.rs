@@ -1,0 +1,265 @@
+//! The effective samples against their task: from the entry (the supporting motion's last sample) to the
+//! exit, the tool tip must lie within the task's relaxation at the point being processed, the tool
+//! orientation within the window in the task's frame at that point, and the point must advance in the
+//! direction of processing from the entry to the exit.
+//!
+//! The point being processed at a sample is found from the tip alone: the nominal point nearest to the tip
+//! within a short stretch of the path after (and a little before) the previous sample's point — never the
+//! nearest point of the whole path, which would accept a tip beside another part of the contour, or a
+//! contour's exit as its entry. The offset is taken in that point's frame `M_w` and tested against the
+//! relaxation's true shape: a disk's in-plane radius (Y_w, Z_w) and out-of-plane offset (X_w) up to
+//! [`PLANE_SLACK`], a sphere's radius, a box's half extents per axis.
+
+use super::pose::{margin, point_and_frame, ToolModel};
+use super::structure::Visit;
+use super::violation::{Summary, Violation, ViolationKind};
+use crate::io::plan_file::PlanFile;
+use crate::task::{Relaxation, Task, TaskKind};
+
+/// Slack on the position relaxation, m.
+pub const POSITION_SLACK: f64 = 1e-6;
+/// Out-of-plane offset allowed on a disk relaxation, m: 0.1 mm (the joint-space interpolation between the
+/// planner's via points bends the tool path off the plane by some µm; docs/verify.md has the figures).
+pub const PLANE_SLACK: f64 = 1e-4;
+/// Slack on the orientation window, rad.
+pub const WINDOW_SLACK: f64 = 1e-6;
+
+/// The largest admissible distance of the tip from its nominal point, m.
+fn reach(r: &Relaxation) -> f64 {
+    match *r {
+        Relaxation::None => 0.0,
+        Relaxation::Disk { radius } | Relaxation::Sphere { radius } => radius,
+        Relaxation::Box { extent } => {
+            0.5 * (extent[0].powi(2) + extent[1].powi(2) + extent[2].powi(2)).sqrt()
+        }
+    }
+}
+
+/// The processing fraction of the point nearest to `tip` on `[lo, hi]` (clamped to the task's range).
+fn nearest(task: &Task, v: &Visit, tip: &nalgebra::Vector3<f64>, lo: f64, hi: f64) -> f64 {
+    let d = |f: f64| (point_and_frame(task, v.k, v.dir, f).0 - tip).norm();
+    let (lo, hi) = match task.kind {
+        TaskKind::Contour(_) => (lo, hi),
+        TaskKind::Segment { .. } => (lo.max(0.0), hi.min(1.0)),
+        TaskKind::Point { .. } => return 0.0,
+    };
+    let length = task.length().max(1e-9);
+    let steps = (((hi - lo) * length / 2e-4).ceil() as usize).clamp(8, 20_000);
+    let h = (hi - lo) / steps as f64;
+    let best = (0..=steps)
+        .map(|i| lo + h * i as f64)
+        .map(|f| (d(f), f))
+        .fold((f64::INFINITY, lo), |a, b| if b.0 < a.0 { b } else { a })
+        .1;
+    // Golden-section refinement on the bracket around the best grid point.
+    let (mut a, mut b) = ((best - h).max(lo), (best + h).min(hi));
+    let g = 0.5 * (5f64.sqrt() - 1.0);
+    for _ in 0..60 {
+        let (c, e) = (b - g * (b - a), a + g * (b - a));
+        if d(c) < d(e) {
+            b = e;
+        } else {
+            a = c;
+        }
+    }
+    0.5 * (a + b)
+}
+
+/// Use of the relaxation by the offset `d` (M_w coordinates, m): (used / allowed, violation).
+fn relaxation(
+    r: &Relaxation,
+    d: &[f64; 3],
+) -> (f64, Option<(ViolationKind, &'static str, f64, f64)>) {
+    let use_of = |v: f64, bound: f64| {
+        if bound > 0.0 {
+            v / bound
+        } else if v <= POSITION_SLACK {
+            0.0
+        } else {
+            f64::INFINITY
+        }
+    };
+    let pos = ViolationKind::Position;
+    match *r {
+        Relaxation::None => {
+            let v = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt();
+            (
+                use_of(v, 0.0),
+                (v > POSITION_SLACK).then_some((
+                    pos,
+                    "distance of the tool tip from the nominal point (no relaxation)",
+                    v,
+                    0.0,
+                )),
+            )
+        }
+        Relaxation::Disk { radius } => {
+            if d[0].abs() > PLANE_SLACK {
+                return (
+                    0.0,
+                    Some((
+                        ViolationKind::OutOfPlane,
+                        "offset of the tool tip along the surface normal X_w (disk relaxation)",
+                        d[0],
+                        PLANE_SLACK,
+                    )),
+                );
+            }
+            let v = d[1].hypot(d[2]);
+            (
+                use_of(v, radius),
+                (v > radius + POSITION_SLACK).then_some((
+                    pos,
+                    "in-plane offset of the tool tip (disk relaxation)",
+                    v,
+                    radius,
+                )),
+            )
+        }
+        Relaxation::Sphere { radius } => {
+            let v = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt();
+            (
+                use_of(v, radius),
+                (v > radius + POSITION_SLACK).then_some((
+                    pos,
+                    "distance of the tool tip from the nominal point (sphere relaxation)",
+                    v,
+                    radius,
+                )),
+            )
+        }
+        Relaxation::Box { extent } => {
+            let mut worst = 0.0f64;
+            for i in 0..3 {
+                let half = 0.5 * extent[i];
+                worst = worst.max(use_of(d[i].abs(), half));
+                if d[i].abs() > half + POSITION_SLACK {
+                    const AXES: [&str; 3] = [
+                        "offset along X_w (box relaxation)",
+                        "offset along Y_w (box relaxation)",
+                        "offset along Z_w (box relaxation)",
+                    ];
+                    return (worst, Some((pos, AXES[i], d[i], half)));
+                }
+            }
+            (worst, None)
+        }
+    }
+}
+
+/// Checks the samples `v.arrival..=v.end` of one visit; the first violation.
+pub fn check_visit(
+    tool: &ToolModel,
+    task: &Task,
+    v: &Visit,
+    p: &PlanFile,
+    summary: &mut Summary,
+) -> Option<Violation> {
+    let (t, q) = (&p.trajectory.t, &p.trajectory.q);
+    let length = task.length().max(1e-9);
+    let r = reach(&task.tolerance);
+    // Along-path slack: the tip may lag or lead its nominal point by the relaxation.
+    let back = (r + POSITION_SLACK + 1e-6) / length;
+    let (mut f_prev, mut f_max) = (0.0f64, 0.0f64);
+    let mut tip_prev = tool.pose(&q[v.arrival]).1;
+    let window = &task.window;
+    for k in v.arrival..=v.end {
+        let (m, tip) = tool.pose(&q[k]);
+        let ahead = ((tip - tip_prev).norm() + 2.0 * r + 1e-3) / length;
+        let f = nearest(
+            task,
+            v,
+            &tip,
+            f_prev - back - 2.0 * r / length,
+            f_prev + ahead.min(0.25),
+        );
+        let (point, m_w) = point_and_frame(task, v.k, v.dir, f);
+        let off = m_w.transpose() * (tip - point);
+        let (used, bad) = relaxation(&task.tolerance, &[off.x, off.y, off.z]);
+        summary.position_use = summary.position_use.max(used);
+        if matches!(task.tolerance, Relaxation::Disk { .. }) {
+            summary.max_out_of_plane = summary.max_out_of_plane.max(off.x.abs());
+        }
+        if let Some((kind, what, value, bound)) = bad {
+            return Some(
+                Violation::new(kind, format!("{what} at {:.1} % of the task", 100.0 * f))
+                    .at(k, t[k])
+                    .task(&task.name)
+                    .values(value, bound, "m"),
+            );
+        }
+        let angles = window_angles_at(&m, &m_w);
+        for (i, name) in ["a", "b", "c"].iter().enumerate() {
+            let bounds = window.bounds(i);
+            let wrap = i > 0 && bounds[1] - bounds[0] < std::f64::consts::TAU - 1e-9;
+            let mg = margin(angles[i], bounds, wrap);
+            summary.window_margin = summary.window_margin.min(mg);
+            if mg < -WINDOW_SLACK {
+                return Some(
+                    Violation::new(
+                        ViolationKind::Orientation,
+                        format!(
+                            "window angle {name} (bounds [{:.3}, {:.3}] deg)",
+                            bounds[0].to_degrees(),
+                            bounds[1].to_degrees()
+                        ),
+                    )
+                    .at(k, t[k])
+                    .task(&task.name)
+                    .values(
+                        angles[i].to_degrees(),
+                        if angles[i] < bounds[0] {
+                            bounds[0].to_degrees()
+                        } else {
+                            bounds[1].to_degrees()
+                        },
+                        "deg",
+                    ),
+                );
+            }
+        }
+        if !matches!(task.kind, TaskKind::Point { .. }) {
+            let first = k == v.arrival;
+            let lag = (f_max - f) * length;
+            if (first && f.abs() * length > r + POSITION_SLACK) || lag > r + POSITION_SLACK {
+                let what = if first {
+                    "the entry is off the start of the task by (along the path)"
+                } else {
+                    "the tool goes back along the task (against its direction) by"
+                };
+                let value = if first { f.abs() * length } else { lag };
+                return Some(
+                    Violation::new(ViolationKind::Direction, what)
+                        .at(k, t[k])
+                        .task(&task.name)
+                        .values(value, r, "m"),
+                );
+            }
+            f_max = f_max.max(f);
+        }
+        f_prev = f;
+        tip_prev = tip;
+    }
+    if !matches!(task.kind, TaskKind::Point { .. })
+        && v.end > v.arrival
+        && (1.0 - f_prev) * length > r + POSITION_SLACK
+    {
+        return Some(
+            Violation::new(
+                ViolationKind::Direction,
+                format!(
+                    "the effective motion stops short of the task's end (at {:.1} %) by",
+                    100.0 * f_prev
+                ),
+            )
+            .at(v.end, t[v.end])
+            .task(&task.name)
+            .values((1.0 - f_prev) * length, r, "m"),
+        );
+    }
+    None
+}
+
+fn window_angles_at(m: &nalgebra::Isometry3<f64>, m_w: &nalgebra::Matrix3<f64>) -> [f64; 3] {
+    super::pose::window_angles(m.rotation.to_rotation_matrix().matrix(), m_w)
+}

@@ -1,6 +1,6 @@
 """The whole job (issue 6): ``racingline.plan`` on a small job, its outputs read back, the CLI's bad-input path.
 
-The plan itself is checked in the core (``verify_plan``, crates/racingline/tests/plan.rs); here it is checked
+The plan itself is checked in the core (``racingline::verify``, crates/racingline/tests/verify.rs); here it is checked
 again from the outside: forward kinematics of the written configurations, the limits, the segment layout, and
 the exports reproduce the plan.
 """

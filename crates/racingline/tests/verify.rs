@@ -108,37 +108,59 @@ fn time_scaled_by_half_exceeds_the_joint_bounds() {
     assert!(v.value.abs() > v.bound * 1.5, "{v}");
 }
 
-/// Turns A1 by `delta` on the samples `from..=to`, blended in over `ramp` samples before with a smoothstep
-/// (so the supporting motion into the task stays smooth), and the rest of the cycle after kept shifted.
-fn turn_a1(p: &mut PlanFile, from: usize, ramp: usize, delta: f64) {
-    let n = p.trajectory.q.len();
-    for k in from.saturating_sub(ramp)..n {
-        let s = if k >= from {
+/// Turns A1 by `delta` on the samples `up.1..=down.0`, blended in over the samples `up.0..up.1` and out over
+/// `down.0..down.1` with a smoothstep, so that the supporting motions into and out of the task stay smooth.
+fn turn_a1(p: &mut PlanFile, up: (usize, usize), down: (usize, usize), delta: f64) {
+    let smooth = |s: f64| s * s * (3.0 - 2.0 * s);
+    for k in up.0..=down.1 {
+        let s = if k < up.1 {
+            smooth((k - up.0) as f64 / (up.1 - up.0) as f64)
+        } else if k <= down.0 {
             1.0
         } else {
-            1.0 - (from - k) as f64 / ramp as f64
+            smooth((down.1 - k) as f64 / (down.1 - down.0) as f64)
         };
-        p.trajectory.q[k][0] += delta * s * s * (3.0 - 2.0 * s);
+        p.trajectory.q[k][0] += delta * s;
     }
+}
+
+/// The largest use of A1's velocity and acceleration bounds on the samples `a..=b` (finite differences).
+fn a1_use(sc: &Scenario, p: &PlanFile, a: usize, b: usize) -> f64 {
+    let spec = sc.cell.robot().spec();
+    let (q, dt) = (&p.trajectory.q, p.trajectory.dt);
+    (a.max(2)..=b)
+        .map(|k| {
+            let v = (q[k][0] - q[k - 1][0]) / dt / spec.max_velocity[0];
+            let acc =
+                (q[k][0] - 2.0 * q[k - 1][0] + q[k - 2][0]) / (dt * dt) / spec.max_acceleration[0];
+            v.abs().max(acc.abs())
+        })
+        .fold(0.0, f64::max)
 }
 
 #[test]
 fn an_entry_shifted_5_mm_off_its_contour_is_a_position_violation_of_that_task() {
     let (sc, p) = fixture();
     let tool = racingline::verify::pose::ToolModel::new(sc);
-    // The last task: its supporting motion in is blended, and the shift is kept to the end of the cycle
-    // (home then is off too, but the position violation comes first in sample order).
-    let i = p.tasks.len() - 1;
-    let (arrival, end) = effective(p, i);
-    let tip = tool.pose(&p.trajectory.q[arrival]).1;
+    // A task whose supporting motions in and out leave A1 room for the blend.
+    let (i, up, down) = (0..p.tasks.len())
+        .find_map(|i| {
+            let j = p.segments.iter().position(|g| g.task == Some(i))?;
+            let (before, after) = (&p.segments[j - 1], p.segments.get(j + 1)?);
+            let up = (before.start, before.end);
+            let down = (after.start - 1, after.end);
+            (a1_use(sc, p, up.0, up.1 + 1) < 0.8 && a1_use(sc, p, down.0, down.1) < 0.8)
+                .then_some((i, up, down))
+        })
+        .expect("a task with room on A1");
+    let tip = tool.pose(&p.trajectory.q[up.1]).1;
     let delta = 0.005 / tip.x.hypot(tip.y);
     let mut bad = p.clone();
-    let ramp = arrival - p.segments.iter().find(|g| g.end == arrival).unwrap().start;
-    turn_a1(&mut bad, arrival, ramp, delta);
-    let moved = (tool.pose(&bad.trajectory.q[arrival]).1 - tip).norm();
+    turn_a1(&mut bad, up, down, delta);
+    let moved = (tool.pose(&bad.trajectory.q[up.1]).1 - tip).norm();
     assert!((moved - 0.005).abs() < 1e-4, "{moved}");
-    bad.tasks[i].q_entry = bad.trajectory.q[arrival];
-    bad.tasks[i].q_exit = bad.trajectory.q[end];
+    bad.tasks[i].q_entry = bad.trajectory.q[up.1];
+    bad.tasks[i].q_exit = bad.trajectory.q[down.0];
     let v = caught(&bad);
     assert_eq!(v.kind, ViolationKind::Position, "{v}");
     assert_eq!(v.task.as_deref(), Some(p.tasks[i].name.as_str()), "{v}");
@@ -148,14 +170,20 @@ fn an_entry_shifted_5_mm_off_its_contour_is_a_position_violation_of_that_task() 
 #[test]
 fn the_knife_turned_10_degrees_out_of_its_window_at_one_sample_is_an_orientation_violation() {
     let (sc, p) = fixture();
-    let (arrival, end) = effective(p, 0);
+    // A hole: within the relaxation's reach its frame turns by a few degrees only.
+    let i = p
+        .tasks
+        .iter()
+        .position(|t| t.name.starts_with("hole"))
+        .unwrap();
+    let (arrival, end) = effective(p, i);
     let k = (arrival + end) / 2;
-    let task = &sc.tasks[p.tasks[0].task];
+    let task = &sc.tasks[p.tasks[i].task];
     let q = p.trajectory.q[k];
     let flange = sc.cell.flange(&q);
     let tip = sc.cell.tip(&q);
     let kk = task.param_of(&tip);
-    let dir = if p.tasks[0].direction == "cw" {
+    let dir = if p.tasks[i].direction == "cw" {
         racingline::task::Dir::Cw
     } else {
         racingline::task::Dir::Ccw

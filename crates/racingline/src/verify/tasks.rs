@@ -8,9 +8,14 @@
 //! nearest point of the whole path, which would accept a tip beside another part of the contour, or a
 //! contour's exit as its entry. The offset is taken in that point's frame `M_w` and tested against the
 //! relaxation's true shape: a disk's in-plane radius (Y_w, Z_w) and out-of-plane offset (X_w) up to
-//! [`PLANE_SLACK`], a sphere's radius, a box's half extents per axis.
+//! [`PLANE_SLACK`], a sphere's radius, a box's half extents per axis. The orientation is admissible if it
+//! lies in the window of some point whose relaxation contains the tip, within the relaxation's reach of
+//! the nearest point (the neighbourhood of Definition 12 at that point; at a corner of the path the frame
+//! may be any one turning from the incoming to the outgoing tangent).
 
-use super::pose::{margin, point_and_frame, ToolModel};
+use nalgebra::{Isometry3, Matrix3, Vector3};
+
+use super::pose::{margin, point_and_frame, window_angles, ToolModel};
 use super::structure::Visit;
 use super::violation::{Summary, Violation, ViolationKind};
 use crate::io::plan_file::PlanFile;
@@ -21,8 +26,10 @@ pub const POSITION_SLACK: f64 = 1e-6;
 /// Out-of-plane offset allowed on a disk relaxation, m: 0.1 mm (the joint-space interpolation between the
 /// planner's via points bends the tool path off the plane by some µm; docs/verify.md has the figures).
 pub const PLANE_SLACK: f64 = 1e-4;
-/// Slack on the orientation window, rad.
-pub const WINDOW_SLACK: f64 = 1e-6;
+/// Slack on the orientation window, rad: 0.1° (the joint-space spline between the planner's via points,
+/// each inside its window, overshoots the window of `c` between them by a few hundredths of a degree;
+/// docs/verify.md has the figures).
+pub const WINDOW_SLACK: f64 = 0.1 * std::f64::consts::PI / 180.0;
 
 /// The largest admissible distance of the tip from its nominal point, m.
 fn reach(r: &Relaxation) -> f64 {
@@ -36,7 +43,7 @@ fn reach(r: &Relaxation) -> f64 {
 }
 
 /// The processing fraction of the point nearest to `tip` on `[lo, hi]` (clamped to the task's range).
-fn nearest(task: &Task, v: &Visit, tip: &nalgebra::Vector3<f64>, lo: f64, hi: f64) -> f64 {
+fn nearest(task: &Task, v: &Visit, tip: &Vector3<f64>, lo: f64, hi: f64) -> f64 {
     let d = |f: f64| (point_and_frame(task, v.k, v.dir, f).0 - tip).norm();
     let (lo, hi) = match task.kind {
         TaskKind::Contour(_) => (lo, hi),
@@ -147,6 +154,150 @@ fn relaxation(
     }
 }
 
+/// The frames `M_w` at fraction `f`: one, or at a corner of the path (the tangent turns within ±1 µm)
+/// the fan of frames turning about the normal from the incoming to the outgoing tangent — the knife may
+/// turn on the spot at a corner, as the planner's via windows allow.
+fn frames_at(task: &Task, v: &Visit, f: f64, length: f64) -> Vec<Matrix3<f64>> {
+    let eps = 1e-6 / length;
+    let (_, before) = point_and_frame(task, v.k, v.dir, f - eps);
+    let (_, after) = point_and_frame(task, v.k, v.dir, f + eps);
+    let (x, zb, za) = (
+        before.column(0).into_owned(),
+        before.column(2).into_owned(),
+        after.column(2).into_owned(),
+    );
+    let theta = x.dot(&zb.cross(&za)).atan2(zb.dot(&za));
+    if theta.abs() < 1e-4 || matches!(task.kind, TaskKind::Point { .. }) {
+        return vec![point_and_frame(task, v.k, v.dir, f).1];
+    }
+    (0..=16)
+        .map(|i| {
+            let (s, c) = (theta * i as f64 / 16.0).sin_cos();
+            let z = zb * c + x.cross(&zb) * s;
+            Matrix3::from_columns(&[x, z.cross(&x), z])
+        })
+        .collect()
+}
+
+/// The corners of the path between consecutive fractions of `grid` (where the tangent turns by more than
+/// 0.5° between two of them), located by bisection on the tangent's jump to within 1e-12 of the length.
+fn corners(task: &Task, v: &Visit, grid: &[f64], length: f64) -> Vec<f64> {
+    if !matches!(task.kind, TaskKind::Contour(_)) {
+        return vec![];
+    }
+    let z = |f: f64| {
+        point_and_frame(task, v.k, v.dir, f)
+            .1
+            .column(2)
+            .into_owned()
+    };
+    let turn = |a: f64, b: f64| z(a).dot(&z(b)).clamp(-1.0, 1.0).acos();
+    let mut out = Vec::new();
+    for w in grid.windows(2) {
+        let (mut a, mut b) = (w[0], w[1]);
+        if turn(a, b) < 0.5f64.to_radians() {
+            continue;
+        }
+        while (b - a) * length > 1e-12 {
+            let mid = 0.5 * (a + b);
+            if turn(a, mid) >= turn(mid, b) {
+                b = mid;
+            } else {
+                a = mid;
+            }
+        }
+        out.push(0.5 * (a + b));
+    }
+    out
+}
+
+/// The smallest window margin of `angles` (rad; negative: outside) and the angle it belongs to.
+fn window_margin(window: &crate::task::Window, angles: &[f64; 3]) -> (f64, usize) {
+    (0..3)
+        .map(|i| {
+            let b = window.bounds(i);
+            let wrap = i > 0 && b[1] - b[0] < std::f64::consts::TAU - 1e-9;
+            (margin(angles[i], b, wrap), i)
+        })
+        .fold((f64::INFINITY, 0), |a, b| if b.0 < a.0 { b } else { a })
+}
+
+/// The pose at one sample against the neighbourhoods near fraction `f` (the nearest point): the
+/// candidate points within the relaxation's reach of it, each with its frame (or corner fan). A pose is
+/// admissible if some candidate's relaxation contains the tip and its window the orientation (the
+/// neighbourhood of Definition 12 at that point). The first failure as a violation.
+fn check_pose(
+    task: &Task,
+    v: &Visit,
+    m: &Isometry3<f64>,
+    tip: &Vector3<f64>,
+    f: f64,
+    summary: &mut Summary,
+) -> Result<(), Violation> {
+    let length = task.length().max(1e-9);
+    let r = reach(&task.tolerance);
+    let n = ((r / 2e-4).ceil() as usize).min(50);
+    let rot = *m.rotation.to_rotation_matrix().matrix();
+    let mut nearest_bad = None;
+    let mut best: Option<(f64, usize, [f64; 3], f64)> = None;
+    let mut grid: Vec<f64> = (0..=2 * n)
+        .map(|j| {
+            if n == 0 {
+                f
+            } else {
+                f + (j as f64 - n as f64) / n as f64 * r / length
+            }
+        })
+        .collect();
+    grid.extend(corners(task, v, &grid, length));
+    for (j, &fj) in grid.iter().enumerate() {
+        let (point, m_w) = point_and_frame(task, v.k, v.dir, fj);
+        let off = m_w.transpose() * (tip - point);
+        let (used, bad) = relaxation(&task.tolerance, &[off.x, off.y, off.z]);
+        if j == n {
+            summary.position_use = summary.position_use.max(used);
+            if matches!(task.tolerance, Relaxation::Disk { .. }) {
+                summary.max_out_of_plane = summary.max_out_of_plane.max(off.x.abs());
+            }
+            nearest_bad = bad;
+        }
+        if bad.is_some() {
+            continue;
+        }
+        for frame in frames_at(task, v, fj, length) {
+            let angles = window_angles(&rot, &frame);
+            let (mg, i) = window_margin(&task.window, &angles);
+            if best.is_none_or(|b| mg > b.0) {
+                best = Some((mg, i, angles, fj));
+            }
+        }
+    }
+    let Some((mg, i, angles, fj)) = best else {
+        let (kind, what, value, bound) =
+            nearest_bad.expect("the nearest point fails when none passes");
+        return Err(
+            Violation::new(kind, format!("{what} at {:.1} % of the task", 100.0 * f))
+                .values(value, bound, "m"),
+        );
+    };
+    summary.window_margin = summary.window_margin.min(mg);
+    if mg < -WINDOW_SLACK {
+        let b = task.window.bounds(i);
+        let name = ["a", "b", "c"][i];
+        let bound = if (angles[i] - b[0]).abs() < (angles[i] - b[1]).abs() {
+            b[0]
+        } else {
+            b[1]
+        };
+        return Err(Violation::new(
+            ViolationKind::Orientation,
+            format!("window angle {name} (bounds [{:.3}, {:.3}] deg) in every frame within the relaxation, best at {:.1} % of the task", b[0].to_degrees(), b[1].to_degrees(), 100.0 * fj),
+        )
+        .values(angles[i].to_degrees(), bound.to_degrees(), "deg"));
+    }
+    Ok(())
+}
+
 /// Checks the samples `v.arrival..=v.end` of one visit; the first violation.
 pub fn check_visit(
     tool: &ToolModel,
@@ -158,65 +309,15 @@ pub fn check_visit(
     let (t, q) = (&p.trajectory.t, &p.trajectory.q);
     let length = task.length().max(1e-9);
     let r = reach(&task.tolerance);
-    // Along-path slack: the tip may lag or lead its nominal point by the relaxation.
-    let back = (r + POSITION_SLACK + 1e-6) / length;
     let (mut f_prev, mut f_max) = (0.0f64, 0.0f64);
     let mut tip_prev = tool.pose(&q[v.arrival]).1;
-    let window = &task.window;
     for k in v.arrival..=v.end {
         let (m, tip) = tool.pose(&q[k]);
         let ahead = ((tip - tip_prev).norm() + 2.0 * r + 1e-3) / length;
-        let f = nearest(
-            task,
-            v,
-            &tip,
-            f_prev - back - 2.0 * r / length,
-            f_prev + ahead.min(0.25),
-        );
-        let (point, m_w) = point_and_frame(task, v.k, v.dir, f);
-        let off = m_w.transpose() * (tip - point);
-        let (used, bad) = relaxation(&task.tolerance, &[off.x, off.y, off.z]);
-        summary.position_use = summary.position_use.max(used);
-        if matches!(task.tolerance, Relaxation::Disk { .. }) {
-            summary.max_out_of_plane = summary.max_out_of_plane.max(off.x.abs());
-        }
-        if let Some((kind, what, value, bound)) = bad {
-            return Some(
-                Violation::new(kind, format!("{what} at {:.1} % of the task", 100.0 * f))
-                    .at(k, t[k])
-                    .task(&task.name)
-                    .values(value, bound, "m"),
-            );
-        }
-        let angles = window_angles_at(&m, &m_w);
-        for (i, name) in ["a", "b", "c"].iter().enumerate() {
-            let bounds = window.bounds(i);
-            let wrap = i > 0 && bounds[1] - bounds[0] < std::f64::consts::TAU - 1e-9;
-            let mg = margin(angles[i], bounds, wrap);
-            summary.window_margin = summary.window_margin.min(mg);
-            if mg < -WINDOW_SLACK {
-                return Some(
-                    Violation::new(
-                        ViolationKind::Orientation,
-                        format!(
-                            "window angle {name} (bounds [{:.3}, {:.3}] deg)",
-                            bounds[0].to_degrees(),
-                            bounds[1].to_degrees()
-                        ),
-                    )
-                    .at(k, t[k])
-                    .task(&task.name)
-                    .values(
-                        angles[i].to_degrees(),
-                        if angles[i] < bounds[0] {
-                            bounds[0].to_degrees()
-                        } else {
-                            bounds[1].to_degrees()
-                        },
-                        "deg",
-                    ),
-                );
-            }
+        let back = (3.0 * r + 2.0 * POSITION_SLACK) / length;
+        let f = nearest(task, v, &tip, f_prev - back, f_prev + ahead.min(0.25));
+        if let Err(e) = check_pose(task, v, &m, &tip, f, summary) {
+            return Some(e.at(k, t[k]).task(&task.name));
         }
         if !matches!(task.kind, TaskKind::Point { .. }) {
             let first = k == v.arrival;
@@ -258,8 +359,4 @@ pub fn check_visit(
         );
     }
     None
-}
-
-fn window_angles_at(m: &nalgebra::Isometry3<f64>, m_w: &nalgebra::Matrix3<f64>) -> [f64; 3] {
-    super::pose::window_angles(m.rotation.to_rotation_matrix().matrix(), m_w)
 }

@@ -13,6 +13,7 @@ mod smooth;
 mod tpp;
 mod tspn;
 mod urdf;
+mod verify;
 
 /// The compiled core of the `racingline` Python package.
 #[pymodule]
@@ -26,5 +27,6 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     sequence::register(m)?;
     smooth::register(m)?;
     plan::register(m)?;
+    verify::register(m)?;
     Ok(())
 }

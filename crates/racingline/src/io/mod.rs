@@ -15,6 +15,7 @@
 pub mod gentilini;
 pub mod instance;
 pub mod mennell;
+pub mod plan_file;
 mod probe;
 pub mod stl;
 mod text;

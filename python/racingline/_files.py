@@ -8,24 +8,30 @@ import tempfile
 from pathlib import Path
 from typing import Union
 
-__all__ = ["atomic_write"]
+__all__ = ["atomic_write", "atomic_write_bytes", "file_mode"]
 
 
-def _umask() -> int:
+def file_mode() -> int:
+    """The permissions ``open()`` gives a new file under the current umask (0644 under the usual 022)."""
     mask = os.umask(0)
     os.umask(mask)
-    return mask
+    return 0o666 & ~mask
 
 
 def atomic_write(path: Union[str, "os.PathLike[str]"], text: str) -> Path:
     """Writes ``text`` (UTF-8) to ``path`` atomically, with the permissions ``open()`` would give it."""
+    return atomic_write_bytes(path, text.encode("utf-8"))
+
+
+def atomic_write_bytes(path: Union[str, "os.PathLike[str]"], data: bytes) -> Path:
+    """Writes ``data`` to ``path`` atomically, with the permissions ``open()`` would give it."""
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
     try:
-        os.chmod(tmp, 0o666 & ~_umask())  # mkstemp creates 0600
-        with os.fdopen(fd, "w", encoding="utf-8", newline="") as f:
-            f.write(text)
+        os.chmod(tmp, file_mode())  # mkstemp creates 0600
+        with os.fdopen(fd, "wb") as f:
+            f.write(data)
         os.replace(tmp, path)
     except BaseException:
         try:

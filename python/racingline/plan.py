@@ -20,8 +20,6 @@ from __future__ import annotations
 
 import json
 import os
-import shutil
-import tempfile
 from pathlib import Path
 from typing import Any, Callable, Dict, Iterable, List, Optional, Union
 
@@ -29,6 +27,7 @@ import numpy as np
 
 from . import _core
 from ._files import atomic_write
+from ._outdir import write_output_set
 
 __all__ = ["Plan", "plan", "FORMATS", "write_plan_json", "read_plan"]
 
@@ -68,6 +67,8 @@ class Plan:
 
     def __init__(self, data: Dict[str, Any]) -> None:
         self.data = data
+        #: Outputs of an older plan that the last :meth:`write` removed.
+        self.removed_outputs: List[Path] = []
         tr = data["trajectory"]
         self.dt: float = float(tr["dt"])
         self.t = np.asarray(tr["t"], dtype=float)
@@ -157,42 +158,31 @@ class Plan:
         return _path(write_figures(self.data, directory), directory)
 
     def write(self, directory: Union[str, "os.PathLike[str]"], formats: Optional[Iterable[str]] = None) -> List[Path]:
-        """Writes the outputs of ``formats`` (default: all of :data:`FORMATS`) into ``directory``.
+        """Writes the outputs of ``formats`` (default: all of :data:`FORMATS`) into ``directory``, replacing
+        the whole set of an older plan there (see :mod:`racingline._outdir`).
 
-        Everything is first written into a staging directory beside ``directory`` and moved into place
+        Everything is first written into a staging folder on the target's filesystem and moved into place
         file by file (``os.replace``) only when every writer has succeeded: a failure leaves ``directory``
-        as it was."""
+        as it was. The outputs of an older plan that this one does not write are removed
+        (:attr:`removed_outputs` lists them)."""
         fmts = list(formats) if formats is not None else list(FORMATS)
         unknown = [f for f in fmts if f not in FORMATS]
         if unknown:
             raise ValueError(f"unknown output format {unknown[0]!r} (known: {', '.join(FORMATS)})")
-        out = Path(directory)
-        out.parent.mkdir(parents=True, exist_ok=True)
-        stage = Path(tempfile.mkdtemp(dir=out.parent, prefix=f".{out.name}.staging."))
-        try:
-            writers = {
-                "json": lambda: self.to_json(stage / "plan.json"),
-                "csv": lambda: self.to_csv(stage / "trajectory.csv"),
-                "ros": lambda: self.to_ros(stage / "joint_trajectory.yaml"),
-                "krl": lambda: self.to_krl(stage),
-                "rapid": lambda: self.to_rapid(stage / "program.mod"),
-                "urscript": lambda: self.to_urscript(stage / "program.script"),
-                "report": lambda: self.to_report(stage / "report.html"),
-                "png": lambda: self.to_figures(stage),
-            }
-            for f in fmts:
-                writers[f]()
-            out.mkdir(parents=True, exist_ok=True)
-            written = []
-            for item in sorted(stage.iterdir()):
-                if item.name.startswith("."):
-                    continue
-                target = out / item.name
-                os.replace(item, target)
-                written.append(target)
-            return written
-        finally:
-            shutil.rmtree(stage, ignore_errors=True)
+        if not fmts:
+            raise ValueError(f"no output format given (known: {', '.join(FORMATS)})")
+        writers = {
+            "json": lambda d: self.to_json(d / "plan.json"),
+            "csv": lambda d: self.to_csv(d / "trajectory.csv"),
+            "ros": lambda d: self.to_ros(d / "joint_trajectory.yaml"),
+            "krl": lambda d: self.to_krl(d),
+            "rapid": lambda d: self.to_rapid(d / "program.mod"),
+            "urscript": lambda d: self.to_urscript(d / "program.script"),
+            "report": lambda d: self.to_report(d / "report.html"),
+            "png": lambda d: self.to_figures(d),
+        }
+        written, self.removed_outputs = write_output_set(directory, fmts, writers)
+        return written
 
 
 def _path(result: Any, default: Union[str, "os.PathLike[str]"]) -> Path:

@@ -12,6 +12,19 @@ use racingline::geometry::{Point, Shape};
 use serde_json::{Map, Number, Value};
 use std::panic::{catch_unwind, AssertUnwindSafe};
 
+/// An empty vector with room for `n` items, or a Python `MemoryError` naming `what` when the memory is not
+/// there: a batch of 3·10⁷ rows must not abort the interpreter on its allocation.
+pub fn try_vec<T>(n: usize, what: &str) -> PyResult<Vec<T>> {
+    let mut v = Vec::new();
+    v.try_reserve_exact(n).map_err(|_| {
+        pyo3::exceptions::PyMemoryError::new_err(format!(
+            "{what}: cannot allocate {n} items of {} bytes",
+            std::mem::size_of::<T>()
+        ))
+    })?;
+    Ok(v)
+}
+
 /// Runs `f`, turning a Rust panic into a `RacinglineError` so that no panic reaches Python.
 pub fn guard<T>(f: impl FnOnce() -> PyResult<T>) -> PyResult<T> {
     catch_unwind(AssertUnwindSafe(f)).unwrap_or_else(|payload| Err(panic_error(payload)))

@@ -36,6 +36,16 @@ impl From<CoreError> for PyErr {
     fn from(e: CoreError) -> PyErr {
         match e.0 {
             racingline::Error::Infeasible(_) => InfeasibleError::new_err(e.0.to_string()),
+            // The field the core names travels as a structured attribute (`err.field`), so that callers
+            // can say it in their own terms without parsing the message.
+            racingline::Error::InvalidInput { ref field, .. } => {
+                let err = InvalidInputError::new_err(e.0.to_string());
+                let field = field.clone();
+                Python::attach(|py| {
+                    let _ = err.value(py).setattr("field", field);
+                });
+                err
+            }
             other => InvalidInputError::new_err(other.to_string()),
         }
     }

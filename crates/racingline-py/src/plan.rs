@@ -9,6 +9,7 @@ use crate::interrupt::run_interruptible;
 use crate::robot::PyRobot;
 use pyo3::prelude::*;
 use racingline::kinematics::AngleUnit;
+use racingline::plan::limits::processing_times;
 use racingline::plan::{
     plan as run_plan, tool_robot, Plan, PlanProgress, PlanSettings, PlanStatus,
 };
@@ -151,7 +152,36 @@ fn plan(
     })
 }
 
+/// Checks a job's scenario and settings as `plan` does before it starts (every field, every size bound)
+/// and returns per task (file order) `(name, processing time s, dwell s)`; plans nothing.
+#[pyfunction]
+#[pyo3(signature = (scenario, settings, text = true, source = "<job>"))]
+fn plan_check(
+    scenario: &str,
+    settings: &str,
+    text: bool,
+    source: &str,
+) -> PyResult<Vec<(String, f64, f64)>> {
+    guard(|| {
+        let sc = if text {
+            Scenario::from_yaml(scenario, source)
+        } else {
+            Scenario::load(scenario)
+        }
+        .map_err(CoreError::from)?;
+        let settings = PlanSettings::from_json(settings).map_err(CoreError::from)?;
+        let times = processing_times(&sc, &settings).map_err(CoreError::from)?;
+        Ok(sc
+            .tasks
+            .iter()
+            .zip(times)
+            .map(|(t, (time, dwell))| (t.name.clone(), time, dwell))
+            .collect())
+    })
+}
+
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(plan, m)?)?;
+    m.add_function(wrap_pyfunction!(plan_check, m)?)?;
     Ok(())
 }

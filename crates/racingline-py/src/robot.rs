@@ -2,7 +2,7 @@
 //! distance, batch forms). Arrays are float64 numpy arrays, C-contiguous or not; shapes are checked here and
 //! the wrapper in `python/racingline/robot.py` converts lists. Batch forms run with the GIL released.
 
-use crate::conversions::guard;
+use crate::conversions::{guard, try_vec};
 use crate::errors::{CoreError, InvalidInputError};
 use nalgebra::{Isometry3, Matrix3, Matrix4, Rotation3, Translation3, UnitQuaternion};
 use numpy::ndarray::{Array1, Array2, Array3, ArrayView2, ArrayViewD};
@@ -37,7 +37,19 @@ fn joints(a: &ArrayViewD<'_, f64>, name: &str) -> PyResult<Joints> {
             shape_text(a.shape())
         )));
     }
+    finite(a, name)?;
     Ok(std::array::from_fn(|i| a[[i]]))
+}
+
+/// Joint values must be numbers: a NaN made `ptp_time` return 0.0 (every comparison with NaN is false).
+fn finite(a: &ArrayViewD<'_, f64>, name: &str) -> PyResult<()> {
+    match a.iter().position(|x| !x.is_finite()) {
+        Some(k) => Err(bad(format!(
+            "{name}: value {k} (row-major) is {}: joint values must be finite numbers (rad)",
+            a.iter().nth(k).copied().unwrap_or(f64::NAN)
+        ))),
+        None => Ok(()),
+    }
 }
 
 fn joint_rows(a: &ArrayViewD<'_, f64>, name: &str) -> PyResult<Vec<Joints>> {
@@ -47,9 +59,10 @@ fn joint_rows(a: &ArrayViewD<'_, f64>, name: &str) -> PyResult<Vec<Joints>> {
             shape_text(a.shape())
         )));
     }
-    Ok((0..a.shape()[0])
-        .map(|r| std::array::from_fn(|i| a[[r, i]]))
-        .collect())
+    finite(a, name)?;
+    let mut rows = try_vec(a.shape()[0], name)?;
+    rows.extend((0..a.shape()[0]).map(|r| std::array::from_fn(|i| a[[r, i]])));
+    Ok(rows)
 }
 
 /// A homogeneous 4×4 transform as an isometry; the rotation must be orthonormal to 1e-6.
@@ -256,11 +269,8 @@ impl PyRobot {
         q: PyReadonlyArrayDyn<'py, f64>,
     ) -> PyResult<Bound<'py, PyArray3<f64>>> {
         let rows = joint_rows(&q.as_array(), "q")?;
-        let flat: Vec<f64> = py.detach(|| {
-            rows.iter()
-                .flat_map(|q| matrix_rows(&self.inner.fk(q)))
-                .collect()
-        });
+        let mut flat: Vec<f64> = try_vec(rows.len().saturating_mul(16), "fk_batch")?;
+        py.detach(|| flat.extend(rows.iter().flat_map(|q| matrix_rows(&self.inner.fk(q)))));
         Ok(Array3::from_shape_vec((rows.len(), 4, 4), flat)
             .expect("n x 4 x 4")
             .into_pyarray(py))
@@ -274,15 +284,14 @@ impl PyRobot {
         q: PyReadonlyArrayDyn<'py, f64>,
     ) -> PyResult<Bound<'py, PyArray3<f64>>> {
         let rows = joint_rows(&q.as_array(), "q")?;
-        let flat: Vec<f64> = py.detach(|| {
-            rows.iter()
-                .flat_map(|q| {
-                    self.inner
-                        .link_points(q)
-                        .into_iter()
-                        .flat_map(|p| [p.x, p.y, p.z])
-                })
-                .collect()
+        let mut flat: Vec<f64> = try_vec(rows.len().saturating_mul(24), "link_points_batch")?;
+        py.detach(|| {
+            flat.extend(rows.iter().flat_map(|q| {
+                self.inner
+                    .link_points(q)
+                    .into_iter()
+                    .flat_map(|p| [p.x, p.y, p.z])
+            }))
         });
         Ok(Array3::from_shape_vec((rows.len(), 8, 3), flat)
             .expect("n x 8 x 3")

@@ -4,11 +4,12 @@ from __future__ import annotations
 
 import argparse
 import math
+from typing import Callable
 
 from .._files import atomic_write
 
 __all__ = ["EXIT_OK", "EXIT_FAILED", "EXIT_BAD_INPUT", "EXIT_INTERRUPTED", "CliError", "atomic_write", "fmt_seconds",
-           "deviation_pct", "positive_float", "non_negative_int", "add_solver_options"]
+           "deviation_pct", "positive_float", "non_negative_int", "int_in", "MAX_INT", "add_solver_options"]
 
 #: Exit codes of the CLI.
 EXIT_OK, EXIT_FAILED, EXIT_BAD_INPUT, EXIT_INTERRUPTED = 0, 1, 2, 130
@@ -43,15 +44,29 @@ def positive_float(text: str) -> float:
     return x
 
 
+#: The largest count or seed the core takes (its 64-bit integers; Python's are unbounded).
+MAX_INT = 2**63 - 1
+
+
 def non_negative_int(text: str) -> int:
-    """argparse type: an integer >= 0."""
-    try:
-        i = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"{text!r} is not an integer") from None
-    if i < 0:
-        raise argparse.ArgumentTypeError(f"{text} must not be negative")
-    return i
+    """argparse type: an integer in [0, :data:`MAX_INT`]."""
+    return int_in(0, MAX_INT)(text)
+
+
+def int_in(lo: int, hi: int) -> "Callable[[str], int]":
+    """argparse type: an integer in [lo, hi]."""
+
+    def parse(text: str) -> int:
+        try:
+            i = int(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"{text!r} is not an integer") from None
+        if not lo <= i <= hi:
+            raise argparse.ArgumentTypeError(f"{text if len(text) < 30 else text[:27] + '...'} must be an "
+                                             f"integer in [{lo}, {hi}]")
+        return i
+
+    return parse
 
 
 def add_solver_options(p: argparse.ArgumentParser) -> None:

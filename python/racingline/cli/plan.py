@@ -9,10 +9,13 @@ Ctrl-C stops the current stage at its next iteration boundary and writes the bes
 from __future__ import annotations
 
 import argparse
+import contextlib
+import signal
 import sys
+import threading
 import time
 from pathlib import Path
-from typing import Any, List, Optional
+from typing import Any, Iterator, List, Optional
 
 from ..sequence import STRATEGY_NAMES
 from ._common import EXIT_INTERRUPTED, EXIT_OK, CliError, fmt_seconds, positive_float
@@ -63,6 +66,20 @@ class _Progress:
             self.bar.close()
 
 
+@contextlib.contextmanager
+def _deferred_interrupt() -> Iterator[List[int]]:
+    """Holds SIGINT back while the outputs are written; the list it yields is non-empty when one came."""
+    got: List[int] = []
+    if threading.current_thread() is not threading.main_thread():
+        yield got
+        return
+    old = signal.signal(signal.SIGINT, lambda signum, frame: got.append(signum))
+    try:
+        yield got
+    finally:
+        signal.signal(signal.SIGINT, old)
+
+
 def execute(job_arg: Any, out: Path, args: argparse.Namespace, label: str = "racingline plan") -> int:
     """Loads, plans and writes; prints a summary. Returns the exit code."""
     from ..job import load_job
@@ -71,6 +88,8 @@ def execute(job_arg: Any, out: Path, args: argparse.Namespace, label: str = "rac
     job = load_job(job_arg)  # a bad job raises here, before anything is written
     formats: List[str] = list(job.outputs) if args.formats is None else [f.strip() for f in args.formats.split(",") if f.strip()]
     unknown = [f for f in formats if f not in FORMATS]
+    if not formats:
+        raise CliError(f"--formats: no output format given (known: {', '.join(FORMATS)})")
     if unknown:
         raise CliError(f"--formats: unknown format {unknown[0]!r} (known: {', '.join(FORMATS)})")
     # Outputs that need an optional package are checked before the (possibly long) run, not after it.
@@ -87,7 +106,8 @@ def execute(job_arg: Any, out: Path, args: argparse.Namespace, label: str = "rac
     finally:
         bar.close()
     seconds = time.perf_counter() - t0
-    written = p.write(out, formats)
+    with _deferred_interrupt() as late:  # the plan is finished: Ctrl-C now must not lose it
+        written = p.write(out, formats)
     c = p.cost
     sup, tour = c["supporting"], c["tour"]
     unit = "s" if c["metric"] == "time" else "rad"
@@ -101,22 +121,29 @@ def execute(job_arg: Any, out: Path, args: argparse.Namespace, label: str = "rac
     for note in p.notes:
         print(f"note            {note}")
     print(f"wrote           {len(written)} files to {out.resolve()}")
+    if p.removed_outputs:
+        print(f"removed         {', '.join(r.name for r in p.removed_outputs)} (outputs of an older plan)")
     if "report.html" in {w.name for w in written}:
         print(f"report          {(out / 'report.html').resolve()}")
     if p.status == "interrupted":
         print(f"{label}: interrupted: wrote the best plan found so far", file=sys.stderr)
         return EXIT_INTERRUPTED
+    if late:
+        print(f"{label}: interrupted after planning had finished: wrote the whole plan", file=sys.stderr)
+        return EXIT_INTERRUPTED
     return EXIT_OK
 
 
 def check(job_arg: Any, label: str = "racingline plan --check") -> int:
-    """Loads and checks a job like a plan does, then prints its tasks (the processing times follow from the
-    speeds). Returns the exit code."""
-    from .._core import scenario_info
+    """Loads and checks a job like a plan does, then prints its tasks with the processing times the core's
+    planner computes (``_core.plan_check``). Returns the exit code."""
+    import json
+
+    from .. import _core
     from ..job import load_job
 
-    job = load_job(job_arg)
-    info = scenario_info(job.scenario_yaml, text=True)
+    job = load_job(job_arg)  # refuses what the planner would (the core's plan_check), in the job's terms
+    info = _core.scenario_info(job.scenario_yaml, text=True)
     st = job.settings
     print(f"{label}: {job.name}: ok, {len(info['tasks'])} tasks, robot {info['robot']}, tool "
           f"{info['tool_length']:.3f} m; strategy {st['strategy']}, metric {st['metric']}, "
@@ -124,17 +151,16 @@ def check(job_arg: Any, label: str = "racingline plan --check") -> int:
     print(f"{'task':<22} {'kind':<8} {'direction':<9} {'length [m]':>10} {'speed [m/s]':>11} {'time [s]':>9}")
     total = 0.0
     settings = {s["name"]: s for s in st["tasks"]}
+    times = {name: (seconds, dwell) for name, seconds, dwell in _core.plan_check(job.scenario_yaml,
+                                                                                  json.dumps(st))}
     for t in info["tasks"]:
         s = settings[t["name"]]
-        if s["duration"] is not None:
-            seconds, speed = float(s["duration"]), "-"
-        elif s["speed"] is not None and t["length_m"] > 0:
-            seconds, speed = t["length_m"] / float(s["speed"]), f"{float(s['speed']):.3f}"
-        else:
-            seconds, speed = float(s["dwell"]), "-"
-        total += seconds
+        seconds, dwell = times[t["name"]]
+        speed = f"{float(s['speed']):.3f}" if s["speed"] is not None and s["duration"] is None else "-"
+        total += seconds + dwell
         direction = t["direction"] if t["kind"] == "contour" else "-"
-        print(f"{t['name']:<22} {t['kind']:<8} {direction:<9} {t['length_m']:>10.3f} {speed:>11} {seconds:>9.2f}")
+        print(f"{t['name']:<22} {t['kind']:<8} {direction:<9} {t['length_m']:>10.3f} {speed:>11} "
+              f"{seconds + dwell:>9.2f}")
     print(f"effective time  {total:.2f} s (the supporting motions are what `racingline plan` adds and optimises)")
     return EXIT_OK
 

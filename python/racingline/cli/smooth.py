@@ -14,7 +14,7 @@ from typing import Any
 
 import numpy as np
 
-from ._common import EXIT_INTERRUPTED, EXIT_OK, CliError, positive_float
+from ._common import EXIT_INTERRUPTED, EXIT_OK, CliError, int_in, non_negative_int, positive_float
 
 
 def add_parser(subparsers: Any) -> None:
@@ -28,12 +28,12 @@ def add_parser(subparsers: Any) -> None:
     p.add_argument("--law", choices=("trapezoidal", "min-jerk", "optimised"), default="trapezoidal",
                    help="motion law: the scenario's trapezoid (case A), min-jerk, or the trapezoid optimised "
                         "for the initial path (case B); default trapezoidal")
-    p.add_argument("--iterations", type=int, default=25, metavar="N", help="iterations (default 25)")
+    p.add_argument("--iterations", type=non_negative_int, default=25, metavar="N", help="iterations (default 25)")
     p.add_argument("--time-limit", type=positive_float, default=100.0, metavar="SEC",
                    help="time budget in s (default 100)")
     p.add_argument("--frequency", type=positive_float, default=None, metavar="HZ",
                    help="output frequency in Hz (default: the scenario's, 500)")
-    p.add_argument("--vias", type=int, default=None, metavar="M", help="via intervals (default: the scenario's)")
+    p.add_argument("--vias", type=int_in(3, 1000), default=None, metavar="M", help="via intervals (default: the scenario's)")
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.add_argument("--plot", metavar="DIR", default=None, help="write joints.png, path.png, convergence.png to DIR")
     p.set_defaults(func=run)

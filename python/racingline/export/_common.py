@@ -13,6 +13,8 @@ from typing import Dict, List, Optional, Sequence, Tuple, Union
 
 import numpy as np
 
+from .._files import file_mode
+
 PathLike = Union[str, "os.PathLike[str]"]
 
 #: Degrees are written with 4 decimals (1e-4 deg): KRL's REAL and RAPID's num are 32-bit floats, whose
@@ -42,7 +44,7 @@ def write_files(texts: Dict[Path, str], encoding: str = "utf-8") -> List[Path]:
             path.parent.mkdir(parents=True, exist_ok=True)
             fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
             temps.append((tmp, path))
-            os.chmod(tmp, 0o666 & ~_umask())  # mkstemp makes 0600; give the file the mode open() would
+            os.chmod(tmp, file_mode())  # mkstemp makes 0600; give the file the mode open() would
             with os.fdopen(fd, "w", encoding=encoding, errors="replace", newline="") as f:
                 f.write(text)
         for tmp, path in temps:
@@ -57,12 +59,6 @@ def write_files(texts: Dict[Path, str], encoding: str = "utf-8") -> List[Path]:
             _unlink(path)
         raise
     return list(texts)
-
-
-def _umask() -> int:
-    mask = os.umask(0)
-    os.umask(mask)
-    return mask
 
 
 def _unlink(path: PathLike) -> None:

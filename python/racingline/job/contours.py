@@ -7,6 +7,7 @@ vertex on the arc, with no chord farther than the chord tolerance (the sagitta) 
 from __future__ import annotations
 
 import math
+from collections import deque
 from typing import List, Sequence, Tuple
 
 __all__ = ["arc_points", "bulge_points", "clean_loop", "signed_area", "perimeter", "DEFAULT_CHORD_TOLERANCE"]
@@ -64,26 +65,41 @@ def perimeter(v: Sequence[Vertex]) -> float:
     return sum(math.hypot(v[i][0] - v[i - 1][0], v[i][1] - v[i - 1][1]) for i in range(len(v)))
 
 
+def _straight(a: Vertex, b: Vertex, c: Vertex, eps: float) -> bool:
+    """Whether ``b`` is a collinear middle vertex between ``a`` and ``c`` (not a reversal)."""
+    cross = (b[0] - a[0]) * (c[1] - b[1]) - (b[1] - a[1]) * (c[0] - b[0])
+    dot = (b[0] - a[0]) * (c[0] - b[0]) + (b[1] - a[1]) * (c[1] - b[1])
+    return abs(cross) <= eps * eps and dot > 0
+
+
 def clean_loop(v: Sequence[Vertex], eps: float) -> List[Vertex]:
     """The closed loop ``v`` without a repeated closing vertex, without vertices closer than ``eps`` to
-    their predecessor and without collinear middle vertices, turned counter-clockwise."""
+    their predecessor and without collinear middle vertices, turned counter-clockwise.
+
+    Linear in the number of vertices (one pass with a stack, then the seam where the loop closes): a
+    100 000-vertex polyline took minutes when every removal restarted the scan."""
     out: List[Vertex] = []
     for p in v:
         if not out or math.hypot(p[0] - out[-1][0], p[1] - out[-1][1]) > eps:
             out.append((float(p[0]), float(p[1])))
     while len(out) > 1 and math.hypot(out[0][0] - out[-1][0], out[0][1] - out[-1][1]) <= eps:
         out.pop()
+    st: List[Vertex] = []
+    for p in out:
+        while len(st) >= 2 and _straight(st[-2], st[-1], p, eps):
+            st.pop()
+        st.append(p)
+    loop = deque(st)
     changed = True
-    while changed and len(out) > 3:
+    while changed and len(loop) > 3:  # the seam: the last vertices against the first
         changed = False
-        for i in range(len(out)):
-            a, b, c = out[i - 1], out[i], out[(i + 1) % len(out)]
-            cross = (b[0] - a[0]) * (c[1] - b[1]) - (b[1] - a[1]) * (c[0] - b[0])
-            dot = (b[0] - a[0]) * (c[0] - b[0]) + (b[1] - a[1]) * (c[1] - b[1])
-            if abs(cross) <= eps * eps and dot > 0:
-                del out[i]
-                changed = True
-                break
+        if _straight(loop[-2], loop[-1], loop[0], eps):
+            loop.pop()
+            changed = True
+        elif _straight(loop[-1], loop[0], loop[1], eps):
+            loop.popleft()
+            changed = True
+    out = list(loop)
     if signed_area(out) < 0:
         out.reverse()
     return out

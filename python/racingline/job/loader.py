@@ -10,9 +10,7 @@ task reachable by the robot), whose messages are translated back to the job's fi
 from __future__ import annotations
 
 import json
-import math
 import os
-import re
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Dict, List, Mapping, Optional, Sequence, Tuple, Union
@@ -21,10 +19,12 @@ import numpy as np
 import yaml
 
 from .. import _core
+from .._doc import MAX_DEPTH, document_problem, load_yaml, read_text
 from ..robot import PRESETS, Robot
 from .errors import JobError, field_path, show
 from .frames import pose, rpy_deg_of, tool0_tip
 from .schema import schema_error
+from .plan_check import processing_times
 from .tasks import ExpandedTask, expand_tasks, resolve_file
 from .translate import core_message
 
@@ -95,40 +95,25 @@ class _Reporter:
 
 def _read(path: Path, rep: _Reporter) -> Any:
     try:
-        text = path.read_text(encoding="utf-8")
+        text = read_text(path, rep.label)
     except OSError as e:
         raise rep.line(f"cannot read the job file ({e.strerror})") from None
+    except ValueError as e:
+        raise JobError(str(e)) from None
     if path.suffix.lower() == ".json":
         try:
             return json.loads(text)
         except json.JSONDecodeError as e:
             raise rep.line(f"line {e.lineno}: not valid JSON: {e.msg}") from None
+        except RecursionError:
+            raise rep.line(f"not valid JSON: nested more than {MAX_DEPTH} levels deep") from None
     try:
-        return yaml.load(text, Loader=_YamlLoader)  # noqa: S506 - a SafeLoader subclass
+        return load_yaml(text)
     except yaml.YAMLError as e:
         mark = getattr(e, "problem_mark", None)
         where = f"line {mark.line + 1}: " if mark is not None else ""
         problem = getattr(e, "problem", None) or str(e).splitlines()[0]
         raise rep.line(f"{where}not valid YAML: {problem}") from None
-
-
-class _YamlLoader(yaml.SafeLoader):
-    """PyYAML's safe loader, reading ``1e-3`` as a number as YAML 1.2 does (YAML 1.1 wants ``1.0e-3``)."""
-
-
-_YamlLoader.add_implicit_resolver("tag:yaml.org,2002:float",
-                                  re.compile(r"^[-+]?[0-9][0-9_]*(?:\.[0-9_]*)?[eE][-+]?[0-9]+$"), list("-+0123456789"))
-
-
-def _non_finite(doc: Any, path: Tuple[Any, ...] = ()) -> Optional[Tuple[Tuple[Any, ...], float]]:
-    if isinstance(doc, float) and not math.isfinite(doc):
-        return path, doc
-    items = doc.items() if isinstance(doc, dict) else enumerate(doc) if isinstance(doc, list) else ()
-    for k, v in items:
-        found = _non_finite(v, path + (k,))
-        if found:
-            return found
-    return None
 
 
 def _robot(doc: Mapping[str, Any], base_dir: Path,
@@ -218,7 +203,7 @@ def load_job(job: Union[str, "os.PathLike[str]", Mapping[str, Any]],
     if isinstance(job, Mapping):
         try:
             doc: Any = json.loads(json.dumps(job, allow_nan=True))
-        except (TypeError, ValueError) as e:
+        except (TypeError, ValueError, RecursionError) as e:
             raise JobError(f"<job>: (job): not a JSON-like document ({e})") from None
         source, label = None, "<job>"
         folder = Path(base_dir) if base_dir is not None else Path.cwd()
@@ -235,9 +220,9 @@ def load_job(job: Union[str, "os.PathLike[str]", Mapping[str, Any]],
         folder = Path(base_dir) if base_dir is not None else p.resolve().parent
         doc = _read(p, _Reporter(label))
     rep = _Reporter(label)
-    bad = _non_finite(doc)
+    bad = document_problem(doc)
     if bad is not None:
-        raise rep(bad[0], f"{bad[1]}: must be a finite number")
+        raise rep(*bad)
     problem = schema_error(doc)
     if problem is not None:
         raise rep.line(problem)
@@ -274,8 +259,10 @@ def load_job(job: Union[str, "os.PathLike[str]", Mapping[str, Any]],
         if base is not None:
             full = full.with_base(base)
     formats = doc.get("output", {}).get("formats", list(OUTPUT_FORMATS))
+    settings = _settings(doc, tasks)
+    processing_times(label, scenario_yaml, settings, doc, tasks)  # what the planner would refuse
     return Job(name=doc["name"], source=source, base_dir=folder, scenario_yaml=scenario_yaml, robot=full,
-               settings=_settings(doc, tasks), outputs=[f for f in OUTPUT_FORMATS if f in formats],
+               settings=settings, outputs=[f for f in OUTPUT_FORMATS if f in formats],
                task_names=[t.scenario["name"] for t in tasks], task_origins=[t.origin for t in tasks])
 
 

@@ -14,9 +14,10 @@ Both functions write atomically (a temporary file in the target directory, then 
 from __future__ import annotations
 
 import os
-import tempfile
 from pathlib import Path
 from typing import Any, Dict, List, Union
+
+from .._files import atomic_write_bytes
 
 __all__ = ["write_report", "write_figures", "report_html"]
 
@@ -24,24 +25,8 @@ _PathLike = Union[str, "os.PathLike[str]"]
 
 
 def _replace(path: _PathLike, data: bytes) -> Path:
-    """Writes ``data`` to ``path`` through a temporary file beside it and ``os.replace``: a reader sees the old
-    file or the whole new one, and a failure leaves no temporary file behind."""
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    with tempfile.NamedTemporaryFile(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp", delete=False) as f:
-        tmp = Path(f.name)
-        try:
-            f.write(data)
-        except BaseException:
-            f.close()
-            tmp.unlink(missing_ok=True)
-            raise
-    try:
-        os.replace(tmp, path)
-    except BaseException:
-        tmp.unlink(missing_ok=True)
-        raise
-    return path
+    """Writes ``data`` to ``path`` atomically with the mode ``open()`` would give (0644 under umask 022)."""
+    return atomic_write_bytes(path, data)
 
 
 def report_html(plan: Dict[str, Any]) -> str:

@@ -340,6 +340,16 @@ impl Curve {
                 center(c)?;
                 check_positive("curve.length", None, *length)?;
                 check_positive("curve.width", None, *width)?;
+                if length < width {
+                    // The overall length includes both round ends: a shorter slot is no slot (it was
+                    // silently drawn turned by 90°).
+                    return Err(crate::Error::invalid(
+                        "curve.length",
+                        None,
+                        length,
+                        format!("must be at least the width ({width}): the length includes both round ends"),
+                    ));
+                }
                 check_finite("curve.angle", None, *angle)
             }
         }
@@ -452,6 +462,10 @@ mod tests {
         };
         assert_eq!(err(st(-1.0, 1.0)), "curve.length: -1: must be positive");
         assert_eq!(err(st(1.0, 0.0)), "curve.width: 0: must be positive");
+        assert_eq!(
+            err(st(0.01, 0.05)),
+            "curve.length: 0.01: must be at least the width (0.05): the length includes both round ends"
+        );
         let pl = |v: Vec<[f64; 2]>| Curve::Polyline { vertices: v };
         assert_eq!(
             err(pl(vec![[0.0, 0.0], [1.0, 0.0]])),

@@ -201,17 +201,29 @@ pub fn closed_length(points: &[Point]) -> f64 {
     s + (points[0] - points[points.len() - 1]).norm()
 }
 
-/// Checks that `x` is a finite number; the error names `field` and `index`.
+/// The largest magnitude of a coordinate or length, m: squared distances and sums of them stay finite
+/// (coordinates of ±1e308 overflowed every distance to ∞ and the solvers returned invalid tours).
+pub const MAX_MAGNITUDE: f64 = 1e100;
+
+/// Checks that `x` is a finite number of magnitude at most [`MAX_MAGNITUDE`]; the error names `field`
+/// and `index`.
 pub(crate) fn check_finite(field: &str, index: Option<usize>, x: f64) -> crate::Result<()> {
-    if x.is_finite() {
-        Ok(())
-    } else {
+    if !x.is_finite() {
         Err(crate::Error::invalid(
             field,
             index,
             x,
             "must be a finite number",
         ))
+    } else if x.abs() > MAX_MAGNITUDE {
+        Err(crate::Error::invalid(
+            field,
+            index,
+            x,
+            format!("must be at most {MAX_MAGNITUDE:e} in magnitude"),
+        ))
+    } else {
+        Ok(())
     }
 }
 
@@ -226,6 +238,12 @@ pub(crate) fn check_positive(field: &str, index: Option<usize>, x: f64) -> crate
 }
 
 /// Validates every region of a set; errors name the region index.
+///
+/// ```
+/// use racingline::geometry::{validate_all, PointRegion, Shape};
+/// let far = [PointRegion::new_2d(0.0, 0.0), PointRegion::new_2d(1e308, -1e308)].map(Shape::Point);
+/// assert!(validate_all(&far).unwrap_err().to_string().contains("at most 1e100 in magnitude"));
+/// ```
 pub fn validate_all(regions: &[Shape]) -> crate::Result<()> {
     for (i, r) in regions.iter().enumerate() {
         r.validate().map_err(|e| match e {

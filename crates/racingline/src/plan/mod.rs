@@ -17,6 +17,7 @@
 
 pub mod cycle;
 pub mod effective;
+pub mod limits;
 pub mod settings;
 mod verify;
 
@@ -275,6 +276,7 @@ pub fn plan(
             }
         }
     }
+    limits::processing_times(scenario, settings)?;
     let total = 1.0 + n as f64;
     let mut report = |done: f64, stage: String| progress(&PlanProgress { done, total, stage });
     let metric = settings.sequence.nested.metric.clone();

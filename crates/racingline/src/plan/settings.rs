@@ -5,6 +5,7 @@
 use serde::Deserialize;
 
 use crate::motion::MotionLaw;
+use crate::smoothed::limits::MAX_VIAS;
 use crate::smoothed::SmoothSettings;
 use crate::strategy::{parse_metric, SequenceSettings, Strategy};
 use crate::{Error, Result};
@@ -162,6 +163,10 @@ fn default_frequency() -> f64 {
     100.0
 }
 
+/// The lowest sample rate of a plan, Hz: below it, tasks of ordinary length are stretched to whole
+/// samples (`frequency: 0.01` made a 1.4 s task last 100 s) and controller headers get absurd cycles.
+pub const MIN_FREQUENCY: f64 = 10.0;
+
 /// Default speed along a contour or segment when none is given, m/s.
 pub const DEFAULT_SPEED: f64 = 0.1;
 
@@ -232,24 +237,24 @@ impl PlanSettings {
         positive("settings.time_limit", raw.time_limit)?;
         positive("settings.sequence.time_limit", raw.sequence.time_limit)?;
         positive("settings.smooth.time_limit", raw.smooth.time_limit)?;
-        if !(raw.frequency.is_finite() && raw.frequency > 0.0 && raw.frequency <= 10_000.0) {
+        if !(raw.frequency.is_finite() && (MIN_FREQUENCY..=10_000.0).contains(&raw.frequency)) {
             return Err(Error::invalid(
                 "settings.frequency",
                 None,
                 raw.frequency,
-                "must be in (0, 10000] Hz",
+                format!("must be in [{MIN_FREQUENCY}, 10000] Hz"),
             ));
         }
         s.time_limit = raw.time_limit;
         s.smooth.frequency = raw.frequency;
         s.smooth_enabled = raw.smooth.enabled;
         if let Some(v) = raw.smooth.vias {
-            if v < 3 {
+            if !(3..=MAX_VIAS).contains(&v) {
                 return Err(Error::invalid(
                     "settings.smooth.vias",
                     None,
                     v,
-                    "at least 3 via intervals are needed",
+                    format!("must be 3 to {MAX_VIAS} via intervals"),
                 ));
             }
             s.smooth.vias = v;

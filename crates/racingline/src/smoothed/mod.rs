@@ -23,6 +23,7 @@
 
 mod cma;
 pub mod law_opt;
+pub mod limits;
 pub mod scenario;
 mod start;
 pub mod task;
@@ -193,6 +194,7 @@ pub fn smooth_until(
     mut progress: impl FnMut(usize, f64),
 ) -> Result<SmoothResult> {
     let clock = Instant::now();
+    limits::check(settings, law.duration())?;
     let mut interrupted = false;
     let m = settings.vias;
     let mut ev = Evaluator::new(
@@ -360,7 +362,7 @@ pub fn smooth_until(
                     last_free,
                     task.is_closed().then_some(m),
                 );
-                let deadline = clock + std::time::Duration::from_secs_f64(settings.time_limit);
+                let deadline = limits::deadline(clock, settings.time_limit);
                 let before = cost;
                 let per_sweep = (sweep_evals / sweeps).max(1);
                 let budget = per_sweep * (settings.iterations - it);

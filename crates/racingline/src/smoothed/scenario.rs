@@ -345,6 +345,7 @@ pub fn run_scenario(
 ) -> Result<ScenarioRun> {
     use super::{nominal_start, optimise_law, smooth_until, tip_offset, Evaluator, GUARD_MARGIN};
     let base = sc.law.clone();
+    super::limits::check(settings, base.duration())?;
     let mut ev = Evaluator::new(&sc.robot, tip_offset(&sc.task), &base, settings.frequency)?;
     ev.set_guard(&sc.task, GUARD_MARGIN);
     let (q_via, e0) = nominal_start(&sc.robot, &sc.task, &mut ev, settings.vias, None, None)?;

@@ -135,6 +135,7 @@ impl Evaluator {
                 "must be a positive number of Hz",
             ));
         }
+        super::limits::check_samples(frequency, law.duration())?;
         let n_out = ((frequency * law.duration()).round() as usize).max(2);
         Ok(Evaluator {
             robot: robot.clone(),

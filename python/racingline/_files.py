@@ -8,7 +8,22 @@ import tempfile
 from pathlib import Path
 from typing import Union
 
-__all__ = ["atomic_write", "atomic_write_bytes", "file_mode"]
+__all__ = ["atomic_write", "atomic_write_bytes", "file_mode", "csv_text", "csv_text_read"]
+
+#: First characters that make a spreadsheet read a cell as a formula (CSV injection).
+_FORMULA = ("=", "+", "-", "@", "\t", "\r")
+
+
+def csv_text(text: str) -> str:
+    """A text cell for a CSV file that spreadsheets may open: a cell that would start a formula
+    (``=HYPERLINK(...)``, ``+``, ``-``, ``@``) gets a leading ``'``, as spreadsheets themselves write it;
+    :func:`csv_text_read` undoes it."""
+    return "'" + text if text.startswith(_FORMULA) else text
+
+
+def csv_text_read(cell: str) -> str:
+    """The text :func:`csv_text` wrote."""
+    return cell[1:] if cell.startswith("'") and cell[1:].startswith(_FORMULA) else cell
 
 
 def file_mode() -> int:

@@ -3,7 +3,8 @@
 Decisions (issue 15 item 8, "outputs"):
 
 - The folder holds one plan's outputs. Writing a plan replaces the whole set: the files this write makes
-  replace their old versions, and every other file of :data:`OUTPUT_NAMES` (a ``program.src`` of an older
+  replace their old versions, and every other file any output format writes
+  (``racingline.plan.FORMATS``; a ``program.src`` of an older
   plan when this one writes no KRL) is removed, so no program of an older plan stays beside a new
   ``plan.json``. Files racingline does not write are never touched.
 - Everything is first written into a staging folder on the target's filesystem — inside the folder when it
@@ -24,20 +25,7 @@ from typing import Callable, Dict, Iterable, List, Tuple
 
 from ._files import file_mode
 
-__all__ = ["OUTPUT_NAMES", "write_output_set"]
-
-#: The files each output format writes.
-OUTPUT_NAMES: Dict[str, Tuple[str, ...]] = {
-    "json": ("plan.json",),
-    "csv": ("trajectory.csv",),
-    "ros": ("joint_trajectory.yaml",),
-    "krl": ("program.src", "program.dat"),
-    "rapid": ("program.mod",),
-    "urscript": ("program.script",),
-    "report": ("report.html",),
-    "png": ("joints.png", "cell.png"),
-}
-
+__all__ = ["write_output_set"]
 
 def _alive(pid: int) -> bool:
     try:
@@ -65,9 +53,11 @@ def _clean_stale_staging(folder: Path, name: str) -> None:
 
 
 def write_output_set(directory: "os.PathLike[str] | str", formats: Iterable[str],
-                     writers: Dict[str, Callable[[Path], object]]) -> Tuple[List[Path], List[Path]]:
+                     writers: Dict[str, Callable[[Path], object]],
+                     output_names: Iterable[str]) -> Tuple[List[Path], List[Path]]:
     """Runs ``writers[f](stage)`` for every format ``f`` into a staging folder, then moves the results into
-    ``directory`` and removes the outputs of an older plan that this one does not replace.
+    ``directory`` and removes the files of ``output_names`` (every file any format writes) that this write
+    did not make: the outputs of an older plan.
 
     Returns
     -------
@@ -95,7 +85,7 @@ def write_output_set(directory: "os.PathLike[str] | str", formats: Iterable[str]
             written.append(target)
         mine = {w.name for w in written}
         removed = []
-        for stale in sorted({n for names in OUTPUT_NAMES.values() for n in names} - mine):
+        for stale in sorted(set(output_names) - mine):
             p = out / stale
             if p.is_file():
                 p.unlink()

@@ -55,10 +55,17 @@ def write_plan_json(data: Dict[str, Any], path: Union[str, "os.PathLike[str]"]) 
 
 def read_plan(path: Union[str, "os.PathLike[str]"]) -> "Plan":
     """A plan from its ``plan.json``."""
-    with open(path, encoding="utf-8") as f:
-        data = json.load(f)
-    if data.get("format") != "racingline-plan":
-        raise ValueError(f"{path}: not a racingline plan (format = {data.get('format')!r})")
+    from ._doc import read_text
+
+    try:
+        data = json.loads(read_text(path))
+    except RecursionError:
+        raise ValueError(f"{path}: not a plan: nested too deeply") from None
+    except json.JSONDecodeError as e:
+        raise ValueError(f"{path}:{e.lineno}: not valid JSON: {e.msg}") from None
+    if not isinstance(data, dict) or data.get("format") != "racingline-plan":
+        fmt = data.get("format") if isinstance(data, dict) else type(data).__name__
+        raise ValueError(f"{path}: not a racingline plan (format = {str(fmt)[:40]!r})")
     return Plan(data)
 
 
@@ -181,7 +188,8 @@ class Plan:
             "report": lambda d: self.to_report(d / "report.html"),
             "png": lambda d: self.to_figures(d),
         }
-        written, self.removed_outputs = write_output_set(directory, fmts, writers)
+        written, self.removed_outputs = write_output_set(directory, fmts, writers,
+                                                         [n for names in FORMATS.values() for n in names])
         return written
 
 

@@ -21,6 +21,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Dict, List, Optional, Sequence, Tuple, Union
 
+from .._files import csv_text
 from .results import RESULTS_FILE, is_plan_table, param_columns, read_results, to_float
 
 __all__ = ["GroupSummary", "PlanSummary", "summarise", "summarise_plans", "markdown", "plan_markdown",
@@ -184,7 +185,7 @@ def _csv_table(head: Sequence[str], body: Sequence[Sequence[object]]) -> str:
     buf = io.StringIO()
     w = csv.writer(buf, lineterminator="\n")
     w.writerow(head)
-    w.writerows(body)
+    w.writerows([[csv_text(c) if isinstance(c, str) else c for c in row] for row in body])
     return buf.getvalue()
 
 

@@ -206,10 +206,37 @@ def run_inline(runs: Sequence[AnyRun], emit: Emit) -> None:
         emit(run_one(run))
 
 
-def _worker_init() -> None:
+def _worker_init(parent: int = 0) -> None:
     # The parent handles Ctrl-C (it cancels the pool and ends the workers); a worker must not die of it on its
     # own with a traceback.
     signal.signal(signal.SIGINT, signal.SIG_IGN)
+    if parent:
+        _die_with(parent)
+
+
+def _die_with(parent: int) -> None:
+    """Ends this worker when the batch process ``parent`` ends, however it ends: a ``kill -9`` of the batch
+    left its workers running their chunks as orphans. Linux: the kernel's parent-death signal; elsewhere (and
+    as a second line) a thread that checks the parent every second (the core releases the GIL while it solves)."""
+    import threading
+
+    try:
+        import ctypes
+
+        libc = ctypes.CDLL(None, use_errno=True)
+        libc.prctl(1, signal.SIGKILL, 0, 0, 0)  # PR_SET_PDEATHSIG
+    except (OSError, AttributeError):  # not Linux
+        pass
+    if os.getppid() != parent:  # the parent died before the signal was armed
+        os._exit(1)
+
+    def watch() -> None:
+        while True:
+            time.sleep(1.0)
+            if os.getppid() != parent:
+                os._exit(1)
+
+    threading.Thread(target=watch, name="racingline-parent-watch", daemon=True).start()
 
 
 def run_local(runs: Sequence[AnyRun], workers: int, emit: Emit) -> None:
@@ -221,7 +248,7 @@ def run_local(runs: Sequence[AnyRun], workers: int, emit: Emit) -> None:
     from concurrent.futures.process import BrokenProcessPool
 
     ex = ProcessPoolExecutor(max_workers=workers, mp_context=multiprocessing.get_context("spawn"),
-                             initializer=_worker_init)
+                             initializer=_worker_init, initargs=(os.getpid(),))
     futures = [ex.submit(run_chunk, c) for c in chunks(runs, workers)]
     ok = False
     try:

@@ -278,15 +278,24 @@ def load_study(path: Union[str, "os.PathLike[str]"]) -> Study:
     except ImportError:  # pragma: no cover - depends on the installation
         raise InvalidInputError("study files need PyYAML: pip install 'racingline[batch]'") from None
     path = os.fspath(path)
-    with open(path, encoding="utf-8") as f:
-        text = f.read()
+    from .._doc import document_problem, load_yaml, read_text
+
+    name = os.path.basename(path)
     try:
-        data = yaml.safe_load(text)
+        text = read_text(path, name)
+    except ValueError as e:
+        raise InvalidInputError(str(e)) from None
+    try:
+        data = load_yaml(text)  # YAML 1.2 numbers: 1e-3 is a float, not the string "1e-3"
     except yaml.YAMLError as e:
         mark = getattr(e, "problem_mark", None)
         line = f":{mark.line + 1}" if mark is not None else ""
         problem = getattr(e, "problem", None) or str(e)
-        raise InvalidInputError(f"{os.path.basename(path)}{line}: not valid YAML: {problem}") from None
+        raise InvalidInputError(f"{name}{line}: not valid YAML: {problem}") from None
+    bad = document_problem(data)
+    if bad is not None:
+        where = "".join(f"[{k}]" if isinstance(k, int) else f".{k}" for k in bad[0]).lstrip(".") or "(study)"
+        raise InvalidInputError(f"{name}: {where}: {bad[1]}")
     return parse_study(data, path)
 
 

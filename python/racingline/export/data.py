@@ -12,6 +12,7 @@ from typing import Any, Dict, List, Mapping, Optional, Sequence
 
 import numpy as np
 
+from .._files import csv_text, csv_text_read
 from ._common import PathLike, ascii_text, target_path, write_files
 from ._plan import JOINTS, PlanView
 
@@ -49,7 +50,7 @@ def write_csv(plan: Mapping[str, Any], path: PathLike) -> Path:
     w = csv.writer(buf, lineterminator="\n")
     w.writerow(CSV_HEADER)
     for t, q, (kind, task) in zip(view.t, view.q, _sample_labels(view)):
-        w.writerow([repr(float(t))] + [repr(float(x)) for x in q] + [kind, task])
+        w.writerow([repr(float(t))] + [repr(float(x)) for x in q] + [kind, csv_text(task)])
     out = target_path(path, CSV_NAME)
     write_files({out: buf.getvalue()})
     return out
@@ -86,7 +87,7 @@ def read_csv(path: PathLike) -> Dict[str, Any]:
         t.append(values[0])
         q.append(values[1:])
         seg.append(row[1 + JOINTS])
-        task.append(row[2 + JOINTS])
+        task.append(csv_text_read(row[2 + JOINTS]))
     return {"t": np.asarray(t), "q": np.asarray(q).reshape(-1, JOINTS), "segment": seg, "task": task}
 
 

@@ -18,13 +18,30 @@ Vertex = Tuple[float, float]
 DEFAULT_CHORD_TOLERANCE = 1e-4
 
 
+#: Most chords one flattened arc may have (a ``chord_tolerance: 1e-300`` asked for 1e150 of them).
+MAX_ARC_CHORDS = 100_000
+
+
 def _steps(radius: float, sweep: float, chord_tolerance: float) -> int:
-    """The number of chords for an arc of ``sweep`` rad so that each chord's sagitta is <= the tolerance."""
+    """The number of chords for an arc of ``sweep`` rad so that each chord's sagitta is <= the tolerance.
+
+    Raises
+    ------
+    ValueError
+        When that takes more than :data:`MAX_ARC_CHORDS` chords (the message gives the tolerance needed).
+    """
+    if not (chord_tolerance > 0 and math.isfinite(chord_tolerance)):
+        raise ValueError(f"{chord_tolerance}: must be a positive length in m")
     if chord_tolerance >= radius:
         step = math.pi / 2
     else:
-        step = 2.0 * math.acos(1.0 - chord_tolerance / radius)
-    return max(1, math.ceil(abs(sweep) / step - 1e-9))
+        # sagitta = r (1 - cos(step / 2)), written with asin so that a tiny tolerance does not round to 0
+        step = min(math.pi / 2, 4.0 * math.asin(math.sqrt(chord_tolerance / (2.0 * radius))))
+    n = abs(sweep) / step
+    if not n <= MAX_ARC_CHORDS:
+        raise ValueError(f"chord_tolerance: an arc would need {n:.3g} chords (at most {MAX_ARC_CHORDS}); "
+                         "use a larger chord tolerance")
+    return max(1, math.ceil(n - 1e-9))
 
 
 def arc_points(center: Vertex, radius: float, start: float, sweep: float, chord_tolerance: float) -> List[Vertex]:

@@ -13,7 +13,9 @@ import math
 from pathlib import Path
 from typing import List, Optional, Sequence, Tuple, Union
 
+from .._doc import read_text
 from .contours import Vertex
+from .errors import show
 
 __all__ = ["CsvProblem", "read_csv_contour"]
 
@@ -44,15 +46,21 @@ def read_csv_contour(path: Path, columns: Optional[Sequence[Union[str, int]]] = 
         A row with a value that is not a finite number (the message names the 1-based line), an unknown
         column, or fewer than 3 points.
     """
-    text = path.read_text(encoding="utf-8-sig")
+    try:
+        text = read_text(path, path.name)
+    except ValueError as e:
+        raise CsvProblem("file", str(e)) from None
     lines = [(i + 1, line) for i, line in enumerate(text.splitlines())
              if line.strip() and not line.lstrip().startswith("#")]
     if not lines:
         raise CsvProblem("file", f"{path.name}: no points")
     sample = lines[0][1]
     delim = max([",", ";", "\t"], key=sample.count) if any(d in sample for d in ",;\t") else None
-    rows = [(n, [c.strip() for c in (next(csv.reader([line], delimiter=delim)) if delim else line.split())])
-            for n, line in lines]
+    try:
+        rows = [(n, [c.strip() for c in (next(csv.reader([line], delimiter=delim)) if delim else line.split())])
+                for n, line in lines]
+    except csv.Error as e:  # a field beyond the csv module's size limit
+        raise CsvProblem("file", f"{path.name}: not a CSV file of coordinates ({e})") from None
     header: Optional[List[str]] = None
     if all(_number(c) is None for c in rows[0][1]):
         header = [c.lower() for c in rows[0][1]]
@@ -67,7 +75,8 @@ def read_csv_contour(path: Path, columns: Optional[Sequence[Union[str, int]]] = 
             elif header is None:
                 raise CsvProblem("columns", f"{c}: {path.name} has no header line to name columns")
             elif c.lower() not in header:
-                raise CsvProblem("columns", f"{c}: no such column in {path.name}; columns: {', '.join(header)}")
+                raise CsvProblem("columns", f"{c}: no such column in {path.name}; columns: "
+                                 f"{show(', '.join(header), 80)}")
             else:
                 idx.append(header.index(c.lower()))
     out: List[Vertex] = []
@@ -77,7 +86,8 @@ def read_csv_contour(path: Path, columns: Optional[Sequence[Union[str, int]]] = 
         xy = [_number(cells[i]) for i in idx]
         for i, v in zip(idx, xy):
             if v is None:
-                raise CsvProblem("file", f"{path.name}:{n}: {cells[i]!r} is not a finite number")
+                cell = cells[i] if len(cells[i]) <= 24 else cells[i][:21] + "..."  # never echo a whole file
+                raise CsvProblem("file", f"{path.name}:{n}: {cell!r} is not a finite number")
         out.append((xy[0] * scale + offset[0], xy[1] * scale + offset[1]))  # type: ignore[operator]
     if len(out) < 3:
         raise CsvProblem("file", f"{path.name}: {len(out)} points; a closed contour needs at least 3")

@@ -159,8 +159,28 @@ def read_dxf(path: Path, layer: Optional[str] = None, scale: Optional[float] = N
     ezdxf = _ezdxf()
     try:
         doc = ezdxf.readfile(str(path))
-    except (OSError, ezdxf.DXFStructureError) as e:
-        raise DxfProblem("file", f"{path}: not a readable DXF drawing ({e})") from None
+    except Exception as e:  # noqa: BLE001 - ezdxf fails on damaged files in many ways (StopIteration on a
+        # truncated one, UnicodeDecodeError, ValueError, ...): each means this file is not a readable drawing
+        raise DxfProblem("file", f"{path.name}: not a readable DXF drawing ({_one_line(e)})") from None
+    try:
+        return _contours(doc, path, layer, scale, offset, chord_tolerance)
+    except DxfProblem:
+        raise
+    except (ValueError, TypeError, AttributeError, KeyError, IndexError, ZeroDivisionError, OverflowError) as e:
+        # a damaged entity (a missing or non-numeric attribute) or a chord count beyond the bound
+        if str(e).startswith("chord_tolerance: "):
+            raise DxfProblem("chord_tolerance", f"{chord_tolerance:g}: {path.name}: {str(e)[17:]}") from None
+        raise DxfProblem("file", f"{path.name}: {_one_line(e)}") from None
+
+
+def _one_line(e: BaseException) -> str:
+    text = " ".join(str(e).split()) or type(e).__name__
+    return text if len(text) <= 120 else text[:117] + "..."
+
+
+def _contours(doc: Any, path: Path, layer: Optional[str], scale: Optional[float], offset: Tuple[float, float],
+              chord_tolerance: float) -> List[DxfContour]:
+    """The closed contours of the drawing ``doc`` read from ``path`` (see :func:`read_dxf`)."""
     if scale is None:
         units = int(doc.header.get("$INSUNITS", 0))
         if units not in UNIT_SCALES:

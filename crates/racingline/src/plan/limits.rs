@@ -39,7 +39,7 @@ pub fn processing_times(scenario: &Scenario, settings: &PlanSettings) -> Result<
             return Err(Error::invalid(
                 format!("settings.tasks[{i}].{field}"),
                 None,
-                value,
+                num(value),
                 format!(
                     "task {} would take {} s ({:.3e} samples at {} Hz{}); a plan holds at most {:.0e} \
                      samples",
@@ -55,6 +55,16 @@ pub fn processing_times(scenario: &Scenario, settings: &PlanSettings) -> Result<
         out.push((time, m.dwell));
     }
     Ok(out)
+}
+
+/// A number as a message shows it: plainly in the usual range, else in scientific notation (a
+/// `speed: 1e-300` printed as three hundred zeros).
+pub fn num(x: f64) -> String {
+    if x == 0.0 || !x.is_finite() || (1e-4..1e9).contains(&x.abs()) {
+        format!("{x}")
+    } else {
+        format!("{x:e}")
+    }
 }
 
 fn fmt_secs(s: f64) -> String {

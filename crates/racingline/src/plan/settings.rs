@@ -4,6 +4,7 @@
 
 use serde::Deserialize;
 
+use super::limits::num;
 use crate::motion::MotionLaw;
 use crate::smoothed::limits::MAX_VIAS;
 use crate::smoothed::SmoothSettings;
@@ -228,7 +229,7 @@ impl PlanSettings {
                 Some(x) if !(x.is_finite() && x > 0.0) => Err(Error::invalid(
                     field,
                     None,
-                    x,
+                    num(x),
                     "must be a positive number of seconds",
                 )),
                 _ => Ok(()),
@@ -241,7 +242,7 @@ impl PlanSettings {
             return Err(Error::invalid(
                 "settings.frequency",
                 None,
-                raw.frequency,
+                num(raw.frequency),
                 format!("must be in [{MIN_FREQUENCY}, 10000] Hz"),
             ));
         }
@@ -269,7 +270,7 @@ impl PlanSettings {
             return Err(Error::invalid(
                 "settings.slow_down",
                 None,
-                raw.slow_down,
+                num(raw.slow_down),
                 "must be a factor in [1, 10]",
             ));
         }
@@ -296,7 +297,7 @@ impl TaskMotion {
                     return Err(Error::invalid(
                         f(name),
                         None,
-                        x,
+                        num(x),
                         "must be a positive number",
                     ));
                 }
@@ -314,7 +315,7 @@ impl TaskMotion {
             return Err(Error::invalid(
                 f("dwell"),
                 None,
-                self.dwell,
+                num(self.dwell),
                 "must be a number of seconds >= 0",
             ));
         }

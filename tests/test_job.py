@@ -373,7 +373,7 @@ def test_errors_name_the_file_and_bad_syntax_its_line(tmp_path):
     with pytest.raises(JobError, match=r"^missing\.yaml: no such job file; packaged jobs: plastic-cover"):
         load_job("missing.yaml")
     p.write_text("- 1\n")
-    with pytest.raises(JobError, match=r"job\.yaml: \(job\): \[1\]: a job file must be a mapping$"):
+    with pytest.raises(JobError, match=r"job\.yaml: \(job\): a list: a job file must be a mapping$"):
         load_job(p)
 
 

@@ -11,7 +11,7 @@
 //! or `Error::Parse` naming the file). Seeds are fixed (ChaCha8): a failure reproduces, its input printed.
 //!
 //! `cargo test --test formats_fuzz` runs 500 inputs per reader; `RACINGLINE_FUZZ_INPUTS=N` sets N per
-//! reader for a long run (`cargo test --release --test formats_fuzz -- --nocapture` prints the counts;
+//! reader for a long run and `RACINGLINE_FUZZ_SEED=K` its chunk (benchmarks/fuzz/run.sh) (`cargo test --release --test formats_fuzz -- --nocapture` prints the counts;
 //! benchmarks/RESULTS.md records the runs).
 
 use std::panic::{catch_unwind, AssertUnwindSafe};
@@ -293,6 +293,15 @@ fn check_error(e: &Error, file: &str, text: &str) {
     }
 }
 
+/// Offset of the generator seeds (`RACINGLINE_FUZZ_SEED`, default 0): chunks of a long run with different
+/// offsets fuzz different inputs.
+fn seed_offset() -> u64 {
+    std::env::var("RACINGLINE_FUZZ_SEED")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(0)
+}
+
 /// Runs `read` on `n` inputs made from `seeds`; returns the number accepted.
 fn fuzz(
     name: &str,
@@ -302,7 +311,7 @@ fn fuzz(
     json: bool,
     read: impl Fn(&str) -> Option<Error>,
 ) -> usize {
-    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    let mut rng = ChaCha8Rng::seed_from_u64(seed.wrapping_add(seed_offset().wrapping_mul(1000)));
     let mut accepted = 0;
     for k in 0..n {
         let base = seeds[k % seeds.len()];

@@ -178,9 +178,13 @@ def _message(e: Any, doc: Any) -> str:
     return f"{where}: {show(v)}: {e.message}"
 
 
+_TYPE_NAMES = {str: "text", list: "list", int: "number", float: "number", bool: "boolean", type(None): "empty document"}
+
+
 def schema_error(doc: Any) -> Optional[str]:
     """``PATH: WHAT`` of the first violation of the schema in ``doc`` (document order), or None."""
     if not isinstance(doc, dict):
-        return f"(job): {show(doc)}: a job file must be a mapping"
+        # the type, not the text: a file that is not a job (/etc/passwd) must not be echoed
+        return f"(job): a {_TYPE_NAMES.get(type(doc), type(doc).__name__)}: a job file must be a mapping"
     first = _pick(_validator().iter_errors(doc), doc)
     return None if first is None else _message(first, doc)

@@ -5,7 +5,6 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from racingline import InvalidInputError
 from racingline.geometry import (Box, Circle, Contour, Disk, Ellipse, Ellipsoid, Frame, Planar, Point, Polygon,
                                  Polyline, RoundedRectangle, Rotation, Sphere, Stadium, from_dict, to_dict)
 from racingline.plot import region_outline, save_tour_plot
@@ -27,15 +26,6 @@ SPATIAL = [
 ]
 
 
-def solve_or_skip(regions):
-    try:
-        return solve(regions)
-    except InvalidInputError as e:  # a region kind the core does not know yet
-        if "unknown variant" in str(e):
-            pytest.skip(str(e))
-        raise
-
-
 def test_png_of_a_gentilini_tour(tmp_path):
     inst = read_instance(GENTILINI / "tspn2DE12_2.dat")
     out = save_tour_plot(tmp_path / "sub" / "tour.png", inst, solve(inst), title="tspn2DE12_2")
@@ -45,7 +35,7 @@ def test_png_of_a_gentilini_tour(tmp_path):
 
 @pytest.mark.parametrize("regions", [PLANAR, SPATIAL], ids=["2-D", "3-D"])
 def test_every_region_kind_is_drawn(tmp_path, regions):
-    r = solve_or_skip(regions)
+    r = solve(regions)  # every region kind is known to the core: an error here is a failure, not a skip
     assert r.verify(regions) is None
     assert r.points.shape[1] == (2 if regions is PLANAR else 3)
     for x in regions:

@@ -8,10 +8,10 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-robot_mod = pytest.importorskip("racingline.robot", reason="the robot bindings are not built")
-from racingline import InvalidInputError  # noqa: E402
-from racingline.cli import main  # noqa: E402
-from racingline.robot import PRESETS, Robot, pose_matrix, pose_xyz_rpy  # noqa: E402
+import racingline.robot as robot_mod  # the bindings are part of every build: missing is a failure, not a skip
+from racingline import InvalidInputError
+from racingline.cli import main
+from racingline.robot import PRESETS, Robot, pose_matrix, pose_xyz_rpy
 
 #: A racingline robot file of the KR 30 L16 (shared with the Rust tests).
 KR30_YAML = (Path(__file__).resolve().parents[1] / "crates/racingline/tests/data/kr30l16.yaml").read_text()

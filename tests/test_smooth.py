@@ -11,11 +11,16 @@ import racingline
 from racingline.smooth import SCENARIOS
 
 
-def test_smooth_returns_arrays_and_never_worsens():
+def test_smooth_returns_arrays_and_lowers_the_jerk():
     r = racingline.smooth("c-arm", iterations=1, frequency=100.0)
     n = len(r.q)
     assert r.q.shape == (n, 6) and r.qddd.shape == (n, 6) and r.tool_path.shape == (n, 3)
-    assert r.final_max_jerk <= r.initial_max_jerk
+    # One iteration lowers the c-arm's peak jerk by 6.6 % (1.320 -> 1.233 rad/s^3): a smoother that returned
+    # its start path would pass `<=`, not this.
+    assert r.final_max_jerk < 0.98 * r.initial_max_jerk
+    # The jerk recomputed from q alone (third differences over dt) agrees with the reported one.
+    fd = np.abs(np.diff(r.q, 3, axis=0)).max() / 0.01**3
+    assert fd == pytest.approx(r.final_max_jerk, rel=0.02) and fd < 0.98 * r.initial_max_jerk
     assert r.final_max_jerk == pytest.approx(np.abs(r.qddd).max())
     assert r.max_deviation_m == 0.0 and r.feasible
     assert r.history[0] == pytest.approx(r.initial_max_jerk)

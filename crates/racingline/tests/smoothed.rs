@@ -102,7 +102,14 @@ fn smoothed_rba_never_worsens_and_stays_inside() {
         ..Default::default()
     };
     let r = smooth(&sc.robot, &sc.task, &sc.law, None, None, &st, |_, _| {}).unwrap();
-    assert!(r.final_max_jerk <= r.initial_max_jerk * (1.0 + 1e-12));
+    // One iteration lowers the peak jerk by 6.6 % (1.320 -> 1.233 rad/s³); the best-so-far result makes
+    // `<=` true even for a search that never moves, so the test asks for the improvement.
+    assert!(
+        r.final_max_jerk < 0.98 * r.initial_max_jerk,
+        "{} -> {}",
+        r.initial_max_jerk,
+        r.final_max_jerk
+    );
     assert!(r.history.windows(2).all(|w| w[1] <= w[0]));
     assert!(r.trajectory.check_limits(&sc.robot).is_none());
     for q in &r.trajectory.q {
@@ -285,7 +292,12 @@ fn vias_spaced_in_the_laws_time_stay_inside() {
     };
     let r = smooth(&sc.robot, &sc.task, &sc.law, None, None, &st, |_, _| {}).unwrap();
     assert_eq!(r.via_k, ks);
-    assert!(r.final_max_jerk <= r.initial_max_jerk * (1.0 + 1e-12));
+    assert!(
+        r.final_max_jerk < r.initial_max_jerk,
+        "two iterations must lower the jerk: {} -> {}",
+        r.initial_max_jerk,
+        r.final_max_jerk
+    );
     assert!(r.trajectory.check_limits(&sc.robot).is_none());
     for q in &r.trajectory.q {
         let (dp, da) = sc.task.deviation(&sc.robot.fk(q));

@@ -1,5 +1,5 @@
-"""The ``racingline`` command line: ``racingline tspn solve|bench``, ``racingline demo`` (and ``racingline robot``,
-``racingline sequence`` when their bindings are installed).
+"""The ``racingline`` command line: ``racingline tspn solve|bench``, ``racingline demo``, ``plan``, ``batch``,
+``smooth``, ``robot`` and ``sequence``.
 
 Bad input gives one line on stderr, ``racingline: error: <file>:<line>: <field> = <value>: <reason>``, and exit
 code 2; Ctrl-C during a solve prints the best tour so far and exits with 130. Never a traceback.
@@ -9,7 +9,6 @@ from __future__ import annotations
 
 import argparse
 import importlib
-import importlib.util
 import logging
 import os
 import sys
@@ -21,9 +20,9 @@ __all__ = ["main", "build_parser"]
 
 log = logging.getLogger("racingline")
 
-#: Sub-command modules, each with ``add_parser(subparsers)``; optional ones are skipped when absent.
-COMMANDS = ("tspn", "demo", "plan", "batch", "smooth")
-OPTIONAL_COMMANDS = ("robot", "sequence")
+#: Sub-command modules, each with ``add_parser(subparsers)``. Every one is part of every installation: a
+#: module that fails to import is an error of the installation, reported, never a command silently missing.
+COMMANDS = ("tspn", "demo", "plan", "batch", "smooth", "robot", "sequence")
 
 
 def _version() -> str:
@@ -35,26 +34,8 @@ def _version() -> str:
         return "unknown"
 
 
-def _command_modules(sub: Any) -> List[Any]:
-    mods = [importlib.import_module(f"{__name__}.{name}") for name in COMMANDS]
-    for name in OPTIONAL_COMMANDS:
-        full = f"{__name__}.{name}"
-        if importlib.util.find_spec(full) is None:
-            continue
-        try:
-            mods.append(importlib.import_module(full))
-        except Exception as e:  # the module is there but its bindings are not built: say so when it is used
-            _unavailable(sub, name, e)
-    return mods
-
-
-def _unavailable(sub: Any, name: str, error: BaseException) -> None:
-    def fail(args: argparse.Namespace) -> int:
-        raise CliError(f"the {name} commands are unavailable in this installation: {_one_line(error)}")
-
-    p = sub.add_parser(name, help=f"({name} commands unavailable in this installation)")
-    p.add_argument("args", nargs=argparse.REMAINDER)
-    p.set_defaults(func=fail)
+def _command_modules() -> List[Any]:
+    return [importlib.import_module(f"{__name__}.{name}") for name in COMMANDS]
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -66,7 +47,7 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument("--version", action="version", version=f"racingline {_version()}")
     parser.add_argument("-v", "--verbose", action="count", default=0, help="log progress (-vv: debug)")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")
-    for mod in _command_modules(sub):
+    for mod in _command_modules():
         mod.add_parser(sub)
     return parser
 

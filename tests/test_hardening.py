@@ -306,3 +306,24 @@ def test_a_worker_ends_when_its_batch_process_is_killed(tmp_path):
     else:
         os.kill(child, signal.SIGKILL)
         pytest.fail("the worker outlived its batch process")
+
+
+# -- messages --------------------------------------------------------------------------------------------
+
+def test_a_file_that_is_no_smooth_scenario_is_not_echoed(capsys, tmp_path):
+    p = tmp_path / "passwd"
+    p.write_text("root:x:0:0:root:/root:/bin/bash " * 20 + "\n")
+    assert main(["smooth", str(p), "--iterations", "1"]) == 2
+    err = capsys.readouterr().err
+    line = err.splitlines()[-1]
+    assert 'invalid type: string "root:x:0:0:root:/root:/bin/bash root:x:0..."' in line and len(line) < 250, err
+
+
+def test_core_errors_carry_their_field_and_the_loader_names_the_jobs():
+    from racingline import _core
+    from racingline.job.plan_check import job_field
+
+    with pytest.raises(racingline.InvalidInputError) as e:
+        _core.plan_check(load_job("plastic-cover").scenario_yaml, '{"frequency": 1e5}')
+    assert e.value.field == "settings.frequency"
+    assert job_field(e.value.field, {}, []) == "plan.smooth.frequency"

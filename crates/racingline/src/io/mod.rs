@@ -15,7 +15,7 @@ pub mod gentilini;
 pub mod instance;
 pub mod mennell;
 mod probe;
-mod text;
+pub(crate) mod text;
 
 pub use gentilini::{
     parse_gentilini, parse_gentilini_optima, read_gentilini, read_gentilini_optima,

@@ -295,3 +295,51 @@ mod tests {
         assert_eq!(row.usize("a").map_err(|e| e.to_string()), Ok(1));
     }
 }
+
+/// A YAML reader's error as (1-based line, one-line message): without serde's " at line L column C"
+/// suffix, and with any quoted text cut to 40 characters — a file that is not YAML of the expected shape
+/// (`/etc/passwd` given as a scenario) must not be echoed whole in the message.
+pub fn yaml_message(e: &serde_norway::Error) -> (usize, String) {
+    let line = e.location().map_or(0, |l| l.line());
+    let msg = e.to_string();
+    let msg = msg.split(" at line ").next().unwrap_or(&msg);
+    (line, shorten_quoted(msg, 40))
+}
+
+/// `msg` with every `"..."` longer than `max` characters cut to `max` and marked with `...`.
+fn shorten_quoted(msg: &str, max: usize) -> String {
+    let mut out = String::with_capacity(msg.len().min(400));
+    let mut parts = msg.split('"');
+    if let Some(first) = parts.next() {
+        out.push_str(first);
+    }
+    for (i, part) in parts.enumerate() {
+        out.push('"');
+        if i % 2 == 0 && part.chars().count() > max {
+            out.extend(part.chars().take(max));
+            out.push_str("...");
+        } else {
+            out.push_str(part);
+        }
+    }
+    out
+}
+
+#[cfg(test)]
+mod yaml_message_tests {
+    use super::*;
+
+    #[test]
+    fn quoted_file_contents_are_cut_and_the_position_dropped() {
+        let long = "x".repeat(300);
+        let e =
+            serde_norway::from_str::<std::collections::BTreeMap<String, f64>>(&long).unwrap_err();
+        let (line, msg) = yaml_message(&e);
+        assert_eq!(line, 1);
+        assert!(
+            msg.len() < 120 && msg.contains(&format!("\"{}...\"", "x".repeat(40))),
+            "{msg}"
+        );
+        assert!(!msg.contains(" at line "), "{msg}");
+    }
+}

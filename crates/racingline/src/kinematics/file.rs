@@ -80,8 +80,8 @@ impl Robot {
     /// has no `name`.
     pub fn from_yaml_str(text: &str, path: &str, default_name: &str) -> Result<Robot> {
         let doc: Value = serde_norway::from_str(text).map_err(|e| {
-            let line = e.location().map_or(0, |l| l.line());
-            Error::parse(path, line, "yaml", "", e.to_string())
+            let (line, msg) = crate::io::text::yaml_message(&e);
+            Error::parse(path, line, "yaml", "", msg)
         })?;
         let Value::Mapping(top) = &doc else {
             return Err(Error::parse(

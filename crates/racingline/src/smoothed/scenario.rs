@@ -147,8 +147,8 @@ impl SmoothScenario {
     /// Parses a scenario; `origin` names it in messages.
     pub fn parse(text: &str, origin: &str) -> Result<Self> {
         let raw: Raw = serde_norway::from_str(text).map_err(|e| {
-            let line = e.location().map_or(0, |l| l.line());
-            Error::parse(origin, line, "scenario", "", e.to_string())
+            let (line, msg) = crate::io::text::yaml_message(&e);
+            Error::parse(origin, line, "scenario", "", msg)
         })?;
         let base = crate::task::scenario_robot(&raw.robot, origin)?;
         let robot = base.with_tool(base.spec().flange.in_tool0().inverse())?;

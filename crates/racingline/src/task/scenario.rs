@@ -208,9 +208,7 @@ impl Scenario {
     /// Parses scenario YAML; `path` names the source in messages.
     pub fn from_yaml(text: &str, path: &str) -> Result<Scenario> {
         let raw: RawScenario = serde_norway::from_str(text).map_err(|e| {
-            let line = e.location().map_or(0, |l| l.line());
-            let msg = e.to_string();
-            let msg = msg.split(" at line ").next().unwrap_or(&msg).to_string();
+            let (line, msg) = crate::io::text::yaml_message(&e);
             Error::parse(path, line, "scenario", "", msg)
         })?;
         let lines = task_lines(text);

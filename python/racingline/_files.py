@@ -8,24 +8,45 @@ import tempfile
 from pathlib import Path
 from typing import Union
 
-__all__ = ["atomic_write"]
+__all__ = ["atomic_write", "atomic_write_bytes", "file_mode", "csv_text", "csv_text_read"]
+
+#: First characters that make a spreadsheet read a cell as a formula (CSV injection).
+_FORMULA = ("=", "+", "-", "@", "\t", "\r")
 
 
-def _umask() -> int:
+def csv_text(text: str) -> str:
+    """A text cell for a CSV file that spreadsheets may open: a cell that would start a formula
+    (``=HYPERLINK(...)``, ``+``, ``-``, ``@``) gets a leading ``'``, as spreadsheets themselves write it;
+    :func:`csv_text_read` undoes it."""
+    return "'" + text if text.startswith(_FORMULA) else text
+
+
+def csv_text_read(cell: str) -> str:
+    """The text :func:`csv_text` wrote."""
+    return cell[1:] if cell.startswith("'") and cell[1:].startswith(_FORMULA) else cell
+
+
+def file_mode() -> int:
+    """The permissions ``open()`` gives a new file under the current umask (0644 under the usual 022)."""
     mask = os.umask(0)
     os.umask(mask)
-    return mask
+    return 0o666 & ~mask
 
 
 def atomic_write(path: Union[str, "os.PathLike[str]"], text: str) -> Path:
     """Writes ``text`` (UTF-8) to ``path`` atomically, with the permissions ``open()`` would give it."""
+    return atomic_write_bytes(path, text.encode("utf-8"))
+
+
+def atomic_write_bytes(path: Union[str, "os.PathLike[str]"], data: bytes) -> Path:
+    """Writes ``data`` to ``path`` atomically, with the permissions ``open()`` would give it."""
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
     try:
-        os.chmod(tmp, 0o666 & ~_umask())  # mkstemp creates 0600
-        with os.fdopen(fd, "w", encoding="utf-8", newline="") as f:
-            f.write(text)
+        os.chmod(tmp, file_mode())  # mkstemp creates 0600
+        with os.fdopen(fd, "wb") as f:
+            f.write(data)
         os.replace(tmp, path)
     except BaseException:
         try:

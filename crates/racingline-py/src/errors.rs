@@ -39,6 +39,16 @@ impl From<CoreError> for PyErr {
                 InfeasibleError::new_err(e.0.to_string())
             }
             racingline::Error::Unverified(_) => RacinglineError::new_err(e.0.to_string()),
+            // The field the core names travels as a structured attribute (`err.field`), so that callers
+            // can say it in their own terms without parsing the message.
+            racingline::Error::InvalidInput { ref field, .. } => {
+                let err = InvalidInputError::new_err(e.0.to_string());
+                let field = field.clone();
+                Python::attach(|py| {
+                    let _ = err.value(py).setattr("field", field);
+                });
+                err
+            }
             other => InvalidInputError::new_err(other.to_string()),
         }
     }

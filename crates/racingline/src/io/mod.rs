@@ -18,7 +18,7 @@ pub mod mennell;
 pub mod plan_file;
 mod probe;
 pub mod stl;
-mod text;
+pub(crate) mod text;
 
 pub use gentilini::{
     parse_gentilini, parse_gentilini_optima, read_gentilini, read_gentilini_optima,

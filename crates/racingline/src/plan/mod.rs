@@ -17,6 +17,7 @@
 
 pub mod cycle;
 pub mod effective;
+pub mod limits;
 pub mod settings;
 
 pub use cycle::{best_cycle, cycle_cost, open_at_home, supporting_motions, CycleCost};
@@ -273,6 +274,7 @@ pub fn plan(
             }
         }
     }
+    limits::processing_times(scenario, settings)?;
     let total = 1.0 + n as f64;
     let mut report = |done: f64, stage: String| progress(&PlanProgress { done, total, stage });
     let metric = settings.sequence.nested.metric.clone();

@@ -4,7 +4,9 @@
 
 use serde::Deserialize;
 
+use super::limits::num;
 use crate::motion::MotionLaw;
+use crate::smoothed::limits::MAX_VIAS;
 use crate::smoothed::SmoothSettings;
 use crate::strategy::{parse_metric, SequenceSettings, Strategy};
 use crate::{Error, Result};
@@ -162,6 +164,10 @@ fn default_frequency() -> f64 {
     100.0
 }
 
+/// The lowest sample rate of a plan, Hz: below it, tasks of ordinary length are stretched to whole
+/// samples (`frequency: 0.01` made a 1.4 s task last 100 s) and controller headers get absurd cycles.
+pub const MIN_FREQUENCY: f64 = 10.0;
+
 /// Default speed along a contour or segment when none is given, m/s.
 pub const DEFAULT_SPEED: f64 = 0.1;
 
@@ -223,7 +229,7 @@ impl PlanSettings {
                 Some(x) if !(x.is_finite() && x > 0.0) => Err(Error::invalid(
                     field,
                     None,
-                    x,
+                    num(x),
                     "must be a positive number of seconds",
                 )),
                 _ => Ok(()),
@@ -232,24 +238,24 @@ impl PlanSettings {
         positive("settings.time_limit", raw.time_limit)?;
         positive("settings.sequence.time_limit", raw.sequence.time_limit)?;
         positive("settings.smooth.time_limit", raw.smooth.time_limit)?;
-        if !(raw.frequency.is_finite() && raw.frequency > 0.0 && raw.frequency <= 10_000.0) {
+        if !(raw.frequency.is_finite() && (MIN_FREQUENCY..=10_000.0).contains(&raw.frequency)) {
             return Err(Error::invalid(
                 "settings.frequency",
                 None,
-                raw.frequency,
-                "must be in (0, 10000] Hz",
+                num(raw.frequency),
+                format!("must be in [{MIN_FREQUENCY}, 10000] Hz"),
             ));
         }
         s.time_limit = raw.time_limit;
         s.smooth.frequency = raw.frequency;
         s.smooth_enabled = raw.smooth.enabled;
         if let Some(v) = raw.smooth.vias {
-            if v < 3 {
+            if !(3..=MAX_VIAS).contains(&v) {
                 return Err(Error::invalid(
                     "settings.smooth.vias",
                     None,
                     v,
-                    "at least 3 via intervals are needed",
+                    format!("must be 3 to {MAX_VIAS} via intervals"),
                 ));
             }
             s.smooth.vias = v;
@@ -264,7 +270,7 @@ impl PlanSettings {
             return Err(Error::invalid(
                 "settings.slow_down",
                 None,
-                raw.slow_down,
+                num(raw.slow_down),
                 "must be a factor in [1, 10]",
             ));
         }
@@ -291,7 +297,7 @@ impl TaskMotion {
                     return Err(Error::invalid(
                         f(name),
                         None,
-                        x,
+                        num(x),
                         "must be a positive number",
                     ));
                 }
@@ -309,7 +315,7 @@ impl TaskMotion {
             return Err(Error::invalid(
                 f("dwell"),
                 None,
-                self.dwell,
+                num(self.dwell),
                 "must be a number of seconds >= 0",
             ));
         }

@@ -147,8 +147,8 @@ impl SmoothScenario {
     /// Parses a scenario; `origin` names it in messages.
     pub fn parse(text: &str, origin: &str) -> Result<Self> {
         let raw: Raw = serde_norway::from_str(text).map_err(|e| {
-            let line = e.location().map_or(0, |l| l.line());
-            Error::parse(origin, line, "scenario", "", e.to_string())
+            let (line, msg) = crate::io::text::yaml_message(&e);
+            Error::parse(origin, line, "scenario", "", msg)
         })?;
         let base = crate::task::scenario_robot(&raw.robot, origin)?;
         let robot = base.with_tool(base.spec().flange.in_tool0().inverse())?;
@@ -345,6 +345,7 @@ pub fn run_scenario(
 ) -> Result<ScenarioRun> {
     use super::{nominal_start, optimise_law, smooth_until, tip_offset, Evaluator, GUARD_MARGIN};
     let base = sc.law.clone();
+    super::limits::check(settings, base.duration())?;
     let mut ev = Evaluator::new(&sc.robot, tip_offset(&sc.task), &base, settings.frequency)?;
     ev.set_guard(&sc.task, GUARD_MARGIN);
     let (q_via, e0) = nominal_start(&sc.robot, &sc.task, &mut ev, settings.vias, None, None)?;

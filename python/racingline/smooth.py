@@ -103,8 +103,13 @@ class SmoothResult:
         return 100.0 * (1.0 - self.final_max_jerk / self.unoptimised_initial_max_jerk)
 
 
-def smooth(task: str, robot: Optional[str] = None, law: str = "trapezoidal", *, iterations: int = 25,
-           time_limit: float = 100.0, frequency: Optional[float] = None, vias: Optional[int] = None,
+#: The default time budget of :func:`smooth`, s (the search is anytime: it returns its best path when the time
+#: is up; an iteration cap applies only when given).
+DEFAULT_TIME_LIMIT = 30.0
+
+
+def smooth(task: str, robot: Optional[str] = None, law: str = "trapezoidal", *, iterations: Optional[int] = None,
+           time_limit: float = DEFAULT_TIME_LIMIT, frequency: Optional[float] = None, vias: Optional[int] = None,
            threads: int = 2, progress: Optional[Callable[[int, float], None]] = None) -> SmoothResult:
     """Runs the Smoothed RBA on a relaxed task.
 
@@ -118,8 +123,10 @@ def smooth(task: str, robot: Optional[str] = None, law: str = "trapezoidal", *, 
     law : str
         ``trapezoidal`` (the scenario's unoptimised law, case "A"), ``min-jerk``, or ``optimised`` (the
         scenario's law optimised for the initial path first, case "B").
-    iterations, time_limit : int, float
-        Stopping rule: sweeps over the via points, wall-clock seconds.
+    iterations : int, optional
+        A cap on the sweeps over the via points; by default none: the time budget decides.
+    time_limit : float
+        The time budget, wall-clock seconds (default :data:`DEFAULT_TIME_LIMIT`, 30 s).
     frequency : float, optional
         Output frequency in Hz (default: the scenario's).
     vias : int, optional

@@ -29,13 +29,13 @@ fn rows3<'py>(py: Python<'py>, r: &[[f64; 3]]) -> Bound<'py, PyArray2<f64>> {
 
 /// Runs the Smoothed RBA; returns a dict of numbers and numpy arrays (see `racingline.smooth`).
 #[pyfunction]
-#[pyo3(signature = (scenario, law="trapezoidal", iterations=25, time_limit=100.0, frequency=None, vias=None, threads=2, progress=None))]
+#[pyo3(signature = (scenario, law="trapezoidal", iterations=None, time_limit=racingline::smoothed::DEFAULT_TIME_LIMIT, frequency=None, vias=None, threads=2, progress=None))]
 #[allow(clippy::too_many_arguments)]
 fn smooth_scenario<'py>(
     py: Python<'py>,
     scenario: &str,
     law: &str,
-    iterations: usize,
+    iterations: Option<usize>,
     time_limit: f64,
     frequency: Option<f64>,
     vias: Option<usize>,
@@ -97,11 +97,11 @@ fn smooth_scenario<'py>(
         d.set_item("iterations", r.iterations)?;
         d.set_item("evaluations", r.evaluations)?;
         d.set_item("seconds", r.seconds)?;
-        let interrupted = interrupted || r.interrupted;
+        let interrupted = interrupted || r.interrupted();
         d.set_item(
             "status",
             if interrupted {
-                "interrupted"
+                racingline::budget::Termination::Interrupted.name()
             } else {
                 r.status.name()
             },

@@ -4,7 +4,8 @@
 //! [--iterations N] [--time-limit S] [--frequency HZ] [--vias M] [--global-after F] [--global-sigma S]
 //! [--seed N] [--via-spacing W] [--peaks 1]` (`--seed`: of the CMA-ES samples; `--via-spacing`: see
 //! `SmoothSettings::via_spacing`; `--peaks 1`: the largest |jerk| in each twentieth of the duration, to stderr)
-//! (defaults: trapezoidal, 200 iterations, 100 s, the scenario's frequency and vias).
+//! (defaults: those of `racingline smooth`: trapezoidal, the time budget of `SmoothSettings::default()`
+//! (30 s) and no iteration cap, the scenario's frequency and vias).
 use racingline::smoothed::{run_scenario, LawChoice, SmoothScenario, SmoothSettings};
 
 fn main() -> racingline::Result<()> {
@@ -16,8 +17,6 @@ fn main() -> racingline::Result<()> {
     let mut st = SmoothSettings {
         vias: sc.vias,
         frequency: sc.frequency,
-        time_limit: 100.0,
-        iterations: 200,
         ..Default::default()
     };
     let mut law = LawChoice::Trapezoidal;
@@ -32,7 +31,7 @@ fn main() -> racingline::Result<()> {
         };
         match args[i].as_str() {
             "--law" => law = LawChoice::parse(v)?,
-            "--iterations" => st.iterations = num() as usize,
+            "--iterations" => st.iterations = Some(num() as usize),
             "--time-limit" => st.time_limit = num(),
             "--frequency" => st.frequency = num(),
             "--vias" => st.vias = num() as usize,

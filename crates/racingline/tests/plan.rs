@@ -23,7 +23,7 @@ fn cover() -> Scenario {
 
 fn quick(strategy: Strategy, metric: Metric) -> PlanSettings {
     let mut s = PlanSettings::new(strategy, metric);
-    s.smooth.iterations = 2;
+    s.smooth.iterations = Some(2);
     s.smooth.vias = 44;
     s.smooth.frequency = 50.0;
     s.sequence.nested.iterations = Some(5);

@@ -98,7 +98,7 @@ fn smoothed_rba_never_worsens_and_stays_inside() {
     let st = SmoothSettings {
         vias: sc.vias,
         frequency: 100.0,
-        iterations: 1,
+        iterations: Some(1),
         ..Default::default()
     };
     let r = smooth(&sc.robot, &sc.task, &sc.law, None, None, &st, |_, _| {}).unwrap();
@@ -124,7 +124,7 @@ fn the_global_stage_goes_beyond_the_pattern_search() {
     let base = SmoothSettings {
         vias: sc.vias,
         frequency: 100.0,
-        iterations: 200,
+        iterations: Some(200),
         time_limit: 30.0,
         ..Default::default()
     };
@@ -133,7 +133,7 @@ fn the_global_stage_goes_beyond_the_pattern_search() {
         ..base
     };
     let a = smooth(&sc.robot, &sc.task, &sc.law, None, None, &alone, |_, _| {}).unwrap();
-    assert_eq!(a.status, racingline::smoothed::SmoothStatus::Converged);
+    assert_eq!(a.status, racingline::budget::Termination::Converged);
     let g = SmoothSettings {
         global_after: 0.0,
         time_limit: 15.0,
@@ -166,7 +166,7 @@ fn bad_input_is_reported() {
     let st = SmoothSettings {
         vias: sc.vias,
         frequency: 100.0,
-        iterations: 1,
+        iterations: Some(1),
         ..Default::default()
     };
     let e = smooth(&sc.robot, &sc.task, &sc.law, None, None, &st, |_, _| {})
@@ -240,7 +240,7 @@ fn component2_entry_points_feed_the_smoothed_rba() {
     let st = SmoothSettings {
         vias: 24,
         frequency: 100.0,
-        iterations: 1,
+        iterations: Some(1),
         ..Default::default()
     };
     let r =
@@ -279,7 +279,7 @@ fn vias_spaced_in_the_laws_time_stay_inside() {
     let st = SmoothSettings {
         vias: m,
         frequency: 100.0,
-        iterations: 2,
+        iterations: Some(2),
         via_spacing: 0.5,
         ..Default::default()
     };

@@ -10,6 +10,7 @@ from __future__ import annotations
 import argparse
 import json
 import sys
+import time
 from typing import Any
 
 import numpy as np
@@ -28,9 +29,10 @@ def add_parser(subparsers: Any) -> None:
     p.add_argument("--law", choices=("trapezoidal", "min-jerk", "optimised"), default="trapezoidal",
                    help="motion law: the scenario's trapezoid (case A), min-jerk, or the trapezoid optimised "
                         "for the initial path (case B); default trapezoidal")
-    p.add_argument("--iterations", type=int, default=25, metavar="N", help="iterations (default 25)")
-    p.add_argument("--time-limit", type=positive_float, default=100.0, metavar="SEC",
-                   help="time budget in s (default 100)")
+    p.add_argument("--iterations", type=int, default=None, metavar="N",
+                   help="cap on the iterations (default: none, the time budget decides)")
+    p.add_argument("--time-limit", type=positive_float, default=30.0, metavar="SEC",
+                   help="time budget in s (default 30): the search returns its best path when it is up")
     p.add_argument("--frequency", type=positive_float, default=None, metavar="HZ",
                    help="output frequency in Hz (default: the scenario's, 500)")
     p.add_argument("--vias", type=int, default=None, metavar="M", help="via intervals (default: the scenario's)")
@@ -60,7 +62,7 @@ def _payload(r: Any) -> dict:
     }
 
 
-def _bar(total: int, disable: bool) -> Any:
+def _bar(total: int, disable: bool, unit: str = "it") -> Any:
     """A tqdm progress bar on stderr (iterations), or None without tqdm or with --json."""
     if disable:
         return None
@@ -68,7 +70,7 @@ def _bar(total: int, disable: bool) -> Any:
         from tqdm import tqdm
     except ImportError:
         return None
-    return tqdm(total=total, unit="it", file=sys.stderr, disable=None, dynamic_ncols=True)
+    return tqdm(total=total, unit=unit, file=sys.stderr, disable=None, dynamic_ncols=True)
 
 
 def run(args: argparse.Namespace) -> int:
@@ -77,19 +79,22 @@ def run(args: argparse.Namespace) -> int:
             import matplotlib  # noqa: F401
         except ImportError:
             raise CliError("--plot needs matplotlib: pip install 'racingline[plot]'") from None
-    if args.iterations < 0:
+    if args.iterations is not None and args.iterations < 0:
         raise CliError(f"--iterations: {args.iterations}: must be >= 0")
     from ..smooth import smooth
 
     if not args.json:
-        print(f"smoothing {args.scenario} ({args.law} law, up to {args.iterations} iterations, "
-              f"{args.time_limit:g} s) ...", file=sys.stderr)
-    bar = _bar(args.iterations, disable=args.json)
+        cap = "" if args.iterations is None else f"up to {args.iterations} iterations, "
+        print(f"smoothing {args.scenario} ({args.law} law, {cap}{args.time_limit:g} s) ...", file=sys.stderr)
+    # The bar counts iterations under a cap, else seconds of the time budget.
+    bar = (_bar(args.iterations, disable=args.json) if args.iterations is not None
+           else _bar(max(1, int(args.time_limit)), disable=args.json, unit="s"))
+    started = time.monotonic()
 
     def progress(it: int, cost: float) -> None:
         if bar is not None:
-            bar.n = it
-            bar.set_postfix_str(f"max jerk {cost:.4g} rad/s^3", refresh=True)
+            bar.n = it if args.iterations is not None else min(int(time.monotonic() - started), bar.total)
+            bar.set_postfix_str(f"it {it}, max jerk {cost:.4g} rad/s^3", refresh=True)
 
     try:
         r = smooth(args.scenario, law=args.law, iterations=args.iterations, time_limit=args.time_limit,

@@ -37,6 +37,26 @@ impl ArmShape {
             kappa: opw.a2.hypot(opw.c3),
         }
     }
+
+    /// `a1`, m.
+    pub(crate) fn a1(&self) -> f64 {
+        self.a1
+    }
+
+    /// `c2`, m.
+    pub(crate) fn c2(&self) -> f64 {
+        self.c2
+    }
+
+    /// `atan2(a2, c3)`, rad.
+    pub(crate) fn psi3(&self) -> f64 {
+        self.psi3
+    }
+
+    /// `hypot(a2, c3)`, m.
+    pub(crate) fn kappa(&self) -> f64 {
+        self.kappa
+    }
 }
 
 /// Side of axis 1 the wrist centre is on.

@@ -51,6 +51,7 @@ pub mod file;
 pub mod metrics;
 mod opw;
 pub mod presets;
+mod recheck;
 mod robot;
 
 pub use branch::{Branch, Elbow, Shoulder, Wrist};

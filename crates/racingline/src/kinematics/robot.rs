@@ -8,6 +8,7 @@ use nalgebra::{Isometry3, Point3, Quaternion, Translation3, UnitQuaternion, Vect
 use super::branch::{ArmShape, Branch};
 use super::metrics::{self, Metric};
 use super::opw::OpwSolver;
+use super::recheck::{Recheck, Target};
 use super::Joints;
 use crate::{Error, Result};
 
@@ -114,6 +115,8 @@ pub struct Robot {
     spec: RobotSpec,
     solver: OpwSolver,
     arm: ArmShape,
+    /// The exactness re-check of IK solutions (and their branch).
+    recheck: Recheck,
     /// `tool0` → TCP.
     tool0_tcp: Isometry3<f64>,
     /// TCP → `tool0`.
@@ -130,6 +133,12 @@ impl Robot {
         Ok(Robot {
             solver,
             arm: ArmShape::new(&spec.opw),
+            recheck: Recheck::new(
+                &spec.opw,
+                &spec.offsets,
+                &spec.sign_corrections,
+                ArmShape::new(&spec.opw),
+            ),
             tool0_tcp,
             tcp_tool0: tool0_tcp.inverse(),
             base_inverse: spec.base.inverse(),
@@ -241,23 +250,22 @@ impl Robot {
 
     fn ik_tool0(&self, tool0: &Isometry3<f64>) -> Vec<IkSolution> {
         let mut out = Vec::with_capacity(16);
+        // The crate accepts solutions up to 1e-6 of the robot size; keep only exact ones (recheck.rs).
+        let target = Target::new(tool0);
         for q in self.solver.inverse(tool0) {
-            // The crate accepts solutions up to 1e-6 of the robot size; keep only exact ones.
-            let Some(check) = self.solver.forward(&q) else {
+            let Some(branch) =
+                self.recheck
+                    .check(&q, &target, IK_POSITION_TOLERANCE, IK_ROTATION_TOLERANCE)
+            else {
                 continue;
             };
-            if (check.translation.vector - tool0.translation.vector).norm() > IK_POSITION_TOLERANCE
-                || rotation_angle(&check.rotation, &tool0.rotation) > IK_ROTATION_TOLERANCE
-            {
-                continue;
-            }
-            let branch = self.branch(&q);
             self.push_turn_variants(q, branch, &mut out);
         }
-        out.sort_by(|a, b| {
+        // Every joint is finite here (the re-check refuses NaN), so the order is total.
+        out.sort_unstable_by(|a, b| {
             a.branch
                 .cmp(&b.branch)
-                .then_with(|| a.q.partial_cmp(&b.q).unwrap())
+                .then_with(|| a.q.partial_cmp(&b.q).expect("finite joints"))
         });
         out
     }

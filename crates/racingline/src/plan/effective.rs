@@ -133,11 +133,7 @@ pub fn effective_motion(
                     other => break other.map_err(|e| named(task, e))?,
                 }
             };
-            let status = if r.interrupted {
-                "interrupted"
-            } else {
-                r.status.name()
-            };
+            let status = r.status.name();
             Ok(Some(Effective {
                 motion: EffectiveMotion::Smoothed,
                 law: law.name().into(),

@@ -228,7 +228,7 @@ fn probe(
 ) -> Result<Option<Effective>> {
     let task = &scenario.tasks[e.task];
     let start_only = SmoothSettings {
-        iterations: 0,
+        iterations: Some(0),
         ..settings.smooth
     };
     let search = (settings.smooth_enabled && smoothable(task)).then_some(&start_only);
@@ -394,7 +394,12 @@ pub fn plan(
         let search =
             (settings.smooth_enabled && !*interrupted && smoothable(task)).then_some(&smooth);
         let base = 1.0 + done as f64;
-        let iterations = smooth.iterations.max(1) as f64;
+        // Progress within the task: by iterations under a cap, else by its time budget.
+        let started = std::time::Instant::now();
+        let fraction = |it: usize| match smooth.iterations {
+            Some(cap) => it as f64 / cap.max(1) as f64,
+            None => started.elapsed().as_secs_f64() / smooth.time_limit.max(1e-9),
+        };
         let stage = format!("effective {}", task.name);
         let eff = effective_motion(
             &scenario.cell,
@@ -404,7 +409,7 @@ pub fn plan(
             search,
             dt,
             stop,
-            |it, _| report(base + (it as f64 / iterations).min(1.0), stage.clone()),
+            |it, _| report(base + fraction(it).min(1.0), stage.clone()),
         )?;
         if eff.as_ref().is_some_and(|x| x.status == "interrupted") {
             *interrupted = true;

@@ -185,14 +185,14 @@ pub struct PlanSettings {
 }
 
 impl PlanSettings {
-    /// Defaults: `c1-c2` on PTP time, 100 Hz, the Smoothed RBA with 24 via intervals and 10 iterations.
+    /// Defaults: `c1-c2` on PTP time, 100 Hz, the Smoothed RBA with 24 via intervals and a time budget (its
+    /// default per task, or the task's share of `time_limit`), no iteration cap.
     pub fn new(strategy: Strategy, metric: crate::kinematics::Metric) -> Self {
         PlanSettings {
             sequence: SequenceSettings::new(strategy, metric),
             smooth: SmoothSettings {
                 vias: 24,
                 frequency: 100.0,
-                iterations: 10,
                 ..Default::default()
             },
             smooth_enabled: true,
@@ -255,7 +255,7 @@ impl PlanSettings {
             s.smooth.vias = v;
         }
         if let Some(it) = raw.smooth.iterations {
-            s.smooth.iterations = it;
+            s.smooth.iterations = Some(it);
         }
         if let Some(t) = raw.smooth.time_limit {
             s.smooth.time_limit = t;

@@ -1,7 +1,7 @@
 //! The global stage of the Smoothed RBA: CMA-ES (Hansen's (μ/μ_w, λ)-CMA-ES with cumulative step-size
 //! adaptation, "The CMA Evolution Strategy: A Tutorial", 2016) on all free via variables at once.
 //!
-//! The pattern search of [`super::smooth_until`] moves one via (or a tapered block of 7) at a time; where
+//! The pattern search of [`super::pattern`] moves one via (or a tapered block of 7) at a time; where
 //! the cost is a maximum over several peaks that only a coordinated change of many vias lowers together,
 //! it stops early (measured on the C-arm: converged after 37 sweeps, 3 s, at −10.9 %). This stage samples
 //! moves of every free variable of every free via, learns their correlations, and keeps the best
@@ -31,6 +31,35 @@ pub(super) struct Space<'a> {
     pub free: Vec<(usize, usize)>,
     pub scale: Vec<f64>,
     pub mirror: Option<usize>,
+}
+
+/// The free variables of the vias `first..=last` (via-major), and the exit via that mirrors a free entry
+/// via of a closed contour.
+pub(super) fn cma_space<'a>(
+    robot: &'a Robot,
+    vias: &'a [Via],
+    first: usize,
+    last: usize,
+    closed: Option<usize>,
+) -> Space<'a> {
+    let mut free = Vec::new();
+    let mut scale = Vec::new();
+    for (j, via) in vias.iter().enumerate().take(last + 1).skip(first) {
+        for (v, &r) in via.ranges().iter().enumerate() {
+            if r > 0.0 {
+                free.push((j, v));
+                scale.push(r);
+            }
+        }
+    }
+    let mirror = closed.filter(|_| first == 0);
+    Space {
+        robot,
+        vias,
+        free,
+        scale,
+        mirror,
+    }
 }
 
 /// A decoded sample: via variables, configurations and the squared normalised boundary excess.
@@ -113,10 +142,10 @@ const PENALTY: f64 = 100.0;
 /// Ranking of a sample: class (0 feasible, 1 velocity/acceleration excess, 2 otherwise) and value.
 type Rank = (u8, f64);
 
-/// Runs CMA-ES from `(xs, q_via)` (cost `cost`, the search key of [`super::search_key`]) with initial step
+/// Runs CMA-ES from `(xs, q_via)` (cost `cost`, the search key of [`super::start::search_key`]) with initial step
 /// `sigma0` (in half-ranges) until `deadline`, `max_evaluations` (checked per generation), stagnation or
 /// a step below `1e-4`; `(xs, q_via, cost)` become the best trajectory met if it is better and resolved
-/// at the doubled frequency of `fine` (see [`super::resolved`]). A set `stop` ends it after the current
+/// at the doubled frequency of `fine` (see [`super::pattern::resolved`]). A set `stop` ends it after the current
 /// generation. Feasible samples are ranked by the L^32 norm of the jerk ([`Evaluation::lp`]), a smooth
 /// stand-in for the maximum (measured on the circle, 100 s: −67.2 % ranking by L^32, −60.6 % by the
 /// maximum, whose ridge the step size collapsed on).
@@ -206,7 +235,7 @@ pub(super) fn cma_stage(
                         if dec.excess == 0.0
                             && k.0.is_finite()
                             && better(k, *cost)
-                            && super::resolved(fine, &dec.q, k)?
+                            && super::pattern::resolved(fine, &dec.q, k)?
                         {
                             *cost = k;
                             *xs = dec.xs.clone();
@@ -322,7 +351,7 @@ fn evaluate_all(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::smoothed::{cma_space, nominal_start, tip_offset, SmoothScenario, GUARD_MARGIN};
+    use crate::smoothed::{nominal_start, tip_offset, SmoothScenario, GUARD_MARGIN};
 
     #[test]
     fn samples_are_pulled_back_into_their_neighbourhoods() {

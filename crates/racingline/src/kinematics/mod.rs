@@ -52,6 +52,7 @@ pub mod file;
 pub mod metrics;
 mod opw;
 pub mod presets;
+mod recheck;
 mod robot;
 mod solver;
 pub mod ur;

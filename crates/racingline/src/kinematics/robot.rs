@@ -10,6 +10,7 @@ use nalgebra::{Isometry3, Point3, Quaternion, Translation3, UnitQuaternion, Vect
 use super::branch::{ArmShape, Branch};
 use super::chain::SerialChain;
 use super::metrics::{self, Metric};
+use super::recheck::{Recheck, Target};
 use super::solver::{KinematicModel, Solver};
 use super::urdf::UrdfModel;
 use super::Joints;
@@ -123,6 +124,8 @@ pub struct Robot {
     spec: RobotSpec,
     solver: Solver,
     arm: ArmShape,
+    /// The fast exactness re-check of OPW IK solutions (and their branch); `None` for other models.
+    recheck: Option<Recheck>,
     /// The model's `tool0` → TCP (the URDF tip link, the flange convention and the tool).
     tool0_tcp: Isometry3<f64>,
     /// TCP → the model's `tool0`.
@@ -146,6 +149,14 @@ impl Robot {
         Ok(Robot {
             solver,
             arm: ArmShape::new(&spec.opw),
+            recheck: matches!(spec.kinematics, KinematicModel::Opw).then(|| {
+                Recheck::new(
+                    &spec.opw,
+                    &spec.offsets,
+                    &spec.sign_corrections,
+                    ArmShape::new(&spec.opw),
+                )
+            }),
             tool0_tcp,
             tcp_tool0: tool0_tcp.inverse(),
             tool0_flange,
@@ -279,25 +290,33 @@ impl Robot {
 
     fn ik_tool0(&self, tool0: &Isometry3<f64>) -> Vec<IkSolution> {
         let mut out = Vec::with_capacity(16);
+        // The solvers accept solutions up to ~1e-6 of the robot size; keep only exact ones (recheck.rs
+        // for OPW arms, the solver's own FK for the others).
+        let target = Target::new(tool0);
         for q in self.solver.inverse(tool0) {
-            // The crate accepts solutions up to 1e-6 of the robot size; keep only exact ones.
-            let Some(check) = self.solver.forward(&q) else {
-                continue;
+            let branch = match &self.recheck {
+                Some(r) => r.check(&q, &target, IK_POSITION_TOLERANCE, IK_ROTATION_TOLERANCE),
+                None => self.exact_by_fk(&q, tool0).then(|| self.branch(&q)),
             };
-            if (check.translation.vector - tool0.translation.vector).norm() > IK_POSITION_TOLERANCE
-                || rotation_angle(&check.rotation, &tool0.rotation) > IK_ROTATION_TOLERANCE
-            {
-                continue;
+            if let Some(branch) = branch {
+                self.push_turn_variants(q, branch, &mut out);
             }
-            let branch = self.branch(&q);
-            self.push_turn_variants(q, branch, &mut out);
         }
-        out.sort_by(|a, b| {
+        // Every joint is finite here (both re-checks refuse NaN), so the order is total.
+        out.sort_unstable_by(|a, b| {
             a.branch
                 .cmp(&b.branch)
-                .then_with(|| a.q.partial_cmp(&b.q).unwrap())
+                .then_with(|| a.q.partial_cmp(&b.q).expect("finite joints"))
         });
         out
+    }
+
+    /// Whether the solver's FK of `q` reproduces `tool0` within the IK tolerances.
+    fn exact_by_fk(&self, q: &Joints, tool0: &Isometry3<f64>) -> bool {
+        self.solver.forward(q).is_some_and(|check| {
+            (check.translation.vector - tool0.translation.vector).norm() <= IK_POSITION_TOLERANCE
+                && rotation_angle(&check.rotation, &tool0.rotation) <= IK_ROTATION_TOLERANCE
+        })
     }
 
     /// Pushes every `q + 2πk` (per joint) within the limits.

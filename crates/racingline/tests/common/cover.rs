@@ -22,7 +22,7 @@ pub fn cover() -> Scenario {
 /// Small budgets: 2 smoothing iterations, 44 vias, 50 Hz, 5 Nested iterations.
 pub fn quick(strategy: Strategy, metric: Metric) -> PlanSettings {
     let mut s = PlanSettings::new(strategy, metric);
-    s.smooth.iterations = 2;
+    s.smooth.iterations = Some(2);
     s.smooth.vias = 44;
     s.smooth.frequency = 50.0;
     s.sequence.nested.iterations = Some(5);

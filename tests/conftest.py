@@ -22,7 +22,9 @@ def in_region(d: Dict[str, Any], p: Sequence[float]) -> bool:
     """Membership by the implicit inequality of the region, written here independently of the core.
 
     Ellipse: ((u/a)^2 + (v/b)^2 <= 1 + 1e-9) in its own axes; disk: |p - c|^2 / r^2 <= 1 + 1e-9;
-    point: |p - at| <= 1e-9 * max(1, |p|inf). Points of 2-D regions must have z = 0.
+    point: |p - at| <= 1e-9 * max(1, |p|inf). Points of 2-D regions must have z = 0. Size 0 (issue 16):
+    a disk of radius 0 and an ellipse with both semi-axes 0 are points, an ellipse with one zero semi-axis
+    the segment |u| <= a, v = 0 (or |v| <= b, u = 0), each to the point tolerance.
     """
     x, y = float(p[0]), float(p[1])
     z = float(p[2]) if len(p) > 2 else 0.0
@@ -31,9 +33,15 @@ def in_region(d: Dict[str, Any], p: Sequence[float]) -> bool:
         (cx, cy), a, b, t = d["center"], d["a"], d["b"], d.get("angle", 0.0)
         u = math.cos(t) * (x - cx) + math.sin(t) * (y - cy)
         v = -math.sin(t) * (x - cx) + math.cos(t) * (y - cy)
+        if a == 0 or b == 0:
+            tol = RTOL * max(1.0, abs(x), abs(y))
+            along, across, half = (u, v, a) if b == 0 else (v, u, b)
+            return z == 0.0 and abs(across) <= tol and abs(along) <= half + tol
         return z == 0.0 and (u / a) ** 2 + (v / b) ** 2 <= 1 + RTOL
     if kind == "disk":
         (cx, cy), r = d["center"], d["radius"]
+        if r == 0:
+            return in_region({"kind": "point", "at": [cx, cy, 0.0]}, p)
         return z == 0.0 and ((x - cx) ** 2 + (y - cy) ** 2) / r**2 <= 1 + RTOL
     if kind == "point":
         q = list(d["at"])

@@ -76,7 +76,7 @@ BAD_FILES = {
     "empty.dat": ("", r"empty\.dat:\d+: "),
     "columns.dat": ("ellipse\n1 2 3 4\n1 2 3\n", r"columns\.dat:3: "),
     "nan.dat": ("ellipse\n1 2 3 4\n1 nan 3 4\n", r"nan\.dat:3: .*nan"),
-    "negative.dat": ("ellipse\n1 2 3 4\n5 6 7 -1\n", r"negative\.dat:3: b = -1: must be positive"),
+    "negative.dat": ("ellipse\n1 2 3 4\n5 6 7 -1\n", r"negative\.dat:3: b = -1: must not be negative"),
     "kind.json": ('{"name": "k", "dim": 2, "regions": [\n {"kind": "disk", "center": [0, 0], "radius": 1},\n'
                   ' {"kind": "blob", "center": [1, 1]}\n]}\n', r"kind\.json:\d+: .*blob"),
     "radius.cetsp": ("//Depot is 0, 0, 0\n1 2 0 10 1\n3 4 0 -2 1\n", r"radius\.cetsp:3: .*-2"),

@@ -87,8 +87,8 @@ def test_gil_is_released_during_a_solve():
 @pytest.mark.parametrize(
     "regions, message",
     [
-        ([{"kind": "disk", "center": [0, 0], "radius": -1}], "radius of item 0: -1: must be positive"),
-        ([{"kind": "ellipse", "center": [0, 0], "a": 1, "b": 0}], "b of item 0: 0: must be positive"),
+        ([{"kind": "disk", "center": [0, 0], "radius": -1}], "radius of item 0: -1: must not be negative"),
+        ([{"kind": "ellipse", "center": [0, 0], "a": 1, "b": -0.5}], "b of item 0: -0.5: must not be negative"),
         ([{"kind": "disk", "center": [0, float("nan")], "radius": 1}], "must be a finite number"),
         ([{"kind": "blob", "center": [0, 0]}], "regions[0]: unknown variant `blob`"),
         ([{"kind": "disk", "centre": [0, 0], "radius": 1}], "regions[0]: unknown field `centre`"),
@@ -133,5 +133,5 @@ def test_verify_tour_finds_each_violation():
 def test_read_instance_errors_name_file_and_line(tmp_path):
     bad = tmp_path / "bad.dat"
     bad.write_text("ellipse\n1 2 3 4\n1 2 3 -1\n")
-    with pytest.raises(InvalidInputError, match=r"bad\.dat:3: b = -1: must be positive"):
+    with pytest.raises(InvalidInputError, match=r"bad\.dat:3: b = -1: must not be negative"):
         read_instance(bad)

@@ -118,7 +118,7 @@ def table_stretched(a) -> None:
     for p in selected(sorted((INST / "stretched").glob("*.dat"), key=lambda q: [int(t) for t in q.stem.split("_")]),
                       a.only):
         inst = read_instance(p)
-        res = {x: run(inst, x, a.limit if x == "racingline" else None) for x in algs}
+        res = {x: run(inst, x, a.limit if x == "racingline" and a.limit > 0 else None) for x in algs}
         best = min(r.length for r in res.values())
         for x in algs:
             mean[x].append(pct(res[x].length, best))

@@ -72,7 +72,11 @@ fn check_instance(reader: Reader, inst: &Instance) {
     assert_eq!(inst.format, reader.format());
     match reader {
         Reader::Gentilini => assert_eq!((inst.dim, inst.depot), (2, None)),
-        Reader::Mennell => assert_eq!((inst.dim, inst.depot), (2, Some(inst.regions.len() - 1))),
+        // No depot comment: no depot (the scale instances, issue 16); otherwise the depot is placed last.
+        Reader::Mennell => {
+            assert_eq!(inst.dim, 2);
+            assert!(matches!(inst.depot, None) || inst.depot == Some(inst.regions.len() - 1));
+        }
         Reader::Json | Reader::Yaml => {}
     }
     let json = match io::instance::instance_to_json(inst) {

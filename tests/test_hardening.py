@@ -327,3 +327,14 @@ def test_core_errors_carry_their_field_and_the_loader_names_the_jobs():
         _core.plan_check(load_job("plastic-cover").scenario_yaml, '{"frequency": 1e5}')
     assert e.value.field == "settings.frequency"
     assert job_field(e.value.field, {}, []) == "plan.smooth.frequency"
+
+
+def test_batch_results_quote_formula_names_and_read_them_back(tmp_path):
+    from racingline.batch.results import read_results, write_rows
+
+    rows = [{"instance": "=cmd|' /C calc'!A0", "length": -0.5}, {"instance": "plain", "length": 1.0}]
+    write_rows(tmp_path / "results.csv", ["instance", "length"], rows)
+    text = (tmp_path / "results.csv").read_text()
+    assert "'=cmd" in text and ",-0.5" in text
+    header, back = read_results(tmp_path / "results.csv")
+    assert [r["instance"] for r in back] == ["=cmd|' /C calc'!A0", "plain"]

@@ -14,16 +14,27 @@ __all__ = ["atomic_write", "atomic_write_bytes", "file_mode", "csv_text", "csv_t
 _FORMULA = ("=", "+", "-", "@", "\t", "\r")
 
 
+def _formula(text: str) -> bool:
+    if not text.startswith(_FORMULA):
+        return False
+    try:
+        float(text)
+    except ValueError:
+        return True
+    return False  # a number such as -0.5 stays a number
+
+
 def csv_text(text: str) -> str:
     """A text cell for a CSV file that spreadsheets may open: a cell that would start a formula
-    (``=HYPERLINK(...)``, ``+``, ``-``, ``@``) gets a leading ``'``, as spreadsheets themselves write it;
+    (``=HYPERLINK(...)``, ``+``, ``-``, ``@``; numbers excepted) gets a leading ``'``, as spreadsheets
+    themselves write it (and so does a text that already starts with ``'`` and such a character);
     :func:`csv_text_read` undoes it."""
-    return "'" + text if text.startswith(_FORMULA) else text
+    return "'" + text if _formula(text) or (text.startswith("'") and _formula(text[1:].lstrip("'"))) else text
 
 
 def csv_text_read(cell: str) -> str:
     """The text :func:`csv_text` wrote."""
-    return cell[1:] if cell.startswith("'") and cell[1:].startswith(_FORMULA) else cell
+    return cell[1:] if cell.startswith("'") and _formula(cell[1:].lstrip("'")) else cell
 
 
 def file_mode() -> int:

@@ -59,6 +59,7 @@ import os
 from pathlib import Path
 from typing import Any, Dict, Iterable, List, Mapping, Optional, Sequence, Union
 
+from .._files import csv_text, csv_text_read
 from ..cli._common import atomic_write
 
 __all__ = ["columns", "plan_columns", "is_plan_table", "ResultsWriter", "read_results", "FIXED_BEFORE",
@@ -100,7 +101,9 @@ def param_columns(header: Sequence[str]) -> List[str]:
 
 def _line(header: Sequence[str], row: Mapping[str, Any]) -> str:
     buf = io.StringIO()
-    csv.writer(buf, lineterminator="\n").writerow(["" if row.get(c) is None else row[c] for c in header])
+    csv.writer(buf, lineterminator="\n").writerow(["" if row.get(c) is None else
+                                                   csv_text(row[c]) if isinstance(row[c], str) else row[c]
+                                                   for c in header])
     return buf.getvalue()
 
 
@@ -132,7 +135,7 @@ def read_results(path: PathLike) -> tuple:
         header = next(reader)
     except StopIteration:
         return [], []
-    rows = [dict(zip(header, r)) for r in reader if len(r) == len(header)]
+    rows = [dict(zip(header, map(csv_text_read, r))) for r in reader if len(r) == len(header)]
     return header, rows
 
 

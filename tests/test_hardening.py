@@ -94,7 +94,7 @@ def test_tspn_coordinates_beyond_1e100_are_refused():
                {"kind": "disk", "center": [-1e308, 2.0], "radius": 1.0}]
     with pytest.raises(racingline.InvalidInputError, match="at most 1e100 in magnitude"):
         racingline.solve(regions)
-    with pytest.raises(racingline.InvalidInputError, match=r"seed: 18446744073709551616: must be an integer"):
+    with pytest.raises(racingline.InvalidInputError, match=r"seed: 18446744073709551616: must be below 2\^64"):
         racingline.solve(regions[:1], seed=2**64)
 
 

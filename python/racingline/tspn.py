@@ -185,8 +185,10 @@ def solve(
     racingline.InvalidInputError
         For an invalid region, parameter or algorithm name.
     """
-    if not 0 <= seed < 2**64:
-        raise _core.InvalidInputError(f"seed: {str(seed)[:30]}: must be an integer in [0, 2^64 - 1]")
+    if seed < 0:
+        raise _core.InvalidInputError(f"seed: {seed}: must be a non-negative integer")
+    if seed >= 2**64:
+        raise _core.InvalidInputError(f"seed: {str(seed)[:30]}: must be below 2^64")
     d = _core.solve_tspn(
         _regions_arg(regions),
         algorithm,

@@ -73,11 +73,12 @@ def mutate(doc: Any, data: Any, depth: int = 0) -> Any:
         del doc[data.draw(st.sampled_from(sorted(doc, key=str)))]
         return doc
     if isinstance(doc, dict) and op == 1:
-        doc[data.draw(st.sampled_from(KEYS))] = data.draw(extreme)
+        doc[data.draw(st.sampled_from(KEYS))] = copy.deepcopy(data.draw(extreme))
         return doc
     if isinstance(doc, list) and doc and op == 2:
         return doc * data.draw(st.integers(0, 30))
-    return data.draw(extreme)
+    # a copy: the strategy's constants ([], {}, nests) must not be edited by later mutations
+    return copy.deepcopy(data.draw(extreme))
 
 
 def document(seeds: List[Any], data: Any) -> Any:

@@ -290,7 +290,7 @@ def load_study(path: Union[str, "os.PathLike[str]"]) -> Study:
     except yaml.YAMLError as e:
         mark = getattr(e, "problem_mark", None)
         line = f":{mark.line + 1}" if mark is not None else ""
-        problem = getattr(e, "problem", None) or str(e)
+        problem = " ".join(str(getattr(e, "problem", None) or str(e).splitlines()[0]).split())  # one line
         raise InvalidInputError(f"{name}{line}: not valid YAML: {problem}") from None
     bad = document_problem(data)
     if bad is not None:

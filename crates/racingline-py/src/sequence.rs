@@ -52,7 +52,7 @@ pub fn result_json(s: &Scenario, r: &SequenceResult, interrupted: bool) -> Value
         "cartesian_m": r.costs.cartesian_m,
         "time_s": r.costs.time_s,
         "cspace_rad": r.costs.cspace_rad,
-        "status": if interrupted { "interrupted" } else { r.status.name() },
+        "status": if interrupted { racingline::budget::Termination::Interrupted.name() } else { r.status.name() },
         "history": r.history,
         "c1_layered": r.c1_layered.as_ref().map(costs_json),
         "counts": {"configurations": c.configurations, "poses": c.poses, "neighbourhoods": c.neighbourhoods,
@@ -134,7 +134,7 @@ fn result_from_json(v: &Value) -> PyResult<SequenceResult> {
         },
         c1_layered: None,
         history: vec![],
-        status: racingline::nested::NestedStatus::Converged,
+        status: racingline::budget::Termination::Converged,
         counts: Default::default(),
     })
 }

@@ -1,11 +1,22 @@
 //! Table 7.4 of the dissertation for the built-in scenarios: `c1`, `c1-c2`, `c1+c2` with both metrics.
 //!
-//! `cargo run --release --example sequence_table [-- SCENARIO [STRATEGY...]]`
-use racingline::strategy::{parse_metric, sequence, verify_sequence, SequenceSettings, Strategy};
+//! `cargo run --release --example sequence_table [-- [--fast] [--metric=cspace|time] SCENARIO [STRATEGY...]]`
+//! (`--fast`: `c1+c2` with the coarse stage accuracies of `Coarsening::FAST` instead of full accuracy).
+//! Besides the costs and the wall time it prints the work: Stage 3 evaluations (one IK call each) and
+//! full trackings, which do not depend on the machine's load.
+use racingline::strategy::{
+    parse_metric, sequence, verify_sequence, Coarsening, SequenceSettings, Strategy,
+};
 use racingline::task::Scenario;
 
 fn main() -> racingline::Result<()> {
-    let args: Vec<String> = std::env::args().skip(1).collect();
+    let all: Vec<String> = std::env::args().skip(1).collect();
+    let fast = all.iter().any(|a| a == "--fast");
+    let metrics: Vec<String> = match all.iter().find_map(|a| a.strip_prefix("--metric=")) {
+        Some(m) => vec![m.to_string()],
+        None => vec!["cspace".into(), "time".into()],
+    };
+    let args: Vec<String> = all.into_iter().filter(|a| !a.starts_with("--")).collect();
     let scenarios: Vec<String> = if args.is_empty() {
         vec!["plastic-cover".into(), "dashboard-casing".into()]
     } else {
@@ -21,21 +32,32 @@ fn main() -> racingline::Result<()> {
     };
     for name in &scenarios {
         let sc = Scenario::builtin(name)?;
-        for metric in ["cspace", "time"] {
+        for metric in &metrics {
             println!("{name}, minimising {metric}:");
             println!(
-                "  {:<7} {:>10} {:>9} {:>11} {:>9} {:>6} {:>6} check",
-                "strategy", "cart. m", "time s", "cspace rad", "calc s", "iters", "rej."
+                "  {:<7} {:>10} {:>9} {:>11} {:>9} {:>6} {:>6} {:>9} {:>7} check",
+                "strategy",
+                "cart. m",
+                "time s",
+                "cspace rad",
+                "calc s",
+                "iters",
+                "rej.",
+                "stage3",
+                "tracks"
             );
             for &st in &strategies {
-                let settings = SequenceSettings::new(st, parse_metric(metric)?);
+                let mut settings = SequenceSettings::new(st, parse_metric(metric)?);
+                if fast {
+                    settings.coarsening = Coarsening::FAST;
+                }
                 let r = sequence(&sc, &settings, None)?;
                 let ok = match verify_sequence(&sc, &r) {
                     Ok(()) => "ok".to_string(),
                     Err(e) => e,
                 };
                 println!(
-                    "  {:<7} {:>10.3} {:>9.3} {:>11.3} {:>9.2} {:>6} {:>6} {}",
+                    "  {:<7} {:>10.3} {:>9.3} {:>11.3} {:>9.2} {:>6} {:>6} {:>9} {:>7} {}",
                     st.name(),
                     r.costs.cartesian_m,
                     r.costs.time_s,
@@ -43,6 +65,8 @@ fn main() -> racingline::Result<()> {
                     r.seconds,
                     r.history.len().saturating_sub(1),
                     r.counts.rejected,
+                    r.counts.configurations,
+                    r.counts.trackings,
                     ok
                 );
                 if std::env::var("RL_DEBUG").is_ok() {

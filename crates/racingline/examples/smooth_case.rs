@@ -1,7 +1,7 @@
 //! Runs one Component3 scenario as `racingline smooth` does and prints one line for the acceptance table
 //! of benchmarks/RESULTS.md:
 //! `cargo run --release --example smooth_case -- CASE [--law trapezoidal|min-jerk|optimised]
-//! [--iterations N] [--time-limit S] [--frequency HZ] [--vias M] [--global-after F] [--global-sigma S]
+//! [--iterations N] [--time-limit S] [--evaluations N] [--frequency HZ] [--vias M] [--global-after F] [--global-sigma S]
 //! [--seed N] [--via-spacing W] [--peaks 1]` (`--seed`: of the CMA-ES samples; `--via-spacing`: see
 //! `SmoothSettings::via_spacing`; `--peaks 1`: the largest |jerk| in each twentieth of the duration, to stderr)
 //! (defaults: those of `racingline smooth`: trapezoidal, the time budget of `SmoothSettings::default()`
@@ -33,6 +33,7 @@ fn main() -> racingline::Result<()> {
             "--law" => law = LawChoice::parse(v)?,
             "--iterations" => st.iterations = Some(num() as usize),
             "--time-limit" => st.time_limit = num(),
+            "--evaluations" => st.max_evaluations = Some(num() as usize),
             "--frequency" => st.frequency = num(),
             "--vias" => st.vias = num() as usize,
             "--global-after" => st.global_after = num(),

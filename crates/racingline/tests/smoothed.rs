@@ -125,7 +125,7 @@ fn the_global_stage_goes_beyond_the_pattern_search() {
         vias: sc.vias,
         frequency: 100.0,
         iterations: Some(200),
-        time_limit: 30.0,
+        time_limit: 600.0,
         ..Default::default()
     };
     let alone = SmoothSettings {
@@ -134,9 +134,11 @@ fn the_global_stage_goes_beyond_the_pattern_search() {
     };
     let a = smooth(&sc.robot, &sc.task, &sc.law, None, None, &alone, |_, _| {}).unwrap();
     assert_eq!(a.status, racingline::budget::Termination::Converged);
+    // The iteration cap (200 sweeps' worth of evaluations) bounds the work, not the clock: the result
+    // does not depend on the machine's load.
     let g = SmoothSettings {
         global_after: 0.0,
-        time_limit: 15.0,
+        time_limit: 600.0,
         ..base
     };
     let r = smooth(&sc.robot, &sc.task, &sc.law, None, None, &g, |_, _| {}).unwrap();

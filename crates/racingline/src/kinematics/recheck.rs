@@ -29,6 +29,46 @@ pub(crate) struct Recheck {
     arm: ArmShape,
 }
 
+/// Sines and cosines of the angles met so far in one IK call: the solutions of one pose share θ1 in
+/// fours and (θ2, θ3) in pairs, so many calls are repeats. A slot returns the value of the very same
+/// argument only (bitwise), so results are identical to computing afresh.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Memo {
+    arg: [f64; 8],
+    val: [(f64, f64); 8],
+}
+
+impl Default for Memo {
+    fn default() -> Self {
+        Memo {
+            arg: [f64::NAN; 8],
+            val: [(0.0, 0.0); 8],
+        }
+    }
+}
+
+impl Memo {
+    /// `x.sin_cos()`, from slot `i` if its last argument was `x`.
+    #[inline]
+    fn sin_cos(&mut self, i: usize, x: f64) -> (f64, f64) {
+        if self.arg[i].to_bits() != x.to_bits() {
+            self.arg[i] = x;
+            self.val[i] = x.sin_cos();
+        }
+        self.val[i]
+    }
+
+    /// `x.sin()`, from slot `i` if its last argument was `x`.
+    #[inline]
+    fn sin(&mut self, i: usize, x: f64) -> f64 {
+        if self.arg[i].to_bits() != x.to_bits() {
+            self.arg[i] = x;
+            self.val[i] = (x.sin(), 0.0);
+        }
+        self.val[i].0
+    }
+}
+
 /// A target `tool0` pose in the robot base frame as a rotation matrix and a position.
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct Target {
@@ -63,15 +103,15 @@ impl Recheck {
 
     /// The `tool0` pose of `q` in the base frame: rotation matrix, position, and the branch.
     #[inline]
-    pub(crate) fn pose(&self, q: &Joints) -> (Matrix3<f64>, Vector3<f64>, Branch) {
+    pub(crate) fn pose(&self, q: &Joints, memo: &mut Memo) -> (Matrix3<f64>, Vector3<f64>, Branch) {
         let g = &self.g;
         let th = self.theta(q);
-        let (s1, c1) = th[0].sin_cos();
-        let (s2, c2) = th[1].sin_cos();
-        let (s23, c23) = (th[1] + th[2]).sin_cos();
-        let (s4, c4) = th[3].sin_cos();
-        let (s5, c5) = th[4].sin_cos();
-        let (s6, c6) = th[5].sin_cos();
+        let (s1, c1) = memo.sin_cos(0, th[0]);
+        let (s2, c2) = memo.sin_cos(1, th[1]);
+        let (s23, c23) = memo.sin_cos(2, th[1] + th[2]);
+        let (s4, c4) = memo.sin_cos(3, th[3]);
+        let (s5, c5) = memo.sin_cos(4, th[4]);
+        let (s6, c6) = memo.sin_cos(5, th[5]);
         let x1 = g.a1 + g.c2 * s2 + g.c3 * s23 + g.a2 * c23;
         let z1 = g.c1 + g.c2 * c2 + g.c3 * c23 - g.a2 * s23;
         let r0c = Matrix3::new(
@@ -101,15 +141,16 @@ impl Recheck {
         let p = wrist + g.c4 * r.column(2);
         // The branch, by the expressions of `Branch::of_model_angles` (same sines, same order).
         let psi3 = self.arm.psi3();
-        let reach =
-            self.arm.c2() * s2 + self.arm.kappa() * (th[1] + th[2] + psi3).sin() + self.arm.a1();
+        let reach = self.arm.c2() * s2
+            + self.arm.kappa() * memo.sin(6, th[1] + th[2] + psi3)
+            + self.arm.a1();
         let branch = Branch {
             shoulder: if reach >= 0.0 {
                 Shoulder::Front
             } else {
                 Shoulder::Back
             },
-            elbow: if (th[2] + psi3).sin() >= 0.0 {
+            elbow: if memo.sin(7, th[2] + psi3) >= 0.0 {
                 Elbow::Up
             } else {
                 Elbow::Down
@@ -132,8 +173,9 @@ impl Recheck {
         target: &Target,
         pos_tol: f64,
         rot_tol: f64,
+        memo: &mut Memo,
     ) -> Option<Branch> {
-        let (r, p, branch) = self.pose(q);
+        let (r, p, branch) = self.pose(q, memo);
         let dp = (p - target.p).norm();
         // ‖R − R_t‖_F = 2√2 |sin(φ/2)|; φ ≤ rot_tol ⇔ ‖·‖_F ≤ 2√2 sin(rot_tol/2).
         let dr = (r - target.r).norm();
@@ -164,7 +206,10 @@ mod tests {
             let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(3);
             for _ in 0..500 {
                 let q: Joints = std::array::from_fn(|i| rng.random_range(s.min[i]..=s.max[i]));
-                let (r, p, b) = rc.pose(&q);
+                let mut memo = Memo::default();
+                let (r, p, b) = rc.pose(&q, &mut memo);
+                // The memo returns what a fresh computation gives.
+                assert_eq!(rc.pose(&q, &mut memo), rc.pose(&q, &mut Memo::default()));
                 let f = chain.fk(&q);
                 assert!((p - f.translation.vector).norm() < 1e-9, "{name} {q:?}");
                 let rf = f.rotation.to_rotation_matrix();
@@ -175,11 +220,20 @@ mod tests {
                     p.into(),
                     nalgebra::UnitQuaternion::from_matrix(&r),
                 );
-                assert_eq!(rc.check(&q, &Target::new(&exact), 1e-10, 1e-10), Some(b));
+                assert_eq!(
+                    rc.check(&q, &Target::new(&exact), 1e-10, 1e-10, &mut memo),
+                    Some(b)
+                );
                 let turned = exact * nalgebra::UnitQuaternion::from_euler_angles(1e-9, 0.0, 0.0);
-                assert_eq!(rc.check(&q, &Target::new(&turned), 1e-10, 1e-10), None);
+                assert_eq!(
+                    rc.check(&q, &Target::new(&turned), 1e-10, 1e-10, &mut memo),
+                    None
+                );
                 let moved = nalgebra::Translation3::new(0.0, 1e-9, 0.0) * exact;
-                assert_eq!(rc.check(&q, &Target::new(&moved), 1e-10, 1e-10), None);
+                assert_eq!(
+                    rc.check(&q, &Target::new(&moved), 1e-10, 1e-10, &mut memo),
+                    None
+                );
             }
         }
     }

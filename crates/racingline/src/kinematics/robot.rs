@@ -8,7 +8,7 @@ use nalgebra::{Isometry3, Point3, Quaternion, Translation3, UnitQuaternion, Vect
 use super::branch::{ArmShape, Branch};
 use super::metrics::{self, Metric};
 use super::opw::OpwSolver;
-use super::recheck::{Recheck, Target};
+use super::recheck::{Memo, Recheck, Target};
 use super::Joints;
 use crate::{Error, Result};
 
@@ -252,21 +252,32 @@ impl Robot {
         let mut out = Vec::with_capacity(16);
         // The crate accepts solutions up to 1e-6 of the robot size; keep only exact ones (recheck.rs).
         let target = Target::new(tool0);
+        let mut memo = Memo::default();
+        let mut exact: Vec<(Branch, Joints)> = Vec::with_capacity(8);
         for q in self.solver.inverse(tool0) {
-            let Some(branch) =
-                self.recheck
-                    .check(&q, &target, IK_POSITION_TOLERANCE, IK_ROTATION_TOLERANCE)
-            else {
-                continue;
-            };
-            self.push_turn_variants(q, branch, &mut out);
+            let tol = (IK_POSITION_TOLERANCE, IK_ROTATION_TOLERANCE);
+            if let Some(branch) = self.recheck.check(&q, &target, tol.0, tol.1, &mut memo) {
+                exact.push((branch, q));
+            }
         }
-        // Every joint is finite here (the re-check refuses NaN), so the order is total.
-        out.sort_unstable_by(|a, b| {
+        // Every joint is finite here (the re-check refuses NaN), so the order is total. The variants of
+        // one solution come out in lexicographic order, so after sorting the few solutions the list is
+        // usually sorted already; it is sorted again only when variants of two solutions interleave.
+        let order = |a: &IkSolution, b: &IkSolution| {
             a.branch
                 .cmp(&b.branch)
                 .then_with(|| a.q.partial_cmp(&b.q).expect("finite joints"))
+        };
+        exact.sort_unstable_by(|a, b| {
+            a.0.cmp(&b.0)
+                .then_with(|| a.1.partial_cmp(&b.1).expect("finite joints"))
         });
+        for (branch, q) in exact {
+            self.push_turn_variants(q, branch, &mut out);
+        }
+        if !out.windows(2).all(|w| order(&w[0], &w[1]).is_le()) {
+            out.sort_unstable_by(order);
+        }
         out
     }
 
@@ -291,23 +302,25 @@ impl Robot {
                 return;
             }
         }
+        // An odometer with the last joint fastest: each joint's values ascend, so the variants come out
+        // in lexicographic order.
         let mut idx = [0usize; 6];
         loop {
             out.push(IkSolution {
                 q: std::array::from_fn(|i| choices[i].0[idx[i]]),
                 branch,
             });
-            let mut i = 0;
+            let mut i = 6;
             loop {
+                if i == 0 {
+                    return;
+                }
+                i -= 1;
                 idx[i] += 1;
                 if idx[i] < choices[i].1 {
                     break;
                 }
                 idx[i] = 0;
-                i += 1;
-                if i == 6 {
-                    return;
-                }
             }
         }
     }

@@ -34,6 +34,7 @@
 pub mod layered;
 pub mod stages;
 
+pub use crate::budget::Termination;
 use crate::kinematics::{Joints, Metric};
 use crate::task::{
     apply_winding, track_exit, winding, Cell, Dir, EntryPoint, Task, TaskKind, TrackSettings,
@@ -87,32 +88,6 @@ impl NestedSettings {
     }
 }
 
-/// Why the Nested RBA stopped.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-#[non_exhaustive]
-pub enum NestedStatus {
-    /// A whole iteration improved no entry, or improved the cost by less than the accuracy.
-    Converged,
-    /// The iteration limit was reached.
-    Iterations,
-    /// The time budget ran out or a stop was requested.
-    TimeLimit,
-    /// Some entry has no reachable configuration.
-    Infeasible,
-}
-
-impl NestedStatus {
-    /// `"converged"`, `"iterations"`, `"time_limit"`, `"infeasible"`.
-    pub fn name(self) -> &'static str {
-        match self {
-            NestedStatus::Converged => "converged",
-            NestedStatus::Iterations => "iterations",
-            NestedStatus::TimeLimit => "time_limit",
-            NestedStatus::Infeasible => "infeasible",
-        }
-    }
-}
-
 /// Work counters.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub struct NestedCounts {
@@ -151,7 +126,7 @@ impl NestedCounts {
 /// The result of [`nested_rba`].
 #[derive(Debug, Clone)]
 pub struct NestedResult {
-    /// The entries, in sequence order, every one reachable (unless `status` is `Infeasible`).
+    /// The entries, in sequence order, every one reachable (unless `feasible` is false).
     pub entries: Vec<EntryPoint>,
     /// Closed-tour cost of the input.
     pub input_cost: f64,
@@ -167,8 +142,13 @@ pub struct NestedResult {
     pub iterations: usize,
     /// Wall-clock seconds.
     pub seconds: f64,
-    /// Why it stopped.
-    pub status: NestedStatus,
+    /// Why it stopped ([`crate::budget::Termination`], the one vocabulary). An infeasible input (some
+    /// entry without a reachable configuration, see `feasible`) ends at once as `Converged`: no move of
+    /// the stages can make an unreachable tour reachable.
+    pub status: Termination,
+    /// Whether every entry has a reachable configuration (the cost is finite). Infeasibility is an
+    /// outcome, not a way of stopping.
+    pub feasible: bool,
     /// Work counters.
     pub counts: NestedCounts,
 }
@@ -353,20 +333,16 @@ pub fn nested_rba(
     let mut history = vec![layered_cost];
     let mut cost = layered_cost;
     let n = eps.len();
-    let mut status = if cost.is_finite() {
-        NestedStatus::Iterations
-    } else {
-        NestedStatus::Infeasible
-    };
+    let mut status = Termination::Converged;
     let mut iterations = 0;
     if n >= 2 && cost.is_finite() {
         loop {
             if problem.settings.iterations.is_some_and(|m| iterations >= m) {
-                status = NestedStatus::Iterations;
+                status = Termination::IterationLimit;
                 break;
             }
-            if deadline.expired() {
-                status = NestedStatus::TimeLimit;
+            if let Some(t) = deadline.reason() {
+                status = t;
                 break;
             }
             iterations += 1;
@@ -395,12 +371,11 @@ pub fn nested_rba(
             cost = now;
             history.push(cost);
             if !improved || gain < problem.settings.accuracy * cost {
-                status = NestedStatus::Converged;
+                // A sweep cut short by the deadline is not convergence.
+                status = deadline.reason().unwrap_or(Termination::Converged);
                 break;
             }
         }
-    } else if n < 2 && cost.is_finite() {
-        status = NestedStatus::Converged;
     }
     NestedResult {
         entries: eps,
@@ -412,6 +387,7 @@ pub fn nested_rba(
         iterations,
         seconds: deadline.elapsed(),
         status,
+        feasible: cost.is_finite(),
         counts,
     }
 }

@@ -70,6 +70,10 @@ pub struct SmoothSettings {
     pub iterations: Option<usize>,
     /// Time budget, s (the default budget; values above a year mean unlimited).
     pub time_limit: f64,
+    /// A cap on the trajectory evaluations (`None`, the default: none). A budget in work instead of time,
+    /// for figures that do not depend on the machine's speed or load; reaching it ends the search as
+    /// [`Termination::IterationLimit`].
+    pub max_evaluations: Option<usize>,
     /// Steps below this fraction of their range end the search.
     pub min_step: f64,
     /// Accepted moves per via and visit.
@@ -104,6 +108,7 @@ impl Default for SmoothSettings {
             frequency: 500.0,
             iterations: None,
             time_limit: DEFAULT_TIME_LIMIT,
+            max_evaluations: None,
             min_step: 1e-3,
             moves_per_visit: 3,
             threads: 2,

@@ -176,6 +176,9 @@ impl<'a> Search<'a> {
             if let Some(t) = self.budget.reason() {
                 return Ok(Some(t));
             }
+            if self.work_left() == 0 {
+                return Ok(Some(Termination::IterationLimit));
+            }
             active |= visit(self, j)?;
         }
         self.sweep_evals += self.worker_evaluations() - evals_before;
@@ -242,7 +245,8 @@ impl<'a> Search<'a> {
         let max_evaluations = match self.settings.iterations {
             Some(cap) => per_sweep * cap.saturating_sub(self.iterations),
             None => usize::MAX,
-        };
+        }
+        .min(self.work_left());
         let o = cma::cma_stage(
             &space,
             &mut self.workers,
@@ -266,6 +270,13 @@ impl<'a> Search<'a> {
             self.iterations = self.iterations.min(cap);
         }
         Ok(o.improved)
+    }
+
+    /// Evaluations left under [`SmoothSettings::max_evaluations`] (`usize::MAX` without a cap).
+    fn work_left(&self) -> usize {
+        self.settings
+            .max_evaluations
+            .map_or(usize::MAX, |cap| cap.saturating_sub(self.evaluations()))
     }
 
     /// Trajectory evaluations of the workers.

@@ -21,11 +21,12 @@ mod step;
 mod verify;
 
 pub use c1::{c1_entries, component1};
-pub use step::NestedStep;
+pub use step::{Coarsening, NestedStep};
 pub use verify::{sequence_costs, verify_sequence, Costs};
 
+use crate::budget::Termination;
 use crate::kinematics::{Joints, Metric};
-use crate::nested::{nested_rba, NestedCounts, NestedSettings, NestedStatus, Problem};
+use crate::nested::{nested_rba, NestedCounts, NestedSettings, Problem};
 use crate::task::{Dir, EntryPoint, Scenario};
 use crate::tpp::RbaSettings;
 use crate::tspn::{cih, Budget, CihSettings, Counts};
@@ -110,6 +111,8 @@ pub struct SequenceSettings {
     pub nested: NestedSettings,
     /// Seed of random choices.
     pub seed: u64,
+    /// Stage accuracies of `c1+c2`'s constricting step (default: full accuracy).
+    pub coarsening: Coarsening,
 }
 
 impl SequenceSettings {
@@ -119,6 +122,7 @@ impl SequenceSettings {
             strategy,
             nested: NestedSettings::new(metric),
             seed: 0,
+            coarsening: Coarsening::FULL,
         }
     }
 }
@@ -163,7 +167,7 @@ pub struct SequenceResult {
     /// every Nested RBA iteration.
     pub history: Vec<f64>,
     /// Why the optimisation stopped.
-    pub status: NestedStatus,
+    pub status: Termination,
     /// Work counters of Component2.
     pub counts: NestedCounts,
 }
@@ -232,7 +236,7 @@ pub fn sequence_filtered(
                 let layered = crate::nested::layered::layered_configurations(&problem, &c1, &mut c)
                     .map(|(l, _)| sequence_costs(scenario, &l));
                 let cost = problem.tour_cost(&c1);
-                (c1, layered, vec![cost], NestedStatus::Converged, c)
+                (c1, layered, vec![cost], Termination::Converged, c)
             } else {
                 let res = nested_rba(&problem, &c1, stop);
                 let layered = res
@@ -243,7 +247,7 @@ pub fn sequence_filtered(
             }
         }
         Strategy::C1PlusC2 => {
-            let step = NestedStep::new(scenario, &problem, stop)?;
+            let step = NestedStep::new(scenario, &problem, settings.coarsening, stop)?;
             // Sweeps stop below a gain of 0.05 (rad or s): the Nested RBA polish below refines with its
             // relative accuracy, and at 1e-4 the constricting sweeps crept on for minutes.
             let s = CihSettings {
@@ -267,11 +271,7 @@ pub fn sequence_filtered(
             c.add(&res.counts);
             let mut history = vec![problem.tour_cost(&tour.places)];
             history.extend_from_slice(&res.history[1..]);
-            let status = if budget.expired() {
-                NestedStatus::TimeLimit
-            } else {
-                res.status
-            };
+            let status = budget.reason().unwrap_or(res.status);
             (res.entries, None, history, status, c)
         }
     };

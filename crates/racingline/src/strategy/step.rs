@@ -10,10 +10,28 @@ use crate::{Error, Result};
 use std::sync::atomic::AtomicBool;
 use std::sync::Mutex;
 
-/// Factor on the stage accuracies of a trial insertion (CIH's trial `mu` at or above [`TRIAL_MU`]).
-pub const TRIAL_COARSENING: f64 = 100.0;
-/// Factor on the stage accuracies of CIH's kept insertions and closing sweeps.
-pub const KEPT_COARSENING: f64 = 20.0;
+/// Factors on the stage accuracies of CIH's trial insertions (`mu` at or above [`TRIAL_MU`]) and of its
+/// kept insertions and closing sweeps; `1` is full accuracy, the dissertation's C1+C2 (the default).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Coarsening {
+    /// Factor for the trial insertions.
+    pub trial: f64,
+    /// Factor for the kept insertions and closing sweeps.
+    pub kept: f64,
+}
+
+impl Coarsening {
+    /// Full accuracy everywhere.
+    pub const FULL: Coarsening = Coarsening {
+        trial: 1.0,
+        kept: 1.0,
+    };
+    /// The earlier setting that fitted 120 s: trials 100×, kept insertions 20× coarser.
+    pub const FAST: Coarsening = Coarsening {
+        trial: 100.0,
+        kept: 20.0,
+    };
+}
 /// The placement accuracy CIH's trial insertions pass; below it `constrict` runs at full accuracy.
 pub const TRIAL_MU: f64 = 1e-2;
 
@@ -21,19 +39,20 @@ pub const TRIAL_MU: f64 = 1e-2;
 /// robot metric from one entry's exit configuration to the next entry's configuration. `constrict` runs
 /// Stage 2 at the current `k` and then Stage 1 between the two neighbours, keeping the entry unless the
 /// result is cheaper and verified by full tracking. A call with `mu >= TRIAL_MU` (CIH's trial insertions)
-/// runs the stages with accuracies [`TRIAL_COARSENING`] times coarser and checks improvements by coarse
-/// tracking only (their placements are reverted); the other calls run [`KEPT_COARSENING`] times coarser
-/// with full tracking, and the Nested RBA polish that closes `c1+c2` refines at full accuracy. Measured
+/// runs the stages with the trial accuracies of its [`Coarsening`] and checks improvements by coarse
+/// tracking only (their placements are reverted); the other calls run at the kept accuracies with full
+/// tracking, and the Nested RBA polish that closes `c1+c2` refines at full accuracy. The default is full
+/// accuracy everywhere ([`Coarsening::FULL`]); the figures below are of [`Coarsening::FAST`]. Measured
 /// on the dashboard casing, C-space metric: full accuracy everywhere took over three CPU minutes; 20× in
 /// the trials with full tracking 86 s CPU (7.181 rad); 100× / 20× with coarse trial checks 31 s CPU
 /// (6.892 rad). With the time metric the coarser setting ends 4 % higher (5.708 against 5.492 s).
 #[derive(Debug)]
 pub struct NestedStep<'a> {
     problem: &'a Problem<'a>,
-    /// The same problem with [`TRIAL_COARSENING`] times coarser stage accuracies, for CIH's trial insertions.
+    /// The problem at the trial accuracies, for CIH's trial insertions.
     trial: Problem<'a>,
-    /// [`KEPT_COARSENING`] times coarser accuracies with full verification, for CIH's kept insertions and
-    /// its closing sweeps (the Nested RBA polish refines at full accuracy).
+    /// The kept accuracies with full verification, for CIH's kept insertions and its closing sweeps (the
+    /// Nested RBA polish refines at full accuracy).
     kept: Problem<'a>,
     starts: Vec<EntryPoint>,
     deadline: Deadline<'a>,
@@ -45,6 +64,7 @@ impl<'a> NestedStep<'a> {
     pub fn new(
         s: &Scenario,
         problem: &'a Problem<'a>,
+        coarsening: Coarsening,
         stop: Option<&'a AtomicBool>,
     ) -> Result<Self> {
         let starts = (0..s.tasks.len())
@@ -61,8 +81,8 @@ impl<'a> NestedStep<'a> {
             p.settings.position_accuracy *= f;
             p
         };
-        let kept = coarse(KEPT_COARSENING);
-        let mut trial = coarse(TRIAL_COARSENING);
+        let kept = coarse(coarsening.kept);
+        let mut trial = coarse(coarsening.trial);
         // Trial placements are reverted; the insertion that is kept is constricted again.
         trial.settings.coarse_verify = true;
         Ok(NestedStep {

@@ -40,8 +40,8 @@ plan:
   metric: time                       # time | cspace
   seed: 0
   sequence: {iterations: 20}
-  time_limit: 30                     # s, the whole run (racingline demo must finish within a minute)
-  smooth: {vias: 24, iterations: 20, frequency: 100}
+  time_limit: 20                     # s, the whole run: the Smoothed RBA spends each task's share of it
+  smooth: {vias: 24, frequency: 100}  # no iteration cap: the time decides (anytime search)
   effective: smoothed
 output:
   formats: [json, csv, ros, krl, rapid, urscript, report, png]

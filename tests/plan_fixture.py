@@ -70,7 +70,7 @@ def synthetic_plan(dt: float = 0.02, effective_duration: float = 2.0) -> Dict[st
             "q_entry": list(map(float, e.q)), "q_exit": list(map(float, e.q_exit)),
             "nominal_path": ring, "tolerance": 0.002,
             "effective": {"law": "trapezoidal", "duration": effective_duration, "initial_max_jerk": 100.0,
-                          "final_max_jerk": 50.0, "iterations": 3, "status": "iteration-limit",
+                          "final_max_jerk": 50.0, "iterations": 3, "status": "iteration_limit",
                           "max_deviation_m": 0.0, "max_deviation_rad": 0.0},
         })
         q_prev = np.asarray(e.q_exit)

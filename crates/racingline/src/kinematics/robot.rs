@@ -10,7 +10,7 @@ use nalgebra::{Isometry3, Point3, Quaternion, Translation3, UnitQuaternion, Vect
 use super::branch::{ArmShape, Branch};
 use super::chain::SerialChain;
 use super::metrics::{self, Metric};
-use super::recheck::{Recheck, Target};
+use super::recheck::{Memo, Recheck, Target};
 use super::solver::{KinematicModel, Solver};
 use super::urdf::UrdfModel;
 use super::Joints;
@@ -293,21 +293,36 @@ impl Robot {
         // The solvers accept solutions up to ~1e-6 of the robot size; keep only exact ones (recheck.rs
         // for OPW arms, the solver's own FK for the others).
         let target = Target::new(tool0);
+        let mut memo = Memo::default();
+        let mut exact: Vec<(Branch, Joints)> = Vec::with_capacity(8);
+        let tol = (IK_POSITION_TOLERANCE, IK_ROTATION_TOLERANCE);
         for q in self.solver.inverse(tool0) {
             let branch = match &self.recheck {
-                Some(r) => r.check(&q, &target, IK_POSITION_TOLERANCE, IK_ROTATION_TOLERANCE),
+                Some(r) => r.check(&q, &target, tol.0, tol.1, &mut memo),
                 None => self.exact_by_fk(&q, tool0).then(|| self.branch(&q)),
             };
             if let Some(branch) = branch {
-                self.push_turn_variants(q, branch, &mut out);
+                exact.push((branch, q));
             }
         }
-        // Every joint is finite here (both re-checks refuse NaN), so the order is total.
-        out.sort_unstable_by(|a, b| {
+        // Every joint is finite here (both re-checks refuse NaN), so the order is total. The variants of
+        // one solution come out in lexicographic order, so after sorting the few solutions the list is
+        // usually sorted already; it is sorted again only when variants of two solutions interleave.
+        let order = |a: &IkSolution, b: &IkSolution| {
             a.branch
                 .cmp(&b.branch)
                 .then_with(|| a.q.partial_cmp(&b.q).expect("finite joints"))
+        };
+        exact.sort_unstable_by(|a, b| {
+            a.0.cmp(&b.0)
+                .then_with(|| a.1.partial_cmp(&b.1).expect("finite joints"))
         });
+        for (branch, q) in exact {
+            self.push_turn_variants(q, branch, &mut out);
+        }
+        if !out.windows(2).all(|w| order(&w[0], &w[1]).is_le()) {
+            out.sort_unstable_by(order);
+        }
         out
     }
 
@@ -340,23 +355,25 @@ impl Robot {
                 return;
             }
         }
+        // An odometer with the last joint fastest: each joint's values ascend, so the variants come out
+        // in lexicographic order.
         let mut idx = [0usize; 6];
         loop {
             out.push(IkSolution {
                 q: std::array::from_fn(|i| choices[i].0[idx[i]]),
                 branch,
             });
-            let mut i = 0;
+            let mut i = 6;
             loop {
+                if i == 0 {
+                    return;
+                }
+                i -= 1;
                 idx[i] += 1;
                 if idx[i] < choices[i].1 {
                     break;
                 }
                 idx[i] = 0;
-                i += 1;
-                if i == 6 {
-                    return;
-                }
             }
         }
     }

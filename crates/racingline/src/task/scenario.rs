@@ -29,6 +29,7 @@
 
 use super::entry::{Cell, EntryPoint};
 use super::model::{Direction, Relaxation, Task, TaskKind};
+use super::solids::{CellSolids, RawSolids};
 use super::track::{track_exit, TrackSettings};
 use super::window::{Window, WindowDeg};
 use crate::geometry::{Contour, Curve, Frame, Rotation};
@@ -62,6 +63,8 @@ pub struct Scenario {
     pub cell: Cell,
     /// The tasks, in file order.
     pub tasks: Vec<Task>,
+    /// The tool body, the workpiece's body, the obstacles, the floor ([`super::solids`]).
+    pub solids: CellSolids,
 }
 
 #[derive(Deserialize)]
@@ -79,6 +82,14 @@ struct RawScenario {
     #[serde(default)]
     defaults: Option<Defaults>,
     tasks: Vec<Value>,
+    #[serde(default)]
+    tool_radius: Option<Value>,
+    #[serde(default)]
+    obstacles: Option<Value>,
+    #[serde(default)]
+    collision: Option<Value>,
+    #[serde(default, deserialize_with = "super::solids::present")]
+    floor: Option<Value>,
 }
 
 /// The tool's mount frame in `tool0` as written: m, roll-pitch-yaw in degrees.
@@ -98,6 +109,8 @@ struct RawFrame {
     origin: [f64; 3],
     #[serde(default)]
     rpy_deg: [f64; 3],
+    #[serde(default)]
+    body: Option<Value>,
 }
 
 #[derive(Deserialize, Default, Clone)]
@@ -166,6 +179,17 @@ fn task_lines(text: &str) -> Vec<usize> {
         }
     }
     out
+}
+
+/// The 1-based line of the top-level key `key` (or of `workpiece` for `workpiece.body`); 0 when not found.
+fn key_line(text: &str, key: &str) -> usize {
+    let key = key.split('.').next().unwrap_or(key);
+    text.lines()
+        .position(|l| {
+            l.strip_prefix(key)
+                .is_some_and(|r| r.trim_start().starts_with(':'))
+        })
+        .map_or(0, |i| i + 1)
 }
 
 fn v3(a: [f64; 3]) -> Vector3<f64> {
@@ -251,16 +275,34 @@ impl Scenario {
         };
         let cell = Cell::with_mount(&robot, mount, raw.tool_length, home)
             .map_err(|e| Error::parse(path, 0, "tool_length", raw.tool_length, reason(&e)))?;
-        let frame = raw.workpiece.map_or_else(
-            || Frame::new([0.0; 3], Default::default()),
+        let (frame, body) = raw.workpiece.map_or_else(
+            || (Frame::new([0.0; 3], Default::default()), None),
             |w| {
                 let [r, p, y] = w.rpy_deg.map(f64::to_radians);
-                Frame::new(w.origin, Rotation::rpy(r, p, y))
+                (Frame::new(w.origin, Rotation::rpy(r, p, y)), w.body)
             },
         );
         frame
             .validate("workpiece")
             .map_err(|e| Error::parse(path, 0, "workpiece", "", e.to_string()))?;
+        let solids = RawSolids {
+            tool_radius: raw.tool_radius,
+            body,
+            obstacles: raw.obstacles,
+            collision: raw.collision,
+            floor: raw.floor,
+        }
+        .build(
+            path,
+            Path::new(path).parent().unwrap_or(Path::new("")),
+            &Isometry3::from_parts(
+                nalgebra::Translation3::from(frame.origin()),
+                nalgebra::UnitQuaternion::from_rotation_matrix(
+                    &nalgebra::Rotation3::from_matrix_unchecked(*frame.rotation.matrix()),
+                ),
+            ),
+            |key| key_line(text, key),
+        )?;
         let defaults = raw.defaults.unwrap_or_default();
         if raw.tasks.is_empty() {
             return Err(Error::parse(
@@ -310,6 +352,7 @@ impl Scenario {
             robot_name,
             cell,
             tasks,
+            solids,
         };
         for (i, t) in sc.tasks.iter().enumerate() {
             if sc.reachable_entry(i).is_none() {

@@ -25,6 +25,7 @@ from ..robot import PRESETS, Robot
 from .errors import JobError, field_path, show
 from .frames import pose, rpy_deg_of, tool0_tip
 from .schema import schema_error
+from .solids import add_to_scenario, scenario_solids
 from .tasks import ExpandedTask, expand_tasks, resolve_file
 from .translate import core_message
 
@@ -260,6 +261,7 @@ def load_job(job: Union[str, "os.PathLike[str]", Mapping[str, Any]],
         "workpiece": {"origin": [float(x) for x in frame[:3, 3]], "rpy_deg": list(rpy_deg_of(frame))},
         "tasks": [t.scenario for t in tasks],
     }
+    add_to_scenario(scenario, scenario_solids(doc, base, folder, rep))
     if mount_doc is not None:
         scenario["tool_mount"] = {key: [float(v) for v in mount_doc.get(key, (0.0, 0.0, 0.0))]
                                   for key in ("xyz", "rpy_deg")}

@@ -1,0 +1,200 @@
+//! Stage 2 of a plan: which entries have an effective motion, and the cheapest cycle over them.
+//!
+//! A probe (the Smoothed RBA's start path and its checks, no search) runs for the chosen and the `c1`
+//! entry of every task; where neither passes, the full Smoothed RBA with its repair, then a slower
+//! processing time step by step up to `plan.slow_down`. The cycle is the cheapest combination of the
+//! candidates in the chosen order or the `c1` order ([`super::best_cycle`]), so a plan is never worse
+//! than `c1` when `c1` itself is executable.
+
+use super::cycle::{best_cycle, cycle_cost, CycleCost};
+use super::effective::{effective_motion, smoothable, Effective};
+use super::effective_stage::Maker;
+use super::run::Run;
+use super::sequence::Sequenced;
+use super::settings::{PlanSettings, TaskMotion};
+use super::{entry_point, SLOW_STEP};
+use crate::smoothed::SmoothSettings;
+use crate::strategy::{metric_name, SequenceEntry};
+use crate::task::Scenario;
+use crate::Result;
+
+/// How task `t` is processed, its processing time lengthened by `slow` (≥ 1; see `plan.slow_down`).
+pub(super) fn task_motion(
+    scenario: &Scenario,
+    settings: &PlanSettings,
+    t: usize,
+    slow: f64,
+) -> TaskMotion {
+    let mut motion = settings.task(t);
+    if slow > 1.0 {
+        motion.duration = Some(motion.duration_for(scenario.tasks[t].length()) * slow);
+        motion.speed = None;
+    }
+    motion
+}
+
+/// The planner's probe: the effective motion of `e`'s task from `e` at its speed lengthened by `slow`, with
+/// the Smoothed RBA's start path only (no search). `Ok` when the task can be processed from that entry within
+/// the joint limits and the relaxation. Component2's entry filter and the choice between a task's chosen and
+/// `c1` entry both ask it.
+pub(super) fn probe(
+    scenario: &Scenario,
+    settings: &PlanSettings,
+    e: &SequenceEntry,
+    slow: f64,
+) -> Result<Option<Effective>> {
+    let task = &scenario.tasks[e.task];
+    let start_only = SmoothSettings {
+        iterations: 0,
+        ..settings.smooth
+    };
+    let search = (settings.smooth_enabled && smoothable(task)).then_some(&start_only);
+    let motion = task_motion(scenario, settings, e.task, slow);
+    let dt = 1.0 / settings.smooth.frequency;
+    effective_motion(
+        &scenario.cell,
+        task,
+        &entry_point(scenario, e),
+        &motion,
+        search,
+        dt,
+        None,
+        |_, _| {},
+    )
+}
+
+/// The chosen and the `c1` entry of task `t` (one when they are equal).
+fn pair<'s>(seq: &'s Sequenced, t: usize) -> Vec<&'s SequenceEntry> {
+    let c = seq.chosen_of(t);
+    let b = seq.baseline_of(t);
+    if b == c {
+        vec![c]
+    } else {
+        vec![c, b]
+    }
+}
+
+/// The candidate entries of task `t`: those of its chosen and `c1` entry with an effective motion.
+fn task_candidates(
+    run: &mut Run,
+    seq: &Sequenced,
+    maker: &mut Maker,
+    t: usize,
+) -> Result<Vec<SequenceEntry>> {
+    let (scenario, settings) = (run.scenario, run.settings);
+    let mut out = Vec::new();
+    let mut failures = Vec::new();
+    for e in pair(seq, t) {
+        match probe(scenario, settings, e, 1.0) {
+            Ok(_) => out.push(e.clone()),
+            Err(err) => failures.push(err),
+        }
+    }
+    if !out.is_empty() {
+        if !out.contains(seq.chosen_of(t)) {
+            run.notes.push(format!(
+                "task {}: no effective motion from the {} entry ({}); it can take the c1 entry",
+                scenario.tasks[t].name,
+                settings.sequence.strategy.name(),
+                failures.first().map(|e| e.to_string()).unwrap_or_default()
+            ));
+        }
+        return Ok(out);
+    }
+    // Neither start path is within the limits: let the search repair one (chosen first).
+    let mut last_err = None;
+    for e in pair(seq, t) {
+        match maker.make(run, e) {
+            Ok(_) => {
+                out.push(e.clone());
+                break;
+            }
+            Err(err) => last_err = Some(err),
+        }
+    }
+    // Still none: lengthen the processing time step by step up to the job's slow_down factor.
+    let mut f = 1.0;
+    while out.is_empty() && f * SLOW_STEP <= settings.slow_down * (1.0 + 1e-9) {
+        f *= SLOW_STEP;
+        maker.slow[t] = f;
+        for e in pair(seq, t) {
+            if probe(scenario, settings, e, f).is_ok() {
+                out.push(e.clone());
+            }
+        }
+    }
+    if out.is_empty() {
+        return Err(last_err.expect("at least one attempt"));
+    }
+    if f > 1.0 {
+        run.notes.push(format!(
+            "task {}: processing time lengthened {f:.3}x (speed x{:.3}) to keep the joints within their limits (plan.slow_down allows up to {}x)",
+            scenario.tasks[t].name,
+            1.0 / f,
+            settings.slow_down
+        ));
+    }
+    Ok(out)
+}
+
+/// The candidate entries of every task (see the module documentation).
+pub(super) fn candidates(
+    run: &mut Run,
+    seq: &Sequenced,
+    maker: &mut Maker,
+) -> Result<Vec<Vec<SequenceEntry>>> {
+    (0..run.scenario.tasks.len())
+        .map(|t| task_candidates(run, seq, maker, t))
+        .collect()
+}
+
+/// The cheapest cycle over the candidates, in the chosen order or the `c1` order: its entries in cycle
+/// order and its costs.
+pub(super) fn choose_cycle(
+    run: &mut Run,
+    seq: &Sequenced,
+    candidates: &[Vec<SequenceEntry>],
+) -> (Vec<SequenceEntry>, CycleCost) {
+    let scenario = run.scenario;
+    let robot = scenario.cell.robot();
+    let metric = &run.settings.sequence.nested.metric;
+    let home = scenario.cell.home;
+    let orders = [
+        seq.chosen
+            .entries
+            .iter()
+            .map(|e| e.task)
+            .collect::<Vec<_>>(),
+        seq.baseline
+            .entries
+            .iter()
+            .map(|e| e.task)
+            .collect::<Vec<_>>(),
+    ];
+    let (entries, _) = orders
+        .iter()
+        .filter_map(|o| best_cycle(robot, metric, o, candidates, &home))
+        .fold(None::<(Vec<SequenceEntry>, f64)>, |b, x| match b {
+            Some(b) if b.1 <= x.1 => Some(b),
+            _ => Some(x),
+        })
+        .expect("every task has a candidate");
+    let c_plan = cycle_cost(robot, metric, &entries, &home);
+    let n = entries.len();
+    let from_c1 = entries
+        .iter()
+        .filter(|e| *e == seq.baseline_of(e.task) && !seq.chosen.entries.contains(e))
+        .count();
+    if from_c1 > 0 {
+        run.notes.push(format!("{from_c1} of {n} tasks take their c1 entry: that cycle is the cheapest with effective motions"));
+    }
+    if c_plan.cycle > seq.c_base.cycle + 1e-12 {
+        run.notes.push(format!(
+            "the plan's cycle costs {:.6} against the c1 baseline's {:.6} ({}): some c1 entries have no effective motion",
+            c_plan.cycle,
+            seq.c_base.cycle,
+            metric_name(metric)
+        ));
+    }
+    (entries, c_plan)
+}

@@ -76,11 +76,21 @@ pub fn best_cycle(
     candidates: &[Vec<SequenceEntry>],
     home: &Joints,
 ) -> Option<(Vec<SequenceEntry>, f64)> {
+    best_cycle_by(order, candidates, home, &|a, b| robot.metric(metric, a, b))
+}
+
+/// [`best_cycle`] with the supporting motions' costs given by `edge` (from, to) — e.g. the metric with
+/// the true costs of the detours planned so far.
+pub fn best_cycle_by(
+    order: &[usize],
+    candidates: &[Vec<SequenceEntry>],
+    home: &Joints,
+    edge: &dyn Fn(&Joints, &Joints) -> f64,
+) -> Option<(Vec<SequenceEntry>, f64)> {
     let n = order.len();
     if n == 0 || order.iter().any(|&t| candidates[t].is_empty()) {
         return None;
     }
-    let edge = |a: &Joints, b: &Joints| robot.metric(metric, a, b);
     let mut best: Option<(Vec<SequenceEntry>, f64)> = None;
     for r in 0..n {
         let tasks: Vec<usize> = (0..n).map(|i| order[(r + i) % n]).collect();

@@ -6,13 +6,14 @@
 //! candidates in the chosen order or the `c1` order ([`super::best_cycle`]), so a plan is never worse
 //! than `c1` when `c1` itself is executable.
 
-use super::cycle::{best_cycle, cycle_cost, CycleCost};
+use super::cycle::{best_cycle_by, cycle_cost, supporting_motions, CycleCost};
 use super::effective::{effective_motion, smoothable, Effective};
 use super::effective_stage::Maker;
 use super::run::Run;
 use super::sequence::Sequenced;
 use super::settings::{PlanSettings, TaskMotion};
 use super::{entry_point, SLOW_STEP};
+use crate::kinematics::Joints;
 use crate::smoothed::SmoothSettings;
 use crate::strategy::{metric_name, SequenceEntry};
 use crate::task::Scenario;
@@ -148,13 +149,15 @@ pub(super) fn candidates(
         .collect()
 }
 
-/// The cheapest cycle over the candidates, in the chosen order or the `c1` order: its entries in cycle
-/// order and its costs.
+/// The cheapest cycle over the candidates, in the chosen order or the `c1` order, with the supporting
+/// motions' true costs where they are detours (lazily: plan the colliding edges of the best cycle,
+/// re-choose with their costs, until no new edge collides; see [`super::supporting`]): its entries in
+/// cycle order and its costs.
 pub(super) fn choose_cycle(
     run: &mut Run,
     seq: &Sequenced,
     candidates: &[Vec<SequenceEntry>],
-) -> (Vec<SequenceEntry>, CycleCost) {
+) -> Result<(Vec<SequenceEntry>, CycleCost)> {
     let scenario = run.scenario;
     let robot = scenario.cell.robot();
     let metric = &run.settings.sequence.nested.metric;
@@ -171,15 +174,43 @@ pub(super) fn choose_cycle(
             .map(|e| e.task)
             .collect::<Vec<_>>(),
     ];
-    let (entries, _) = orders
-        .iter()
-        .filter_map(|o| best_cycle(robot, metric, o, candidates, &home))
-        .fold(None::<(Vec<SequenceEntry>, f64)>, |b, x| match b {
-            Some(b) if b.1 <= x.1 => Some(b),
-            _ => Some(x),
-        })
-        .expect("every task has a candidate");
-    let c_plan = cycle_cost(robot, metric, &entries, &home);
+    let mut rounds = 0;
+    let entries = loop {
+        rounds += 1;
+        let detours = &run.detours;
+        let edge = |a: &Joints, b: &Joints| {
+            detours
+                .cost(robot, metric, a, b)
+                .unwrap_or_else(|| robot.metric(metric, a, b))
+        };
+        let (entries, _) = orders
+            .iter()
+            .filter_map(|o| best_cycle_by(o, candidates, &home, &edge))
+            .fold(None::<(Vec<SequenceEntry>, f64)>, |b, x| match b {
+                Some(b) if b.1 <= x.1 => Some(b),
+                _ => Some(x),
+            })
+            .expect("every task has a candidate");
+        let mut new_detour = false;
+        let budget = run.budget();
+        let seed = run.settings.sequence.seed;
+        for (a, b, names) in cycle_motions(scenario, &entries) {
+            let names = (names.0.as_str(), names.1.as_str());
+            let known = run.detours.known(&a, &b);
+            let r = run.detours.route(scenario, &a, &b, names, seed, &budget)?;
+            new_detour |= !known && r.is_detour();
+        }
+        if !new_detour {
+            break entries;
+        }
+    };
+    if rounds > 1 {
+        run.notes.push(format!(
+            "the cycle was re-chosen {} times with the true costs of its detours (supporting motions whose straight PTP collides)",
+            rounds - 1
+        ));
+    }
+    let c_plan = with_detours(run, &entries, cycle_cost(robot, metric, &entries, &home));
     let n = entries.len();
     let from_c1 = entries
         .iter()
@@ -190,11 +221,50 @@ pub(super) fn choose_cycle(
     }
     if c_plan.cycle > seq.c_base.cycle + 1e-12 {
         run.notes.push(format!(
-            "the plan's cycle costs {:.6} against the c1 baseline's {:.6} ({}): some c1 entries have no effective motion",
+            "the plan's cycle costs {:.6} against the c1 baseline's {:.6} ({}): some c1 entries have no effective motion, or detours cost more",
             c_plan.cycle,
             seq.c_base.cycle,
             metric_name(metric)
         ));
     }
-    (entries, c_plan)
+    Ok((entries, c_plan))
+}
+
+/// The supporting motions of the cycle `entries` (home first and last) with the names of their ends.
+pub(super) fn cycle_motions(
+    scenario: &Scenario,
+    entries: &[SequenceEntry],
+) -> Vec<(Joints, Joints, (String, String))> {
+    let home = scenario.cell.home;
+    let name = |i: usize| scenario.tasks[entries[i].task].name.clone();
+    supporting_motions(entries, 0, &home)
+        .into_iter()
+        .enumerate()
+        .map(|(i, (a, b))| {
+            let from = if i == 0 { "home".into() } else { name(i - 1) };
+            let to = if i == entries.len() {
+                "home".into()
+            } else {
+                name(i)
+            };
+            (a, b, (from, to))
+        })
+        .collect()
+}
+
+/// `c` with every supporting motion of the cycle that is a detour at its true cost and PTP time.
+fn with_detours(run: &Run, entries: &[SequenceEntry], mut c: CycleCost) -> CycleCost {
+    let robot = run.scenario.cell.robot();
+    let metric = &run.settings.sequence.nested.metric;
+    for (i, (a, b, _)) in cycle_motions(run.scenario, entries).iter().enumerate() {
+        if let Some(r) = run.detours.get(a, b).filter(|r| r.is_detour()) {
+            let extra = r.cost(robot, metric) - robot.metric(metric, a, b);
+            c.cycle += extra;
+            if i > 0 && i < entries.len() {
+                c.tour += extra;
+            }
+            c.cycle_time += r.ptp_time(robot) - robot.ptp_time(a, b);
+        }
+    }
+    c
 }

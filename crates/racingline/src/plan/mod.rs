@@ -23,9 +23,12 @@ mod entries;
 mod run;
 mod sequence;
 pub mod settings;
+pub mod supporting;
 mod verify;
 
-pub use cycle::{best_cycle, cycle_cost, open_at_home, supporting_motions, CycleCost};
+pub use cycle::{
+    best_cycle, best_cycle_by, cycle_cost, open_at_home, supporting_motions, CycleCost,
+};
 pub use effective::{effective_motion, nominal_trajectory, smoothable, Effective, EffectiveMotion};
 pub use settings::{LawSpec, PlanSettings, TaskMotion, DEFAULT_SPEED};
 pub use verify::verify_plan;
@@ -81,6 +84,25 @@ pub struct PlanSegment {
     pub start: usize,
     /// Last sample (inclusive).
     pub end: usize,
+    /// A detour's via points, where it rests between `from` and `to` (empty for a straight PTP and for
+    /// effective segments).
+    pub vias: Vec<Joints>,
+    /// The segment's clearance (`None`: the cell has no collision model).
+    pub clearance: Option<SegmentClearance>,
+}
+
+/// How close a segment comes to anything: the smallest distance over its samples with the pair that has
+/// it, and for supporting segments the certified lower bound along the whole motion.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct SegmentClearance {
+    /// Smallest distance over the samples, m.
+    pub distance: f64,
+    /// The moving solid of the closest pair (a link or tool solid).
+    pub a: String,
+    /// The other solid.
+    pub b: String,
+    /// Certified lower bound on the clearance between the samples too (the motion check), m.
+    pub certified: Option<f64>,
 }
 
 /// One task of the plan, in visiting order.
@@ -204,7 +226,7 @@ pub fn plan(
     // takes the baseline's entry of that task.
     let mut maker = Maker::new(&run);
     let candidates = entries::candidates(&mut run, &seq, &mut maker)?;
-    let (entries, c_plan) = entries::choose_cycle(&mut run, &seq, &candidates);
+    let (entries, c_plan) = entries::choose_cycle(&mut run, &seq, &candidates)?;
     // 3. The effective motions of the cycle's entries.
     let tasks = effective_stage(&mut run, &mut maker, &entries, c_plan.first)?;
     // 4.–5. Supporting motions and the assembled trajectory.

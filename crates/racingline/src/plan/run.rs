@@ -4,7 +4,9 @@
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Instant;
 
+use super::supporting::Detours;
 use super::{PlanProgress, PlanSettings};
+use crate::budget::Budget;
 use crate::task::Scenario;
 
 /// The state of one run of [`super::plan`], handed from stage to stage.
@@ -22,6 +24,8 @@ pub(super) struct Run<'a> {
     pub notes: Vec<String>,
     /// A stop request ended a stage early.
     pub interrupted: bool,
+    /// The supporting motions' routes found so far.
+    pub detours: Detours,
 }
 
 impl<'a> Run<'a> {
@@ -41,6 +45,7 @@ impl<'a> Run<'a> {
             progress,
             notes: Vec::new(),
             interrupted: false,
+            detours: Detours::default(),
         }
     }
 
@@ -48,6 +53,15 @@ impl<'a> Run<'a> {
     pub fn report(&mut self, done: f64, stage: String) {
         let total = self.total;
         (self.progress)(&PlanProgress { done, total, stage });
+    }
+
+    /// What is left of the whole run's time limit, with the stop flag.
+    pub fn budget(&self) -> Budget<'a> {
+        let left = self
+            .settings
+            .time_limit
+            .map(|t| (t - self.clock.elapsed().as_secs_f64()).max(0.0));
+        Budget::new(left, self.stop)
     }
 
     /// Whether a stop was requested.

@@ -7,6 +7,7 @@ use crate::geometry::Point;
 use crate::kinematics::{IkSolution, Joints, Robot};
 use crate::{Error, Result};
 use nalgebra::{Isometry3, Vector3};
+use std::sync::Arc;
 
 /// The robot and its tool: a straight tool of length `tool_length` m along the z axis of its mount frame,
 /// as the knife of Section 7.2. The mount frame is `tool0` (z out of the flange) times `mount`, the identity
@@ -22,6 +23,20 @@ pub struct Cell {
     pub home: Joints,
     /// The tool's mount frame in `tool0`.
     pub mount: Isometry3<f64>,
+    /// Configurations [`Cell::ik`] keeps (the collision check of the cell; `None`: all).
+    pub accept: Option<ConfigFilter>,
+}
+
+/// A test a configuration must pass to be an IK solution of the cell (e.g. free of collisions): the one
+/// place where entries are chosen (the `c1` baseline, the Nested RBA, exit tracking, the plan's filter)
+/// sees it, through [`Cell::ik`].
+#[derive(Clone)]
+pub struct ConfigFilter(pub Arc<dyn Fn(&Joints) -> bool + Send + Sync>);
+
+impl std::fmt::Debug for ConfigFilter {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str("ConfigFilter")
+    }
 }
 
 impl Cell {
@@ -64,14 +79,23 @@ impl Cell {
             tool_length,
             home,
             mount,
+            accept: None,
         })
     }
     /// The robot (TCP = the mount frame, `tool0` without a mount).
     pub fn robot(&self) -> &Robot {
         &self.robot
     }
-    /// Every IK solution within the limits for a flange (`tool0`) pose.
+    /// Every IK solution within the limits for a flange (`tool0`) pose that passes [`Cell::accept`].
     pub fn ik(&self, flange: &Isometry3<f64>) -> Vec<IkSolution> {
+        let mut sols = self.robot.ik(flange);
+        if let Some(f) = &self.accept {
+            sols.retain(|s| (f.0)(&s.q));
+        }
+        sols
+    }
+    /// Every IK solution within the limits, whether [`Cell::accept`] takes it or not.
+    pub fn ik_unfiltered(&self, flange: &Isometry3<f64>) -> Vec<IkSolution> {
         self.robot.ik(flange)
     }
     /// The flange (`tool0`) pose of `q`.

@@ -46,9 +46,9 @@ pub mod solids;
 pub mod track;
 pub mod window;
 
-pub use entry::{Cell, EntryPoint};
+pub use entry::{Cell, ConfigFilter, EntryPoint};
 pub use model::{Dir, Direction, Relaxation, Task, TaskKind};
 pub use scenario::{default_home, scenario_robot, Scenario, BUILTIN_SCENARIOS};
-pub use solids::{CellSolids, SolidShape, SolidSpec};
+pub use solids::{collision_model, CellSolids, SharedModel, SolidShape, SolidSpec};
 pub use track::{apply_winding, track_exit, winding, TrackSettings, Tracked};
 pub use window::{angles_of, get_goal, Window, WindowDeg, WINDOW_TOLERANCE};

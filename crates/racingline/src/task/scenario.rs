@@ -27,11 +27,13 @@
 //! and the field: `scenario.yaml:14: tasks[2] (hole-2).window_deg.a = [150, 30]: lower bound must not
 //! exceed upper bound`.
 
+use super::entry::ConfigFilter;
 use super::entry::{Cell, EntryPoint};
 use super::model::{Direction, Relaxation, Task, TaskKind};
-use super::solids::{CellSolids, RawSolids};
+use super::solids::{collision_model, CellSolids, RawSolids, SharedModel};
 use super::track::{track_exit, TrackSettings};
 use super::window::{Window, WindowDeg};
+use crate::collision::Mode;
 use crate::geometry::{Contour, Curve, Frame, Rotation};
 use crate::kinematics::{preset, Joints, Robot};
 use crate::{Error, Result};
@@ -39,6 +41,7 @@ use nalgebra::{Isometry3, Vector3};
 use serde::Deserialize;
 use serde_norway::Value;
 use std::path::Path;
+use std::sync::Arc;
 
 /// The built-in scenarios, by name.
 pub const BUILTIN_SCENARIOS: [(&str, &str); 2] = [
@@ -65,6 +68,9 @@ pub struct Scenario {
     pub tasks: Vec<Task>,
     /// The tool body, the workpiece's body, the obstacles, the floor ([`super::solids`]).
     pub solids: CellSolids,
+    /// The collision model of the cell built from `solids` ([`super::solids::collision_model`]); the
+    /// cell's IK keeps only configurations it finds free in processing mode.
+    pub collision: Option<SharedModel>,
 }
 
 #[derive(Deserialize)]
@@ -347,25 +353,92 @@ impl Scenario {
             Value::String(name) => name.clone(),
             _ => robot.name().to_string(),
         };
-        let sc = Scenario {
+        let mut sc = Scenario {
             name: raw.name,
             robot_name,
             cell,
             tasks,
             solids,
+            collision: None,
         };
+        let mut free = Vec::with_capacity(sc.tasks.len());
         for (i, t) in sc.tasks.iter().enumerate() {
-            if sc.reachable_entry(i).is_none() {
-                return Err(Error::parse(
+            match sc.reachable_entry(i) {
+                Some(e) => free.push(e),
+                None => return Err(Error::parse(
                     path,
                     line_of(i),
                     format!("tasks[{i}] ({})", t.name),
                     t.kind_name(),
                     "the robot cannot reach this task anywhere inside its window and joint limits",
-                ));
+                )),
             }
         }
+        sc.attach_collision(path, text, &free, &line_of)?;
         Ok(sc)
+    }
+
+    /// Builds the collision model, refuses a home in collision and tasks whose every entry collides
+    /// (`free[i]`: task `i`'s entry found without the check, for naming what it hits), and hands the cell
+    /// its configuration filter.
+    fn attach_collision(
+        &mut self,
+        path: &str,
+        text: &str,
+        free: &[EntryPoint],
+        line_of: &dyn Fn(usize) -> usize,
+    ) -> Result<()> {
+        let model = collision_model(&self.cell, &self.solids).map_err(|e| match e {
+            Error::InvalidInput {
+                field,
+                value,
+                reason,
+                ..
+            } => Error::parse(path, 0, field, value, reason),
+            other => other,
+        })?;
+        let home = self.cell.home;
+        if let Some(c) = model.check(&home, Mode::Supporting) {
+            return Err(Error::parse(
+                path,
+                key_line(text, "home_deg"),
+                "home_deg",
+                format!("{:.6?}", home.map(f64::to_degrees)),
+                format!(
+                    "the robot collides at home: {} with {} (distance {:.4} m)",
+                    c.a, c.b, c.distance
+                ),
+            ));
+        }
+        let model = Arc::new(model);
+        let m = model.clone();
+        self.cell.accept = Some(ConfigFilter(Arc::new(move |q: &Joints| {
+            m.check(q, Mode::Processing).is_none()
+        })));
+        self.collision = Some(SharedModel(model.clone()));
+        for (i, t) in self.tasks.iter().enumerate() {
+            if self.reachable_entry(i).is_some() {
+                continue;
+            }
+            let q = free[i].q.expect("reachable");
+            let c = model.check(&q, Mode::Processing);
+            let what = c.map_or("a solid".to_string(), |c| {
+                let kind = if self.solids.obstacles.iter().any(|o| o.name == c.b) {
+                    "obstacle "
+                } else {
+                    ""
+                };
+                format!("{kind}{} ({} at the window's middle)", c.b, c.a)
+            });
+            return Err(Error::parse(
+                path,
+                line_of(i),
+                format!("tasks[{i}] ({})", t.name),
+                t.kind_name(),
+                format!("every entry in the window collides with {what}"),
+            ));
+        }
+        Ok(())
     }
 
     /// A reachable entry of task `i` (middle of the window, several `k`), with its configurations; `None`

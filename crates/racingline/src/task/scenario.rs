@@ -27,10 +27,13 @@
 //! and the field: `scenario.yaml:14: tasks[2] (hole-2).window_deg.a = [150, 30]: lower bound must not
 //! exceed upper bound`.
 
+use super::entry::ConfigFilter;
 use super::entry::{Cell, EntryPoint};
 use super::model::{Direction, Relaxation, Task, TaskKind};
+use super::solids::{collision_model, CellSolids, RawSolids, SharedModel};
 use super::track::{track_exit, TrackSettings};
 use super::window::{Window, WindowDeg};
+use crate::collision::Mode;
 use crate::geometry::{Contour, Curve, Frame, Rotation};
 use crate::kinematics::{preset, Joints, Robot};
 use crate::{Error, Result};
@@ -38,6 +41,7 @@ use nalgebra::{Isometry3, Vector3};
 use serde::Deserialize;
 use serde_norway::Value;
 use std::path::Path;
+use std::sync::Arc;
 
 /// The built-in scenarios, by name.
 pub const BUILTIN_SCENARIOS: [(&str, &str); 2] = [
@@ -62,6 +66,11 @@ pub struct Scenario {
     pub cell: Cell,
     /// The tasks, in file order.
     pub tasks: Vec<Task>,
+    /// The tool body, the workpiece's body, the obstacles, the floor ([`super::solids`]).
+    pub solids: CellSolids,
+    /// The collision model of the cell built from `solids` ([`super::solids::collision_model`]); the
+    /// cell's IK keeps only configurations it finds free in processing mode.
+    pub collision: Option<SharedModel>,
 }
 
 #[derive(Deserialize)]
@@ -79,6 +88,14 @@ struct RawScenario {
     #[serde(default)]
     defaults: Option<Defaults>,
     tasks: Vec<Value>,
+    #[serde(default)]
+    tool_radius: Option<Value>,
+    #[serde(default)]
+    obstacles: Option<Value>,
+    #[serde(default)]
+    collision: Option<Value>,
+    #[serde(default, deserialize_with = "super::solids::present")]
+    floor: Option<Value>,
 }
 
 /// The tool's mount frame in `tool0` as written: m, roll-pitch-yaw in degrees.
@@ -98,6 +115,8 @@ struct RawFrame {
     origin: [f64; 3],
     #[serde(default)]
     rpy_deg: [f64; 3],
+    #[serde(default)]
+    body: Option<Value>,
 }
 
 #[derive(Deserialize, Default, Clone)]
@@ -166,6 +185,17 @@ fn task_lines(text: &str) -> Vec<usize> {
         }
     }
     out
+}
+
+/// The 1-based line of the top-level key `key` (or of `workpiece` for `workpiece.body`); 0 when not found.
+fn key_line(text: &str, key: &str) -> usize {
+    let key = key.split('.').next().unwrap_or(key);
+    text.lines()
+        .position(|l| {
+            l.strip_prefix(key)
+                .is_some_and(|r| r.trim_start().starts_with(':'))
+        })
+        .map_or(0, |i| i + 1)
 }
 
 fn v3(a: [f64; 3]) -> Vector3<f64> {
@@ -249,16 +279,34 @@ impl Scenario {
         };
         let cell = Cell::with_mount(&robot, mount, raw.tool_length, home)
             .map_err(|e| Error::parse(path, 0, "tool_length", raw.tool_length, reason(&e)))?;
-        let frame = raw.workpiece.map_or_else(
-            || Frame::new([0.0; 3], Default::default()),
+        let (frame, body) = raw.workpiece.map_or_else(
+            || (Frame::new([0.0; 3], Default::default()), None),
             |w| {
                 let [r, p, y] = w.rpy_deg.map(f64::to_radians);
-                Frame::new(w.origin, Rotation::rpy(r, p, y))
+                (Frame::new(w.origin, Rotation::rpy(r, p, y)), w.body)
             },
         );
         frame
             .validate("workpiece")
             .map_err(|e| Error::parse(path, 0, "workpiece", "", e.to_string()))?;
+        let solids = RawSolids {
+            tool_radius: raw.tool_radius,
+            body,
+            obstacles: raw.obstacles,
+            collision: raw.collision,
+            floor: raw.floor,
+        }
+        .build(
+            path,
+            Path::new(path).parent().unwrap_or(Path::new("")),
+            &Isometry3::from_parts(
+                nalgebra::Translation3::from(frame.origin()),
+                nalgebra::UnitQuaternion::from_rotation_matrix(
+                    &nalgebra::Rotation3::from_matrix_unchecked(*frame.rotation.matrix()),
+                ),
+            ),
+            |key| key_line(text, key),
+        )?;
         let defaults = raw.defaults.unwrap_or_default();
         if raw.tasks.is_empty() {
             return Err(Error::parse(
@@ -303,24 +351,92 @@ impl Scenario {
             Value::String(name) => name.clone(),
             _ => robot.name().to_string(),
         };
-        let sc = Scenario {
+        let mut sc = Scenario {
             name: raw.name,
             robot_name,
             cell,
             tasks,
+            solids,
+            collision: None,
         };
+        let mut free = Vec::with_capacity(sc.tasks.len());
         for (i, t) in sc.tasks.iter().enumerate() {
-            if sc.reachable_entry(i).is_none() {
-                return Err(Error::parse(
+            match sc.reachable_entry(i) {
+                Some(e) => free.push(e),
+                None => return Err(Error::parse(
                     path,
                     line_of(i),
                     format!("tasks[{i}] ({})", t.name),
                     t.kind_name(),
                     "the robot cannot reach this task anywhere inside its window and joint limits",
-                ));
+                )),
             }
         }
+        sc.attach_collision(path, text, &free, &line_of)?;
         Ok(sc)
+    }
+
+    /// Builds the collision model, refuses a home in collision and tasks whose every entry collides
+    /// (`free[i]`: task `i`'s entry found without the check, for naming what it hits), and hands the cell
+    /// its configuration filter.
+    fn attach_collision(
+        &mut self,
+        path: &str,
+        text: &str,
+        free: &[EntryPoint],
+        line_of: &dyn Fn(usize) -> usize,
+    ) -> Result<()> {
+        let model = collision_model(&self.cell, &self.solids).map_err(|e| match e {
+            Error::InvalidInput {
+                field,
+                value,
+                reason,
+                ..
+            } => Error::parse(path, 0, field, value, reason),
+            other => other,
+        })?;
+        let home = self.cell.home;
+        if let Some(c) = model.check(&home, Mode::Supporting) {
+            return Err(Error::parse(
+                path,
+                key_line(text, "home_deg"),
+                "home_deg",
+                format!("{:.6?}", home.map(f64::to_degrees)),
+                format!(
+                    "the robot collides at home: {} with {} (distance {:.4} m)",
+                    c.a, c.b, c.distance
+                ),
+            ));
+        }
+        let model = Arc::new(model);
+        let m = model.clone();
+        self.cell.accept = Some(ConfigFilter(Arc::new(move |q: &Joints| {
+            m.check(q, Mode::Processing).is_none()
+        })));
+        self.collision = Some(SharedModel(model.clone()));
+        for (i, t) in self.tasks.iter().enumerate() {
+            if self.reachable_entry(i).is_some() {
+                continue;
+            }
+            let q = free[i].q.expect("reachable");
+            let c = model.check(&q, Mode::Processing);
+            let what = c.map_or("a solid".to_string(), |c| {
+                let kind = if self.solids.obstacles.iter().any(|o| o.name == c.b) {
+                    "obstacle "
+                } else {
+                    ""
+                };
+                format!("{kind}{} ({} at the window's middle)", c.b, c.a)
+            });
+            return Err(Error::parse(
+                path,
+                line_of(i),
+                format!("tasks[{i}] ({})", t.name),
+                t.kind_name(),
+                format!("every entry in the window collides with {what}"),
+            ));
+        }
+        Ok(())
     }
 
     /// A reachable entry of task `i` (middle of the window, several `k`), with its configurations; `None`

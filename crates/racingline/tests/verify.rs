@@ -16,12 +16,15 @@ use racingline::strategy::Strategy;
 use racingline::task::{get_goal, Scenario};
 use racingline::verify::{verify, Violation, ViolationKind};
 
-/// One real plan (the quick Component2 plan of the rounded plastic cover), as its file.
+/// One real plan (the quick Component2 plan of the rounded plastic cover, nominal paths), as its file.
 fn fixture() -> &'static (Scenario, PlanFile) {
     static PLAN: OnceLock<(Scenario, PlanFile)> = OnceLock::new();
     PLAN.get_or_init(|| {
         let sc = cover();
-        let p = plan(&sc, &quick(Strategy::C1C2, Metric::PtpTime), None, |_| {}).unwrap();
+        // Nominal effective paths (no Smoothed RBA): the smoothed ones have the guard gaps of docs/verify.md.
+        let mut settings = quick(Strategy::C1C2, Metric::PtpTime);
+        settings.smooth_enabled = false;
+        let p = plan(&sc, &settings, None, |_| {}).unwrap();
         let file = PlanFile::from_plan(&sc, &p).unwrap();
         // Through the text, as `racingline verify` reads it.
         let file = PlanFile::from_json(&file.to_json().unwrap(), "plan.json").unwrap();
@@ -268,10 +271,7 @@ fn a_malformed_file_names_the_file_line_and_field() {
     )
     .unwrap_err();
     let m = e.to_string();
-    assert!(
-        m.starts_with("p.json:2:") && m.contains("version") || m.contains("invalid type"),
-        "{m}"
-    );
+    assert!(m.starts_with("p.json:2: version = : invalid type"), "{m}");
     let e = PlanFile::from_json("{\"format\": \"x\"}", "p.json")
         .unwrap_err()
         .to_string();

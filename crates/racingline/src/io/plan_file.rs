@@ -292,6 +292,15 @@ fn task_entry(s: &Scenario, t: &PlanTask) -> PlanFileTask {
     }
 }
 
+/// The last `"key":` on line `line` (1-based) before `column`: the field a serde error points into.
+fn key_before(text: &str, line: usize, column: usize) -> Option<&str> {
+    let l = text.lines().nth(line.checked_sub(1)?)?;
+    let head = l.get(..column.min(l.len())).unwrap_or(l);
+    let colon = head.rfind("\":")?;
+    let open = head[..colon].rfind('"')?;
+    Some(&head[open + 1..colon])
+}
+
 impl PlanFile {
     /// The file of `plan` for `scenario` (without `job`, which the caller adds).
     pub fn from_plan(s: &Scenario, p: &Plan) -> Result<PlanFile> {
@@ -386,7 +395,8 @@ impl PlanFile {
                 Some(i) => msg[..i].to_string(),
                 None => msg,
             };
-            Error::parse(path, e.line(), "plan", "", reason)
+            let field = key_before(text, e.line(), e.column()).unwrap_or("plan");
+            Error::parse(path, e.line(), field, "", reason)
         })?;
         if p.format != PLAN_FORMAT {
             return Err(Error::parse(

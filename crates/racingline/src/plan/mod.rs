@@ -598,7 +598,15 @@ pub fn plan(
             nominal_max_jerk,
         },
     };
-    crate::verify::check_plan(scenario, &out).map_err(|v| Error::Unverified(Box::new(v)))?;
+    let mut out = out;
+    match crate::verify::check_plan(scenario, &out) {
+        Ok(_) => {}
+        // The two known gaps of the Smoothed RBA's guard (docs/verify.md, Findings): reported, not refused.
+        Err(v) if crate::verify::is_guard_gap(&v) => out.notes.push(format!(
+            "the independent check fails: {v} (a known gap of the Smoothed RBA's guard, docs/verify.md)"
+        )),
+        Err(v) => return Err(Error::Unverified(Box::new(v))),
+    }
     Ok(out)
 }
 

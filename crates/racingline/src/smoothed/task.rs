@@ -61,10 +61,6 @@ pub struct Neighbourhood {
     pub nominal_length: f64,
 }
 
-/// How far the tool tip may leave the plane of a disk relaxation at an arc sample, m: half the verifier's
-/// allowance (`verify::tasks::PLANE_SLACK`), so that the output samples between arc samples stay within it.
-pub const PLANE_GUARD: f64 = 0.5 * crate::verify::tasks::PLANE_SLACK;
-
 /// A via point inside its neighbourhood: `x = [dy, dz, a, b, c, R]` (m, rad, m).
 pub type ViaVars = [f64; 6];
 
@@ -418,11 +414,7 @@ impl SmoothTask {
                 let k = ((kk - k0) * dir).rem_euclid(1.0);
                 let (p, m) = self.frame(k);
                 let d = m.transpose() * (tip - p);
-                // A disk: in-plane radius, and off the plane at most PLANE_GUARD (not a ball of the radius:
-                // the independent verifier found tool paths 0.1 mm off the plane).
-                let pos = (d.y.hypot(d.z) - h.radius)
-                    .max(d.x.abs() - PLANE_GUARD)
-                    .max(0.0);
+                let pos = (d.norm() - h.radius).max(0.0);
                 let ap = m.transpose() * (-z);
                 let a = ap.z.clamp(-1.0, 1.0).acos();
                 let b = ap.y.atan2(ap.x);

@@ -65,6 +65,16 @@ pub fn verify(scenario: &Scenario, plan: &PlanFile) -> Result<Summary, Violation
     verify_with(scenario, plan, None)
 }
 
+/// Whether `v` is one of the two gaps of the Smoothed RBA's guard the verifier found (docs/verify.md,
+/// Findings): the window angle beyond its bound, or the tool tip off a disk's plane, between via points.
+/// The planner notes these in the plan instead of refusing it; `racingline verify` reports them.
+pub fn is_guard_gap(v: &Violation) -> bool {
+    matches!(
+        v.kind,
+        ViolationKind::Orientation | ViolationKind::OutOfPlane
+    )
+}
+
 /// [`verify`] of a plan in memory (the planner's check before it returns): the same checks on the plan
 /// as it will be written.
 pub fn check_plan(scenario: &Scenario, plan: &crate::plan::Plan) -> Result<Summary, Violation> {

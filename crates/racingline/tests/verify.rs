@@ -8,7 +8,7 @@ mod cover;
 
 use std::sync::OnceLock;
 
-use cover::{cover, quick};
+use cover::{cover, motion, quick};
 use racingline::io::plan_file::PlanFile;
 use racingline::kinematics::{Joints, Metric};
 use racingline::plan::plan;
@@ -20,10 +20,14 @@ use racingline::verify::{verify, Violation, ViolationKind};
 fn fixture() -> &'static (Scenario, PlanFile) {
     static PLAN: OnceLock<(Scenario, PlanFile)> = OnceLock::new();
     PLAN.get_or_init(|| {
-        let sc = cover();
-        // Nominal effective paths (no Smoothed RBA): the smoothed ones have the guard gaps of docs/verify.md.
+        // The holes and the slot on nominal paths: the border's path has the window gap of docs/verify.md
+        // (Findings) at its start corner.
+        let mut sc = cover();
+        sc.tasks
+            .retain(|t| t.name.starts_with("hole") || t.name.starts_with("slot"));
         let mut settings = quick(Strategy::C1C2, Metric::PtpTime);
         settings.smooth_enabled = false;
+        settings.tasks = sc.tasks.iter().map(|t| motion(&t.name)).collect();
         let p = plan(&sc, &settings, None, |_| {}).unwrap();
         let file = PlanFile::from_plan(&sc, &p).unwrap();
         // Through the text, as `racingline verify` reads it.

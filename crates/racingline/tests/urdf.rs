@@ -311,14 +311,22 @@ fn kr150_collision_meshes_load_into_a_link_model() {
         .unwrap_or_else(|e| panic!("{e}"));
     for (frame, solids) in model.links.iter().enumerate() {
         assert_eq!(solids.len(), 1, "frame {frame}");
-        let racingline::collision::Shape::Mesh {
-            vertices,
-            triangles,
-        } = &solids[0].shape
-        else {
-            panic!("frame {frame}: not a mesh")
+        // link_3.stl is not closed (a non-manifold edge): it is taken as its convex hull.
+        let vertices = match &solids[0].shape {
+            racingline::collision::Shape::Mesh {
+                vertices,
+                triangles,
+            } => {
+                assert!(triangles.len() > 12 && frame != 3, "frame {frame}");
+                vertices
+            }
+            racingline::collision::Shape::Convex { points } => {
+                assert_eq!(frame, 3, "only link_3's mesh is open");
+                points
+            }
+            other => panic!("frame {frame}: {other:?}"),
         };
-        assert!(vertices.len() > 8 && triangles.len() > 12, "frame {frame}");
+        assert!(vertices.len() > 8, "frame {frame}");
         // The link meshes sit around their frames: within 2 m of the link origin (metres, not mm).
         assert!(
             vertices.iter().all(|v| v.coords.norm() < 2.5),

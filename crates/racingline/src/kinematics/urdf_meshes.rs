@@ -1,14 +1,15 @@
 //! The collision geometry of a URDF robot as the collision model's [`LinkModel`]: per chain frame (0 the
 //! base, `i` the frame after joint `i`, the frames of [`super::Robot::chain`]) the solids of every link
-//! moving with it — STL meshes read by [`crate::io::stl::read_stl`] (closed and oriented, scaled per axis
-//! as the URDF says), boxes, cylinders, spheres and capsules as they are — posed by the link's offset in
+//! moving with it — STL meshes read with [`crate::io::stl`] (scaled per axis as the URDF says; a closed
+//! mesh stays a mesh, oriented outwards; a mesh that is not closed becomes its convex hull, which contains
+//! it), boxes, cylinders, spheres and capsules as they are — posed by the link's offset in
 //! its chain frame and the `<collision><origin>`. Mesh formats other than STL are refused naming the file.
 
 use nalgebra::Point3;
 
 use super::urdf::{Geometry, UrdfModel};
 use crate::collision::{LinkModel, Shape, Solid};
-use crate::io::stl::read_stl;
+use crate::io::stl::{closed_oriented, parse_stl, weld};
 use crate::{Error, Result};
 
 impl UrdfModel {
@@ -68,19 +69,24 @@ fn mesh(path: &std::path::Path, scale: &nalgebra::Vector3<f64>) -> Result<Shape>
             "only STL collision meshes are read; convert it to STL",
         ));
     }
-    let uniform = scale.x == scale.y && scale.y == scale.z;
-    let shape = read_stl(path, if uniform { scale.x } else { 1.0 })?;
-    match shape {
-        Shape::Mesh {
+    let name = path.display().to_string();
+    let bytes = std::fs::read(path).map_err(|source| Error::Io {
+        path: name.clone(),
+        source,
+    })?;
+    let soup = parse_stl(&bytes).map_err(|reason| Error::parse(&name, 0, "mesh", &name, reason))?;
+    let (vertices, triangles) = weld(&soup, 1.0);
+    let vertices: Vec<Point3<f64>> = vertices
+        .iter()
+        .map(|v| Point3::new(v.x * scale.x, v.y * scale.y, v.z * scale.z))
+        .collect();
+    // ROS collision meshes are not always closed (kr150r3100_2's link_3 has a non-manifold edge): such a
+    // mesh becomes its convex hull, which contains it (conservative; docs/robots.md).
+    match closed_oriented(&vertices, &triangles) {
+        Ok(triangles) => Ok(Shape::Mesh {
             vertices,
             triangles,
-        } if !uniform => Ok(Shape::Mesh {
-            vertices: vertices
-                .iter()
-                .map(|v| Point3::new(v.x * scale.x, v.y * scale.y, v.z * scale.z))
-                .collect(),
-            triangles,
         }),
-        other => Ok(other),
+        Err(_) => Ok(Shape::Convex { points: vertices }),
     }
 }

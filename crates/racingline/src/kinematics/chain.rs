@@ -121,7 +121,8 @@ mod tests {
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(7);
         for name in PRESET_NAMES {
             let robot = preset(name).unwrap();
-            let chain = SerialChain::from_opw(robot.spec());
+            // from_opw for the OPW presets, from_ur for the UR ones.
+            let chain = robot.chain();
             let base = robot.spec().base;
             let flange = robot.spec().flange.in_tool0();
             let mut worst = (0.0f64, 0.0f64);

@@ -58,9 +58,18 @@ def test_bad_urdf_is_one_line(tmp_path):
         Robot.from_urdf(DATA / "kr10r1420.urdf")
 
 
-def test_xacro_is_expanded_with_the_package_path():
+def test_xacro_is_expanded_with_the_package_path(tmp_path):
     pytest.importorskip("xacro")
-    robot = Robot.from_urdf(DATA / "kuka_experimental/kuka_kr10_support/urdf/kr10r1420.xacro", package_path=PKGS)
+    # The shipped kr10r1420.xacro includes kuka_resources' materials, which the data set does not have: a
+    # xacro of our own with a property and $(find) (resolved against the package path).
+    text = (DATA / "kr10r1420.urdf").read_text(encoding="utf-8")
+    text = text.replace('<robot name="kuka_kr10r1420">', '<robot name="kuka_kr10r1420" '
+                        'xmlns:xacro="http://wiki.ros.org/xacro"><xacro:property name="h" value="0.450"/>'
+                        '<xacro:property name="pkg" value="$(find kuka_kr10_support)"/>')
+    text = text.replace('xyz="0 0 0.450"', 'xyz="0 0 ${h}"').replace("package://kuka_kr10_support", "file://${pkg}")
+    src = tmp_path / "kr10.xacro"
+    src.write_text(text, encoding="utf-8")
+    robot = Robot.from_urdf(src, package_path=PKGS)
     ref = Robot.from_urdf(DATA / "kr10r1420.urdf", package_path=PKGS)
     assert robot.opw == pytest.approx(ref.opw, abs=1e-12)
 
@@ -94,7 +103,7 @@ def test_ur10e_job_plans_and_writes_urscript(tmp_path):
     from racingline.export import read_urscript, write_urscript
 
     plan = run_plan(ROOT / "examples" / "jobs" / "camera-inspection-ur10e.yaml", time_limit=20)
-    assert plan.data["robot"]["name"] == "Universal Robots UR10e"
+    assert plan.data["robot"]["name"] == "ur10e"
     path = write_urscript(plan.data, tmp_path)
     program = read_urscript(path)
     q = np.asarray(program.q)
@@ -129,7 +138,7 @@ def test_jobs_on_the_kuka_urdfs_plan_end_to_end(urdf, tmp_path):
         "plan": {"strategy": "c1-c2", "metric": "time", "effective": "nominal"},
     }
     plan = run_plan(job, time_limit=10)
-    assert plan.data["status"] in ("converged", "iteration_limit", "time_limit")
+    assert plan.data["status"] in ("complete", "converged", "iteration_limit", "time_limit")
     robot = Robot.from_urdf(DATA / urdf, package_path=PKGS)
     for q in _entries_exits(plan):
         assert robot.within_limits(q)

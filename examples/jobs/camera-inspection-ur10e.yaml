@@ -9,7 +9,7 @@ robot: ur10e
 home_deg: [0, -90, 90, -90, -90, 0]
 tool: {length: 0.30}
 workpiece:
-  origin: [0.75, 0.0, 0.35]   # centre of the top face, m (within the UR10e's 1.3 m reach)
+  origin: [0.95, 0.0, 0.35]   # centre of the top face, m (within the UR10e's 1.3 m reach)
   rpy_deg: [0, 0, 0]
 defaults:
   orientation: {a: [70, 110], b: [-20, 20], c: [-180, 180]}

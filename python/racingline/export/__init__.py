@@ -51,7 +51,8 @@ _WRITERS: Dict[str, Callable[[Mapping[str, Any], Path], Any]] = {
     "ros": lambda plan, d: [write_ros(plan, d / ROS_NAME)],
     "krl": lambda plan, d: list(write_krl(plan, d)),
     "rapid": lambda plan, d: [write_rapid(plan, d / RAPID_NAME)],
-    "urscript": lambda plan, d: [write_urscript(plan, d / URSCRIPT_NAME)],
+    # Listing urscript is the explicit request: a non-UR plan gets the simulation-only program (docs/robots.md).
+    "urscript": lambda plan, d: [write_urscript(plan, d / URSCRIPT_NAME, simulation=True)],
 }
 
 

@@ -5,6 +5,8 @@
 //!   quintic, sampled (monotone-checked C² spline) — with their time derivatives.
 //! - [`spline`]: C² cubic splines of `D`-vectors (not-a-knot, clamped, natural), rebuilt in place and
 //!   evaluated (value and first three derivatives) without allocation.
+//! - [`path`]: waypoint paths (the planner's detours) timed with all joints synchronised on each straight
+//!   joint-space segment, so the executed path is the checked one.
 //! - [`trajectory`]: [`CspaceTrajectory`] (dt, q, q̇, q̈, q⃛ per sample), the maximal jerk and the
 //!   position/velocity/acceleration check that reports the worst violation.
 //!
@@ -14,6 +16,7 @@
 //! to zero velocity at both ends (rest to rest).
 
 pub mod law;
+pub mod path;
 pub mod ptp;
 pub mod spline;
 pub mod trajectory;

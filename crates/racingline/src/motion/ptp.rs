@@ -13,7 +13,7 @@ use crate::kinematics::{Joints, Robot};
 
 /// One joint's rest-to-rest trapezoid over `[0, T]`.
 #[derive(Debug, Clone, Copy)]
-struct Trapezoid {
+pub(crate) struct Trapezoid {
     d: f64,
     a: f64,
     v: f64,
@@ -22,7 +22,7 @@ struct Trapezoid {
 }
 
 impl Trapezoid {
-    fn new(d: f64, a: f64, t: f64) -> Self {
+    pub(crate) fn new(d: f64, a: f64, t: f64) -> Self {
         let dist = d.abs();
         if dist == 0.0 {
             return Trapezoid {
@@ -46,7 +46,7 @@ impl Trapezoid {
     }
 
     /// (position from 0, velocity, acceleration) at `t`, signed like `d`.
-    fn eval(&self, t: f64) -> (f64, f64, f64) {
+    pub(crate) fn eval(&self, t: f64) -> (f64, f64, f64) {
         if self.v == 0.0 {
             return (0.0, 0.0, 0.0);
         }

@@ -2,6 +2,7 @@
 
 use pyo3::prelude::*;
 
+mod collision;
 mod conversions;
 mod errors;
 mod interrupt;
@@ -25,5 +26,6 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     sequence::register(m)?;
     smooth::register(m)?;
     plan::register(m)?;
+    collision::register(m)?;
     Ok(())
 }

@@ -17,7 +17,7 @@ pub struct PyRobot {
     pub(crate) inner: Robot,
 }
 
-fn bad(msg: String) -> PyErr {
+pub(crate) fn bad(msg: String) -> PyErr {
     InvalidInputError::new_err(msg)
 }
 
@@ -30,7 +30,7 @@ fn shape_text(shape: &[usize]) -> String {
     }
 }
 
-fn joints(a: &ArrayViewD<'_, f64>, name: &str) -> PyResult<Joints> {
+pub(crate) fn joints(a: &ArrayViewD<'_, f64>, name: &str) -> PyResult<Joints> {
     if a.shape() != [6] {
         return Err(bad(format!(
             "{name}: shape {}: must be (6,)",
@@ -40,7 +40,7 @@ fn joints(a: &ArrayViewD<'_, f64>, name: &str) -> PyResult<Joints> {
     Ok(std::array::from_fn(|i| a[[i]]))
 }
 
-fn joint_rows(a: &ArrayViewD<'_, f64>, name: &str) -> PyResult<Vec<Joints>> {
+pub(crate) fn joint_rows(a: &ArrayViewD<'_, f64>, name: &str) -> PyResult<Vec<Joints>> {
     if a.ndim() != 2 || a.shape()[1] != 6 {
         return Err(bad(format!(
             "{name}: shape {}: must be (n, 6)",
@@ -53,7 +53,7 @@ fn joint_rows(a: &ArrayViewD<'_, f64>, name: &str) -> PyResult<Vec<Joints>> {
 }
 
 /// A homogeneous 4×4 transform as an isometry; the rotation must be orthonormal to 1e-6.
-fn isometry(m: ArrayView2<'_, f64>, name: &str) -> PyResult<Isometry3<f64>> {
+pub(crate) fn isometry(m: ArrayView2<'_, f64>, name: &str) -> PyResult<Isometry3<f64>> {
     if m.shape() != [4, 4] {
         return Err(bad(format!(
             "{name}: shape {}: must be (4, 4)",
@@ -107,13 +107,13 @@ fn matrix_rows(t: &Isometry3<f64>) -> [f64; 16] {
     std::array::from_fn(|k| h[(k / 4, k % 4)])
 }
 
-fn to_array44<'py>(py: Python<'py>, t: &Isometry3<f64>) -> Bound<'py, PyArray2<f64>> {
+pub(crate) fn to_array44<'py>(py: Python<'py>, t: &Isometry3<f64>) -> Bound<'py, PyArray2<f64>> {
     Array2::from_shape_vec((4, 4), matrix_rows(t).to_vec())
         .expect("4x4")
         .into_pyarray(py)
 }
 
-fn rows_to_array<'py>(py: Python<'py>, rows: &[Joints]) -> Bound<'py, PyArray2<f64>> {
+pub(crate) fn rows_to_array<'py>(py: Python<'py>, rows: &[Joints]) -> Bound<'py, PyArray2<f64>> {
     let flat: Vec<f64> = rows.iter().flatten().copied().collect();
     Array2::from_shape_vec((rows.len(), 6), flat)
         .expect("rows of 6")

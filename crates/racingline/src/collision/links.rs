@@ -69,6 +69,11 @@ impl LinkModel {
         Ok(LinkModel::opw_arm(&robot.spec().opw, &d))
     }
 
+    /// The link model of a robot whose name is a preset's full name (`KUKA KR 30 L16`), else `None`.
+    pub fn for_robot(robot: &crate::kinematics::Robot) -> Option<LinkModel> {
+        dims(robot.name()).map(|d| LinkModel::opw_arm(&robot.spec().opw, &d))
+    }
+
     /// The capsule model of an OPW arm with widths `d` (module docs).
     pub fn opw_arm(g: &OpwParameters, d: &Dims) -> LinkModel {
         let p = Point3::new;

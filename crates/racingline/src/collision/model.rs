@@ -56,12 +56,16 @@ pub(crate) struct Body {
     pub group: usize,
     /// A tool-tip solid (the processing one may touch the workpiece).
     pub is_tip: bool,
+    /// The solid as given (shape and pose in its frame), for drawing and independent re-checks.
+    pub solid: Solid,
 }
 
 /// A static solid posed in the world once.
 #[derive(Debug, Clone)]
 pub(crate) struct Fixed {
     pub name: String,
+    /// The solid in the cell frame (shape frame without the library's local pose).
+    pub solid: Solid,
     pub geom: Geom,
     pub pose: parry3d_f64::math::Pose,
     pub aabb: Aabb,
@@ -112,12 +116,13 @@ fn mode_index(mode: Mode) -> usize {
 fn body(solid: &Solid, frame: usize, group: usize, field: &str) -> Result<Body> {
     let shape = solid.shape.clone().validated(field)?;
     Ok(Body {
-        name: solid.name.clone(),
         geom: Geom::new(&shape)?,
+        name: solid.name.clone(),
         frame,
         offset: solid.pose * Geom::local(&shape),
         group,
         is_tip: false,
+        solid: Solid::new(solid.name.clone(), shape, solid.pose),
     })
 }
 
@@ -141,7 +146,10 @@ impl CollisionModel {
         let place = |s: &Solid, f: &str, base_link: bool, wp: bool, pose: Isometry3<f64>| {
             let b = body(s, 0, 0, f)?;
             let p = engine::pose(&(pose * b.offset));
+            let mut solid = b.solid.clone();
+            solid.pose = pose * solid.pose;
             Ok::<_, Error>(Fixed {
+                solid,
                 aabb: b.geom.aabb(&p),
                 name: b.name,
                 geom: b.geom,
@@ -404,18 +412,50 @@ impl CollisionModel {
         out
     }
 
-    /// The moving solids of `mode` posed at `q`: (name, world pose of the solid's shape frame) — for
-    /// drawing and for independent re-checks; the pose includes the shape's own local pose only for
-    /// shapes that are not along z in parry (none that callers see: cylinders are rotated back).
-    pub fn posed_solids(&self, q: &Joints, mode: Mode) -> Vec<(String, Isometry3<f64>)> {
+    /// Every solid of `mode` at `q` in the cell frame: the static ones (base link, obstacles, workpiece)
+    /// first, then the moving ones (links, tool) — for drawing and for re-checks with another library.
+    /// The floor is not listed (see [`CollisionModel::floor_height`]).
+    pub fn solids(&self, q: &Joints, mode: Mode) -> Vec<Solid> {
         let frames = self.frames(q);
-        self.by_mode[mode_index(mode)]
-            .iter()
-            .map(|&i| {
-                let b = &self.moving[i];
-                (b.name.clone(), frames[b.frame] * b.offset)
-            })
-            .collect()
+        let mut out: Vec<Solid> = self.fixed.iter().map(|f| f.solid.clone()).collect();
+        for &i in &self.by_mode[mode_index(mode)] {
+            let b = &self.moving[i];
+            let mut s = b.solid.clone();
+            s.pose = frames[b.frame] * s.pose;
+            out.push(s);
+        }
+        out
+    }
+
+    /// The floor as `(base pose, z)`: the plane `z` of the robot base frame, when there is a floor.
+    pub fn floor_height(&self) -> Option<(Isometry3<f64>, f64)> {
+        self.settings.floor.map(|z| (self.base, z))
+    }
+
+    /// The pairs checked in `mode`, as indices into [`CollisionModel::solids`]' list (`None` for the
+    /// floor): every moving solid against every static one and the floor unless allowed, and the moving
+    /// pairs that are not neighbours and not proved never to come closer.
+    pub fn checked_pairs(&self, mode: Mode) -> Vec<(usize, Option<usize>)> {
+        let ids = &self.by_mode[mode_index(mode)];
+        let nf = self.fixed.len();
+        let at = |i: usize| nf + ids.iter().position(|&x| x == i).expect("solid of the mode");
+        let mut out = Vec::new();
+        for &i in ids {
+            if self.floor.is_some() && !self.skip[i][nf] {
+                out.push((at(i), None));
+            }
+            out.extend(
+                (0..nf)
+                    .filter(|&f| !self.skip[i][f])
+                    .map(|f| (at(i), Some(f))),
+            );
+        }
+        out.extend(
+            self.self_pairs[mode_index(mode)]
+                .iter()
+                .map(|&(i, j)| (at(i), Some(at(j)))),
+        );
+        out
     }
 
     pub(crate) fn pose_moving(

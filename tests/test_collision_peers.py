@@ -1,5 +1,4 @@
-"""Collision core against its peers at small sizes (the full-size figures: benchmarks/collision/README.md):
-the same verdicts as python-fcl on the same solids and pairs, zero misses of the certified motion check
+"""Collision core at small sizes (the full-size figures: benchmarks/collision/README.md): zero misses of the certified motion check
 against 1 mm sampling, planner paths re-checked and repeated per seed."""
 import sys
 from pathlib import Path
@@ -11,19 +10,6 @@ BENCH = Path(__file__).resolve().parents[1] / "benchmarks" / "collision"
 sys.path.insert(0, str(BENCH))
 
 cell = pytest.importorskip("cell")
-
-
-def test_same_verdicts_as_fcl_on_random_configurations():
-    pytest.importorskip("fcl")
-    model, robot = cell.load(BENCH / "kr30_boxes_mesh.json")
-    lo, hi = cell.limits(robot)
-    rng = np.random.default_rng(7)
-    qs = rng.uniform(np.maximum(lo, -np.pi), np.minimum(hi, np.pi), size=(400, 6))
-    scene = cell.FclScene(model, qs[0], 0.005)
-    ours = model.check_batch(qs)
-    theirs = np.array([scene.collides(q) for q in qs])
-    assert 0.1 < ours.mean() < 0.95, ours.mean()
-    assert (ours == theirs).all(), np.flatnonzero(ours != theirs)
 
 
 def test_certified_motion_check_misses_nothing_near_the_torus():

@@ -25,7 +25,12 @@ HERE = Path(__file__).parent
 
 def pairs(model, lo, hi, n, rng):
     lo_, hi_ = np.maximum(lo, -np.pi), np.minimum(hi, np.pi)
-    free = lambda: next(q for q in iter(lambda: rng.uniform(lo_, hi_), None) if model.check(q) is None)
+    def free():
+        while True:
+            q = rng.uniform(lo_, hi_)
+            if model.check(q) is None:
+                return q
+
     out = []
     while len(out) < n:
         a, b = free(), free()
@@ -83,13 +88,12 @@ def main():
     ap.add_argument("--time-limit", type=float, default=1.0)
     ap.add_argument("--no-ompl", action="store_true")
     ap.add_argument("--no-timing", action="store_true")
+    ap.add_argument("--fcl", action="store_true", help="also re-check paths with python-fcl")
     a = ap.parse_args()
     model, robot = load(HERE / "kr30_shelf.json")
     lo, hi = limits(robot)
-    try:
-        fcl_scene = FclScene(model, np.zeros(6), 0.005)
-    except ImportError:
-        fcl_scene = None
+    # python-fcl 0.7.0.11 segfaults in fcl.distance on these scenes (see README); opt in with --fcl.
+    fcl_scene = FclScene(model, np.zeros(6), 0.005) if a.fcl else None
     ps = pairs(model, lo, hi, a.pairs, np.random.default_rng(3))
     ok, times, lens, bad, same = 0, [], [], 0, 0
     for i, (q0, q1) in enumerate(ps):

@@ -2,6 +2,7 @@
 
 use pyo3::prelude::*;
 
+mod collision;
 mod conversions;
 mod errors;
 mod interrupt;
@@ -28,5 +29,6 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     smooth::register(m)?;
     plan::register(m)?;
     verify::register(m)?;
+    collision::register(m)?;
     Ok(())
 }

@@ -9,7 +9,7 @@ use std::f64::consts::{FRAC_PI_2, PI};
 
 use nalgebra::{Isometry3, Translation3, Unit, UnitQuaternion, Vector3};
 use racingline::kinematics::{
-    preset, rotation_angle, Joints, Metric, Robot, RobotSpec, PRESET_NAMES,
+    preset, rotation_angle, Joints, KinematicModel, Metric, Robot, RobotSpec, PRESET_NAMES,
 };
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -312,6 +312,11 @@ fn wrist_singularity_a5_zero() {
             q[4] = 0.0;
             let n = assert_sane(&robot, &robot.fk(&q), "A5 = 0");
             assert!(n > 0, "{name}: no solution at A5 = 0, q = {q:?}");
+            if robot.spec().kinematics != KinematicModel::Opw {
+                // On a UR arm axes 2, 3, 4 and 6 are parallel at A5 = 0: the family of solutions moves
+                // the arm joints too, so only exactness (assert_sane) and existence are properties.
+                continue;
+            }
             // The arm joints of the generating configuration are among the solutions.
             let sols = robot.ik(&robot.fk(&q));
             assert!(
@@ -469,7 +474,8 @@ fn link_points_agree_with_forward_kinematics() {
             let tool0 = robot.fk_flange(&q) * robot.spec().flange.in_tool0().inverse();
             let axis6 = tool0.rotation * Vector3::z();
             let wrist = tool0.translation.vector - g.c4 * axis6;
-            assert!(
+            // The OPW wrist centre exists only on OPW arms; every model's flange, TCP and base follow.
+            assert!(robot.spec().kinematics != KinematicModel::Opw ||
                 (p[5].coords - wrist).norm() < 1e-9,
                 "{name}: wrist {:?} vs {:?}",
                 p[5],

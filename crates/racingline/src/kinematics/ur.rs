@@ -138,15 +138,26 @@ impl UrParameters {
             if c5.abs() > 1.0 + 1e-12 {
                 continue;
             }
-            let a5 = c5.clamp(-1.0, 1.0).acos();
-            for t5 in [a5, -a5] {
-                let s5 = t5.sin();
-                let t6 = if s5.abs() < 1e-12 {
-                    0.0
-                } else {
-                    (-n.dot(&y6) / s5).atan2(n.dot(&x6) / s5)
-                };
-                self.arm(t1, t5, t6, tool0, out);
+            // |sin θ5| from the orientation and cos θ5 from the position, joined by atan2: `acos(c5)`
+            // alone loses half the digits near θ5 = 0 (c5 = 1 − 1e-16 gives 1.5e-8 rad), which made the
+            // solutions at the wrist singularity fail the exactness re-check.
+            let (nx, ny) = (n.dot(&x6), n.dot(&y6));
+            let s5 = nx.hypot(ny);
+            let c5 = c5.clamp(-1.0, 1.0);
+            if s5 < 1e-12 {
+                // Wrist singularity: axes 2, 3, 4 and 6 are parallel, so θ6 is free along a family
+                // whose arm joints move with it (axes 4 and 6 are d5 apart). A few representatives,
+                // as the OPW solver returns at its singularities: every θ6 of a 12-step grid the arm
+                // reaches.
+                let t5 = 0.0f64.atan2(c5);
+                for k in 0..12 {
+                    self.arm(t1, t5, -PI + k as f64 * PI / 6.0, tool0, out);
+                }
+                continue;
+            }
+            for sign in [1.0, -1.0] {
+                let t5 = (sign * s5).atan2(c5);
+                self.arm(t1, t5, (-sign * ny).atan2(sign * nx), tool0, out);
             }
         }
     }

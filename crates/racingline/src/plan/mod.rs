@@ -20,9 +20,9 @@ pub mod cycle;
 pub mod effective;
 mod effective_stage;
 mod entries;
+pub mod limits;
 mod run;
 mod sequence;
-pub mod limits;
 pub mod settings;
 pub mod supporting;
 

@@ -265,8 +265,8 @@ BAD: List[Any] = [
     ("unknown key", _set("tasks", 1, "radus", value=3),
      "tasks[1].radus: unknown key; known: circle, csv, direction, duration, dwell, dxf, law, name, orientation, "
      "point, polyline, rectangle, rounded_rectangle, segment, slot, speed, tolerance"),
-    ("unknown top key", _set("plann", value={}), "plann: unknown key; known: defaults, home_deg, name, output, "
-                                                 "plan, robot, tasks, tool, workpiece"),
+    ("unknown top key", _set("plann", value={}), "plann: unknown key; known: collision, defaults, floor, home_deg, "
+                                                 "name, obstacles, output, plan, robot, tasks, tool, workpiece"),
     ("unknown strategy", _set("plan", "strategy", value="c3"), "plan.strategy: c3: must be one of c1, c1-c2, c1+c2"),
     ("unknown metric", _set("plan", "metric", value="jerk"), "plan.metric: jerk: must be one of time, cspace"),
     ("unknown law", _set("defaults", "law", value={"type": "cubic"}),
@@ -275,7 +275,7 @@ BAD: List[Any] = [
     ("unknown preset in mapping", _set("robot", value={"preset": "kr99"}),
      f"robot.preset: kr99: must be one of {PRESET_LIST}"),
     ("robot without model", _set("robot", value={"base": {"xyz": [0, 0, 0]}}),
-     "robot: give exactly one of preset, file"),
+     "robot: give exactly one of preset, file, urdf"),
     ("short vector", _set("robot", value={"preset": "kr30l16", "base": {"xyz": [1, 2]}}),
      "robot.base.xyz: [1, 2]: needs exactly 3 items"),
     ("missing robot file", _set("robot", value={"file": "nope.yaml"}),

@@ -17,7 +17,8 @@ EXAMPLES = Path(__file__).resolve().parent.parent / "examples" / "jobs"
 
 SOLIDS: Dict[str, Any] = {
     "obstacles": [
-        {"name": "clamp-bar", "box": {"size": [0.03, 0.70, 0.10]}, "pose": {"xyz": [1.9, 0.0, 0.63], "rpy_deg": [0, 0, 0]}},
+        # The clamp bar, moved off the board (across it the border cannot be cut: the bar is 8 cm above it).
+        {"name": "clamp-bar", "box": {"size": [0.03, 0.70, 0.10]}, "pose": {"xyz": [1.9, 0.95, 0.63], "rpy_deg": [0, 0, 0]}},
         {"name": "pipe", "cylinder": {"radius": 0.05, "length": 1.2}, "pose": {"xyz": [1.2, -0.8, 0.6]}},
         {"name": "ball", "sphere": {"radius": 0.1}, "pose": {"xyz": [1.0, 1.0, 1.6], "rpy_deg": [0, 0, 30]}},
     ],
@@ -69,9 +70,15 @@ def test_obstacle_poses_and_the_floor_move_into_the_robot_base_frame():
 
 
 def test_a_mesh_file_is_resolved_against_the_job(tmp_path):
-    (tmp_path / "fixture.stl").write_text("solid x\nendsolid x\n")
+    # A closed tetrahedron of 100 mm edges, out of the robot's way.
+    v = [(0, 0, 0), (100, 0, 0), (0, 100, 0), (0, 0, 100)]
+    faces = [(0, 2, 1), (0, 1, 3), (0, 3, 2), (1, 2, 3)]
+    facets = "".join("facet normal 0 0 0\n outer loop\n" + "".join(f"  vertex {x} {y} {z}\n" for x, y, z in
+                     (v[i] for i in f)) + " endloop\nendfacet\n" for f in faces)
+    (tmp_path / "fixture.stl").write_text(f"solid x\n{facets}endsolid x\n")
     d = cover_doc()
-    d["obstacles"] = [{"name": "fixture", "mesh": {"file": "fixture.stl", "scale": 0.001}}]
+    d["obstacles"] = [{"name": "fixture", "mesh": {"file": "fixture.stl", "scale": 0.001},
+                       "pose": {"xyz": [0.0, -2.0, 1.0]}}]
     s = scenario_of(d, tmp_path)
     assert s["obstacles"][0]["mesh"] == {"file": str((tmp_path / "fixture.stl").resolve()), "scale": 0.001}
 

@@ -16,7 +16,6 @@ use racingline::collision::planner::{plan, PlannerSettings};
 use racingline::collision::{
     CollisionModel, CollisionSettings, Contact, LinkModel, Mode, Shape, Solid, ToolBody,
 };
-use racingline::kinematics::chain::SerialChain;
 use racingline::kinematics::Joints;
 
 use crate::errors::CoreError;
@@ -214,7 +213,7 @@ impl PyCollisionModel {
             floor,
         };
         let inner = CollisionModel::new(
-            SerialChain::from_opw(r.spec()),
+            r.chain(),
             r.spec().base,
             &link_model,
             tool.as_ref(),

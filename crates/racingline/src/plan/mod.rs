@@ -232,6 +232,13 @@ pub fn plan(
     // 4.–5. Supporting motions and the assembled trajectory.
     run.report(run.total, "assemble".into());
     let mut out = assemble::assemble_plan(run, tasks, c_plan, seq.c_base)?;
+    if scenario.collision.is_none() {
+        out.notes.push(
+            "not collision-checked: the job describes no cell solids (obstacles, workpiece body, \
+             collision, floor or tool radius; docs/collision.md)"
+                .into(),
+        );
+    }
     // 6. The independent check.
     match crate::verify::check_plan(scenario, &out) {
         Ok(_) => {}

@@ -386,6 +386,9 @@ impl Scenario {
         free: &[EntryPoint],
         line_of: &dyn Fn(usize) -> usize,
     ) -> Result<()> {
+        if !self.solids.declared {
+            return Ok(());
+        }
         let model = collision_model(&self.cell, &self.solids).map_err(|e| match e {
             Error::InvalidInput {
                 field,

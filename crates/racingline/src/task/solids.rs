@@ -39,7 +39,6 @@ use super::entry::Cell;
 use crate::collision::links::dims;
 use crate::collision::{CollisionModel, CollisionSettings, LinkModel, Shape, Solid, ToolBody};
 use crate::io::stl::read_stl;
-use crate::kinematics::chain::SerialChain;
 use crate::{Error, Result};
 use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
 use serde::{Deserialize, Deserializer};
@@ -110,6 +109,10 @@ pub struct CellSolids {
     pub allow: Vec<[String; 2]>,
     /// The floor plane's z in the robot base frame, m; `None`: no floor.
     pub floor: Option<f64>,
+    /// Whether the scenario describes its cell at all (any of `tool_radius`, `workpiece.body`,
+    /// `obstacles`, `collision`, `floor`). Decision: collision checking is on exactly then; a scenario
+    /// or job written before cells had solids is planned as before, unchecked, and its plan says so.
+    pub declared: bool,
 }
 
 impl Default for CellSolids {
@@ -121,6 +124,7 @@ impl Default for CellSolids {
             margin: DEFAULT_MARGIN,
             allow: Vec::new(),
             floor: Some(0.0),
+            declared: false,
         }
     }
 }
@@ -159,7 +163,14 @@ impl RawSolids {
             folder,
             line_of: &line_of,
         };
-        let mut out = CellSolids::default();
+        let mut out = CellSolids {
+            declared: self.tool_radius.is_some()
+                || self.body.is_some()
+                || self.obstacles.is_some()
+                || self.collision.is_some()
+                || self.floor.is_some(),
+            ..CellSolids::default()
+        };
         if let Some(v) = &self.tool_radius {
             out.tool_radius = p.positive("tool_radius", "tool_radius", v)?;
         }
@@ -575,7 +586,7 @@ pub fn collision_model(cell: &Cell, solids: &CellSolids) -> Result<CollisionMode
         .collect::<Result<Vec<_>>>()?;
     let workpiece = solids.workpiece.as_ref().map(solid).transpose()?;
     CollisionModel::new(
-        SerialChain::from_opw(robot.spec()),
+        robot.chain(),
         Isometry3::identity(),
         &links,
         tool.as_ref(),

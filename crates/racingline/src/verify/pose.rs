@@ -31,7 +31,7 @@ impl ToolModel {
     pub fn new(s: &Scenario) -> ToolModel {
         let spec = s.cell.robot().spec();
         ToolModel {
-            chain: SerialChain::from_opw(spec),
+            chain: s.cell.robot().chain(),
             base: spec.base,
             mount: s.cell.mount,
             length: s.cell.tool_length,

@@ -65,9 +65,9 @@ def ompl_plan(model, lo, hi, a, b, limit):
         bounds.setHigh(j, float(hi[j]))
     space.setBounds(bounds)
     ss = og.SimpleSetup(space)
-    ss.setStateValidityChecker(ob.StateValidityCheckerFn(
-        lambda s: model.check(np.array([s[j] for j in range(6)])) is None))
-    start, goal = ob.State(space), ob.State(space)
+    # OMPL 2 (nanobind): a Python callable is the validity checker; states come from allocState.
+    ss.setStateValidityChecker(lambda s: model.check(np.array([s[j] for j in range(6)])) is None)
+    start, goal = space.allocState(), space.allocState()
     for j in range(6):
         start[j], goal[j] = float(a[j]), float(b[j])
     ss.setStartAndGoalStates(start, goal)

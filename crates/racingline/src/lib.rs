@@ -22,6 +22,10 @@
 //! - [`motion`]: motion laws, joint-space cubic splines, C-space trajectories and their jerk cost.
 //! - [`collision`]: the cell, the robot and its tool as solids; configuration and certified motion
 //!   checks (parry3d), the RRT-Connect planner of supporting motions.
+//! - [`smoothed`]: Component3, the Smoothed RBA (Algorithm 6.1) as a solver state advanced by `next_iter`.
+//! - [`plan`]: the whole job in stages (sequence, entries, effective and supporting motions, assembly).
+//! - [`verify`]: the independent check of a plan from `t` and `q` alone (its own FK through
+//!   [`kinematics::SerialChain`], its own relaxation and window geometry), shared with nothing it checks.
 
 pub mod budget;
 pub mod collision;

@@ -27,12 +27,7 @@ fn plan(
     progress: Option<Py<PyAny>>,
 ) -> PyResult<String> {
     guard(|| {
-        let mut sc = if text {
-            Scenario::from_yaml(scenario, source)
-        } else {
-            Scenario::load(scenario)
-        }
-        .map_err(CoreError::from)?;
+        let mut sc = load_scenario(scenario, text, source)?;
         if let Some(r) = robot {
             sc.cell = Cell::with_mount(&r.inner, sc.cell.mount, sc.cell.tool_length, sc.cell.home)
                 .map_err(CoreError::from)?;
@@ -74,12 +69,7 @@ fn plan_check(
     source: &str,
 ) -> PyResult<Vec<(String, f64, f64)>> {
     guard(|| {
-        let sc = if text {
-            Scenario::from_yaml(scenario, source)
-        } else {
-            Scenario::load(scenario)
-        }
-        .map_err(CoreError::from)?;
+        let sc = load_scenario(scenario, text, source)?;
         let settings = PlanSettings::from_json(settings).map_err(CoreError::from)?;
         let times = processing_times(&sc, &settings).map_err(CoreError::from)?;
         Ok(sc
@@ -89,6 +79,16 @@ fn plan_check(
             .map(|(t, (time, dwell))| (t.name.clone(), time, dwell))
             .collect())
     })
+}
+
+/// The scenario of a binding call: YAML text (`text`, named `source` in messages) or a name or path.
+pub(crate) fn load_scenario(scenario: &str, text: bool, source: &str) -> PyResult<Scenario> {
+    let sc = if text {
+        Scenario::from_yaml(scenario, source)
+    } else {
+        Scenario::load(scenario)
+    };
+    Ok(sc.map_err(CoreError::from)?)
 }
 
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {

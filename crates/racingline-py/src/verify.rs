@@ -6,7 +6,6 @@ use crate::conversions::guard;
 use crate::errors::CoreError;
 use pyo3::prelude::*;
 use racingline::io::plan_file::PlanFile;
-use racingline::task::Scenario;
 use racingline::verify::{verify as run_verify, Violation};
 use serde_json::{json, Value};
 
@@ -30,12 +29,7 @@ fn verify(
     source: &str,
 ) -> PyResult<String> {
     guard(|| {
-        let sc = if text {
-            Scenario::from_yaml(scenario, source)
-        } else {
-            Scenario::load(scenario)
-        }
-        .map_err(CoreError::from)?;
+        let sc = crate::plan::load_scenario(scenario, text, source)?;
         let file = PlanFile::from_json(plan, plan_source).map_err(CoreError::from)?;
         let r = py.detach(|| run_verify(&sc, &file));
         let out = match r {

@@ -30,10 +30,7 @@ SKIP_DIRS = {"target", ".git", ".venv", "venv", "node_modules", "__pycache__", "
 
 #: Over-size files and functions in parts of the tree this checker's author did not own, keyed by path (file)
 #: or "path::function" (function). Each is a TODO for the part's owner: split it, then delete the entry.
-ALLOWED: Dict[str, str] = {
-    "crates/racingline/src/smoothed/scenario.rs::parse":
-        "TODO(smoothed owner): ~146-line parser; split per section of the smooth scenario file",
-}
+ALLOWED: Dict[str, str] = {}
 
 
 def is_test_file(rel: Path) -> bool:

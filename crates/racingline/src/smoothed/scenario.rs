@@ -160,23 +160,43 @@ impl SmoothScenario {
             } => MotionLaw::trapezoidal(raw.duration, accel, decel, blend)?,
             RawLaw::MinJerk => MotionLaw::min_jerk(raw.duration)?,
         };
-        let d = f64::to_radians;
-        let dir_of = |d: &str| match d {
-            "ccw" => Ok(crate::task::Dir::Ccw),
-            "cw" => Ok(crate::task::Dir::Cw),
-            other => Err(Error::parse(
-                origin,
-                0,
-                "task.direction",
-                other,
-                "must be ccw or cw",
-            )),
-        };
-        let task = match raw.task {
+        let task = raw.task.build(&raw.name, origin)?;
+        task.validate()
+            .map_err(|e| Error::parse(origin, 0, "task", "", e.to_string()))?;
+        Ok(SmoothScenario {
+            name: raw.name,
+            robot,
+            task,
+            law,
+            vias: raw.vias,
+            frequency: raw.frequency,
+        })
+    }
+}
+
+/// `task.direction`: `ccw` or `cw`.
+fn direction(origin: &str, text: &str) -> Result<crate::task::Dir> {
+    match text {
+        "ccw" => Ok(crate::task::Dir::Ccw),
+        "cw" => Ok(crate::task::Dir::Cw),
+        other => Err(Error::parse(
+            origin,
+            0,
+            "task.direction",
+            other,
+            "must be ccw or cw",
+        )),
+    }
+}
+
+impl RawTask {
+    /// The task section as a [`SmoothTask`] named `name`; `origin` names the file in messages.
+    fn build(self, name: &str, origin: &str) -> Result<SmoothTask> {
+        match self {
             RawTask::Scenario {
                 scenario,
                 task,
-                direction,
+                direction: dir,
                 k0,
             } => {
                 let s = crate::task::Scenario::load(&scenario)?;
@@ -190,40 +210,33 @@ impl SmoothScenario {
                         format!("not a task of {scenario}; its tasks: {}", names.join(", ")),
                     ));
                 };
-                let mut st = SmoothTask::from_task(t, s.cell.tool_length, k0, dir_of(&direction)?)?;
-                st.name = raw.name.clone();
-                st
+                let mut st =
+                    SmoothTask::from_task(t, s.cell.tool_length, k0, direction(origin, &dir)?)?;
+                st.name = name.to_string();
+                Ok(st)
             }
             RawTask::Contour {
                 origin: o,
                 rpy_deg,
                 curve,
                 k0,
-                direction,
+                direction: dir,
                 tool_length,
                 tolerance,
-                window_deg: w,
+                window_deg,
                 nominal_deg,
             } => {
+                let d = f64::to_radians;
                 let frame = Frame::new(
                     o,
                     Rotation::rpy(d(rpy_deg[0]), d(rpy_deg[1]), d(rpy_deg[2])),
                 );
-                let dir = match direction.as_str() {
-                    "ccw" => 1.0,
-                    "cw" => -1.0,
-                    other => {
-                        return Err(Error::parse(
-                            origin,
-                            0,
-                            "task.direction",
-                            other,
-                            "must be ccw or cw",
-                        ))
-                    }
+                let dir = match direction(origin, &dir)? {
+                    crate::task::Dir::Ccw => 1.0,
+                    crate::task::Dir::Cw => -1.0,
                 };
-                SmoothTask {
-                    name: raw.name.clone(),
+                Ok(SmoothTask {
+                    name: name.to_string(),
                     path: NominalPath::Contour {
                         contour: Contour::placed(curve, frame),
                         k0,
@@ -231,18 +244,14 @@ impl SmoothScenario {
                     },
                     hood: Neighbourhood {
                         radius: tolerance,
-                        window: [
-                            [d(w.a[0]), d(w.a[1])],
-                            [d(w.b[0]), d(w.b[1])],
-                            [d(w.c[0]), d(w.c[1])],
-                        ],
+                        window: window_deg.radians(),
                         nominal: nominal_deg.map(d),
                         cone: None,
                         length: [tool_length, tool_length],
                         nominal_length: tool_length,
                     },
                     entry: None,
-                }
+                })
             }
             RawTask::Arc {
                 isocentre,
@@ -252,44 +261,61 @@ impl SmoothScenario {
                 distance,
                 radial_tolerance,
                 cone_deg,
-            } => {
-                let axis = Vector3::from(axis).normalize();
-                let start = Vector3::from(start).normalize();
-                let half = std::f64::consts::FRAC_PI_2;
-                SmoothTask {
-                    name: raw.name.clone(),
-                    path: NominalPath::Arc {
-                        isocentre: isocentre.into(),
-                        axis,
-                        start,
-                        sweep: d(sweep_deg),
-                    },
-                    hood: Neighbourhood {
-                        radius: 0.0,
-                        window: [
-                            [half - d(cone_deg), half + d(cone_deg)],
-                            [-d(cone_deg), d(cone_deg)],
-                            [0.0, 0.0],
-                        ],
-                        nominal: [half, 0.0, 0.0],
-                        cone: Some(d(cone_deg)),
-                        length: [distance - radial_tolerance, distance + radial_tolerance],
-                        nominal_length: distance,
-                    },
-                    entry: None,
-                }
-            }
-        };
-        task.validate()
-            .map_err(|e| Error::parse(origin, 0, "task", "", e.to_string()))?;
-        Ok(SmoothScenario {
-            name: raw.name,
-            robot,
-            task,
-            law,
-            vias: raw.vias,
-            frequency: raw.frequency,
-        })
+            } => Ok(arc_task(
+                name,
+                isocentre,
+                [axis, start],
+                sweep_deg,
+                [distance, radial_tolerance],
+                cone_deg,
+            )),
+        }
+    }
+}
+
+impl Win {
+    /// The window's three angle ranges in radians.
+    fn radians(&self) -> [[f64; 2]; 3] {
+        let d = f64::to_radians;
+        [self.a, self.b, self.c].map(|r| [d(r[0]), d(r[1])])
+    }
+}
+
+/// An arc task (the C-arm): the tool's axis keeps within `cone_deg` of the radial direction, its tip at
+/// `distance ± radial_tolerance` from the isocentre; `axis_start` are the rotation axis and the start
+/// direction, `distance` is `[distance, radial_tolerance]`.
+fn arc_task(
+    name: &str,
+    isocentre: [f64; 3],
+    axis_start: [[f64; 3]; 2],
+    sweep_deg: f64,
+    distance: [f64; 2],
+    cone_deg: f64,
+) -> SmoothTask {
+    let d = f64::to_radians;
+    let half = std::f64::consts::FRAC_PI_2;
+    let [distance, radial_tolerance] = distance;
+    SmoothTask {
+        name: name.to_string(),
+        path: NominalPath::Arc {
+            isocentre: isocentre.into(),
+            axis: Vector3::from(axis_start[0]).normalize(),
+            start: Vector3::from(axis_start[1]).normalize(),
+            sweep: d(sweep_deg),
+        },
+        hood: Neighbourhood {
+            radius: 0.0,
+            window: [
+                [half - d(cone_deg), half + d(cone_deg)],
+                [-d(cone_deg), d(cone_deg)],
+                [0.0, 0.0],
+            ],
+            nominal: [half, 0.0, 0.0],
+            cone: Some(d(cone_deg)),
+            length: [distance - radial_tolerance, distance + radial_tolerance],
+            nominal_length: distance,
+        },
+        entry: None,
     }
 }
 

@@ -152,7 +152,7 @@ def test_settings_have_exactly_the_contracts_keys_and_defaults():
     assert job.task_names == ["circle-1", "circle-2", "point-1", "segment-1"]
     t = s["tasks"]
     assert all(set(x) == {"name", "speed", "duration", "dwell", "law"} for x in t)
-    trapezoid = {"type": "trapezoidal", "accel": 0.2, "decel": 0.2}
+    trapezoid = {"type": "trapezoidal", "accel": 0.2, "decel": 0.2, "blend": 0.5}
     assert (t[0]["speed"], t[0]["duration"], t[0]["law"]) == (None, 4.0, trapezoid)
     assert (t[1]["speed"], t[1]["duration"], t[1]["law"]) == (0.05, None, {"type": "min-jerk"})
     assert (t[2]["speed"], t[2]["duration"], t[2]["dwell"]) == (None, None, 0.0)

@@ -11,7 +11,7 @@ use pyo3::prelude::*;
 use racingline::budget::Termination;
 use racingline::io::plan_file::PlanFile;
 use racingline::plan::limits::processing_times;
-use racingline::plan::{plan as run_plan, PlanProgress, PlanSettings};
+use racingline::plan::{plan as run_plan, LawSpec, PlanProgress, PlanSettings};
 use racingline::task::{Cell, Scenario};
 
 /// Runs the whole job; see `racingline.plan`. `scenario` is scenario YAML text (`text=True`) or a name
@@ -82,6 +82,15 @@ fn plan_check(
     })
 }
 
+/// A task's motion law as job JSON (`None`: the default law), checked by the core ([`LawSpec::validate`]:
+/// the check the planner makes) and returned as JSON with its defaults filled in; raises `InvalidInputError`
+/// with `field` (`law`, `law.accel`, `law.t`, ...), `index`, `value` and `reason`.
+#[pyfunction]
+#[pyo3(signature = (law = None))]
+fn check_law(law: Option<&str>) -> PyResult<String> {
+    guard(|| Ok(LawSpec::normalise_json(law).map_err(CoreError::from)?))
+}
+
 /// The scenario of a binding call: YAML text (`text`, named `source` in messages) or a name or path.
 pub(crate) fn load_scenario(scenario: &str, text: bool, source: &str) -> PyResult<Scenario> {
     let sc = if text {
@@ -95,5 +104,6 @@ pub(crate) fn load_scenario(scenario: &str, text: bool, source: &str) -> PyResul
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(plan, m)?)?;
     m.add_function(wrap_pyfunction!(plan_check, m)?)?;
+    m.add_function(wrap_pyfunction!(check_law, m)?)?;
     Ok(())
 }

@@ -9,6 +9,7 @@ Angles are degrees in the job file and radians in the scenario (curve rotations)
 from __future__ import annotations
 
 import copy
+import json
 import math
 from dataclasses import dataclass
 from pathlib import Path
@@ -20,12 +21,10 @@ from .csvfile import CsvProblem, read_csv_contour
 from .dxf import DxfProblem, read_dxf
 from .errors import JobError, field_path, show
 
-__all__ = ["ExpandedTask", "expand_tasks", "resolve_file", "GEOMETRIES", "DEFAULT_LAW", "FIXED_WINDOW"]
+__all__ = ["ExpandedTask", "expand_tasks", "resolve_file", "GEOMETRIES", "FIXED_WINDOW"]
 
 #: The geometry keys of a job task.
 GEOMETRIES = ("circle", "rectangle", "rounded_rectangle", "slot", "polyline", "csv", "dxf", "segment", "point")
-#: The motion law when neither the task nor ``defaults`` gives one.
-DEFAULT_LAW: Dict[str, Any] = {"type": "trapezoidal", "accel": 0.2, "decel": 0.2}
 #: The orientation window when none is given: the tool perpendicular to the surface, no freedom (degrees).
 FIXED_WINDOW: Dict[str, List[float]] = {"a": [90.0, 90.0], "b": [0.0, 0.0], "c": [0.0, 0.0]}
 
@@ -57,54 +56,16 @@ def _window(path: Sequence[Any], w: Mapping[str, Sequence[float]], fail: Fail) -
         raise fail(list(path) + [angle], f"{getattr(e, 'value', '')}: {getattr(e, 'reason', e)}") from None
 
 
-def _law(path: Sequence[Any], law: Mapping[str, Any], fail: Fail) -> Dict[str, Any]:
-    """The law with its defaults filled in, checked (the schema has checked the types and ranges)."""
-    kind = law["type"]
-    if kind == "trapezoidal":
-        a, d = float(law.get("accel", DEFAULT_LAW["accel"])), float(law.get("decel", DEFAULT_LAW["decel"]))
-        if a + d > 1.0 + 1e-12:
-            raise fail(path, f"accel {show(a)} + decel {show(d)} > 1: the phases must fit in the duration")
-        return {"type": kind, "accel": a, "decel": d}
-    if kind == "min-jerk":
-        return {"type": kind}
-    t, s = [float(x) for x in law["t"]], [float(x) for x in law["s"]]
-    if len(t) != len(s):
-        raise fail(list(path) + ["s"], f"{len(s)} values for {len(t)} times: need one per time")
-    for key, xs in (("t", t), ("s", s)):
-        if xs[0] != 0.0 or xs[-1] != 1.0:
-            raise fail(list(path) + [key], f"{show(xs)}: must start at 0 and end at 1 (fractions)")
-        for i in range(1, len(xs)):
-            if xs[i] <= xs[i - 1]:
-                raise fail(list(path) + [key, i], f"{show(xs[i])} after {show(xs[i - 1])}: must increase strictly")
-    return {"type": kind, "t": t, "s": s}
-
-
-def _unit(path: Sequence[Any], v: Sequence[float], fail: Fail) -> List[float]:
-    n = math.sqrt(sum(float(x) ** 2 for x in v))
-    if not n > 1e-12:
-        raise fail(path, f"{show([float(x) for x in v])}: must be a non-zero direction")
-    return [float(x) / n for x in v]
-
-
-def _across(path: Sequence[Any], written: Any, u: Sequence[float], v: Sequence[float], other: str,
-            fail: Fail) -> None:
-    """Fails unless the unit directions ``u`` (written as ``written`` at ``path``) and ``v`` are at least
-    0.1 mrad apart (the core's threshold)."""
-    cross = (u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0])
-    if math.sqrt(sum(x * x for x in cross)) < 1e-6:
-        raise fail(path, f"{show(written)}: must not be parallel to {other}")
-
-
-def _reference(normal: Sequence[float]) -> List[float]:
-    """The default reference of a point task: the workpiece x axis in the surface plane, or its y axis
-    where the normal is within about 6 deg of x."""
-    for axis in ([1.0, 0.0, 0.0], [0.0, 1.0, 0.0]):
-        d = sum(a * b for a, b in zip(axis, normal))
-        r = [a - d * b for a, b in zip(axis, normal)]
-        n = math.sqrt(sum(x * x for x in r))
-        if n > 0.1:
-            return [x / n for x in r]
-    raise AssertionError("a unit normal is never within 6 deg of both x and y")
+def _law(path: Sequence[Any], law: Any, fail: Fail) -> Dict[str, Any]:
+    """The law (``None``: the default law) with the core's defaults filled in, checked by the core
+    (``_core.check_law``: the check the planner makes); a failure names the job's field at ``path``."""
+    try:
+        return json.loads(_core.check_law(None if law is None else json.dumps(law)))
+    except _core.InvalidInputError as e:
+        sub: List[Any] = str(getattr(e, "field", "law")).split(".")[1:]
+        index = getattr(e, "index", None)
+        raise fail(list(path) + sub + ([] if index is None else [index]),
+                   f"{getattr(e, 'value', '')}: {getattr(e, 'reason', e)}") from None
 
 
 def _curves(path: Tuple[Any, ...], geo: str, g: Mapping[str, Any], base_dir: Path,
@@ -172,11 +133,11 @@ def _timing(path: Tuple[Any, ...], t: Mapping[str, Any], defaults: Mapping[str, 
     gives none)."""
     if "point" in t:
         return {"speed": None, "duration": None, "dwell": float(t.get("dwell", defaults.get("dwell", 0.0))),
-                "law": defaults.get("law", dict(DEFAULT_LAW))}
+                "law": defaults.get("law") or _law(path, None, fail)}
     src = t if ("speed" in t or "duration" in t) else defaults
     if "speed" not in src and "duration" not in src:
         raise fail(path, "needs speed (m/s) or duration (s), in the task or in defaults")
-    law = _law(path + ("law",), t["law"], fail) if "law" in t else defaults.get("law", dict(DEFAULT_LAW))
+    law = _law(path + ("law",), t["law"], fail) if "law" in t else defaults.get("law") or _law(path, None, fail)
     return {"speed": float(src["speed"]) if "speed" in src else None,
             "duration": float(src["duration"]) if "duration" in src else None, "dwell": 0.0, "law": law}
 
@@ -203,20 +164,11 @@ def expand_tasks(doc: Mapping[str, Any], base_dir: Path, fail: Fail) -> List[Exp
         if geo != "point":
             common["direction"] = t.get("direction", defaults.get("direction", "either"))
         timing = _timing(path, t, defaults, fail)
-        if geo == "segment":
-            normal = _unit(path + (geo, "normal"), g.get("normal", (0.0, 0.0, 1.0)), fail)
-            d = [float(b) - float(a) for a, b in zip(g["from"], g["to"])]
-            if math.sqrt(sum(x * x for x in d)) <= 1e-9:
-                raise fail(path + (geo, "to"), f"{show(g['to'])}: must differ from `from`")
-            _across(path + (geo, "normal"), g.get("normal", [0, 0, 1]), normal, _unit(path, d, fail), "the segment",
-                    fail)
-            kinds = [({"kind": "segment", "from": [float(x) for x in g["from"]], "to": [float(x) for x in g["to"]],
-                       "normal": normal}, "")]
-        elif geo == "point":
-            normal = _unit(path + (geo, "normal"), g.get("normal", (0.0, 0.0, 1.0)), fail)
-            ref = _unit(path + (geo, "reference"), g["reference"], fail) if "reference" in g else _reference(normal)
-            _across(path + (geo, "reference"), g.get("reference"), ref, normal, "the normal", fail)
-            kinds = [({"kind": "point", "at": [float(x) for x in g["at"]], "normal": normal, "reference": ref}, "")]
+        if geo in ("segment", "point"):
+            # The core checks and normalises the directions and picks a point's default reference
+            # (task/scenario_tasks.rs); its errors come back in the job's terms (translate.py).
+            keys = ("from", "to", "normal") if geo == "segment" else ("at", "normal", "reference")
+            kinds = [({"kind": geo, **{k: [float(x) for x in g[k]] for k in keys if k in g}}, "")]
         else:
             kinds = [({"kind": "contour", "curve": curve}, label)
                      for curve, label in _curves(path, geo, g, base_dir, fail)]

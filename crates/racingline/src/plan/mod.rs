@@ -24,6 +24,7 @@ mod entries;
 pub mod limits;
 mod run;
 mod sequence;
+mod law_spec;
 pub mod settings;
 pub mod supporting;
 

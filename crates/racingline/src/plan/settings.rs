@@ -4,70 +4,12 @@
 
 use serde::Deserialize;
 
+pub use super::law_spec::LawSpec;
 use super::limits::num;
-use crate::motion::MotionLaw;
 use crate::smoothed::limits::MAX_VIAS;
 use crate::smoothed::SmoothSettings;
 use crate::strategy::{parse_metric, SequenceSettings, Strategy};
 use crate::{Error, Result};
-
-/// A motion law before its duration is known.
-#[derive(Debug, Clone, PartialEq, Deserialize)]
-#[serde(tag = "type", rename_all = "kebab-case", deny_unknown_fields)]
-pub enum LawSpec {
-    /// Trapezoidal velocity with blended corners; `accel`, `decel` are fractions of the duration, `blend`
-    /// the fraction of each ramp that is rounded (default 0.5).
-    Trapezoidal {
-        /// Acceleration phase, fraction of the duration.
-        accel: f64,
-        /// Deceleration phase, fraction of the duration.
-        decel: f64,
-        /// Rounded fraction of each ramp.
-        #[serde(default = "half")]
-        blend: f64,
-    },
-    /// The minimum-jerk quintic.
-    MinJerk,
-    /// A sampled law: `t` in fractions of the duration (0 … 1), `s` the path fraction (0 … 1).
-    Sampled {
-        /// Times, fractions of the duration.
-        t: Vec<f64>,
-        /// Path fractions.
-        s: Vec<f64>,
-    },
-}
-
-fn half() -> f64 {
-    0.5
-}
-
-impl Default for LawSpec {
-    fn default() -> Self {
-        LawSpec::Trapezoidal {
-            accel: 0.2,
-            decel: 0.2,
-            blend: 0.5,
-        }
-    }
-}
-
-impl LawSpec {
-    /// The law over `duration` s (validated).
-    pub fn law(&self, duration: f64) -> Result<MotionLaw> {
-        match self {
-            LawSpec::Trapezoidal {
-                accel,
-                decel,
-                blend,
-            } => MotionLaw::trapezoidal(duration, *accel, *decel, *blend),
-            LawSpec::MinJerk => MotionLaw::min_jerk(duration),
-            LawSpec::Sampled { t, s } => {
-                let t: Vec<f64> = t.iter().map(|x| x * duration).collect();
-                MotionLaw::sampled(&t, s, true)
-            }
-        }
-    }
-}
 
 /// How one task is processed.
 #[derive(Debug, Clone, PartialEq, Deserialize, Default)]
@@ -343,16 +285,15 @@ impl TaskMotion {
                 "must be a number of seconds >= 0",
             ));
         }
-        // The law with a nominal duration of 1 s validates its parameters.
-        self.law.law(1.0).map_err(|e| match e {
+        self.law.validate().map_err(|e| match e {
             Error::InvalidInput {
                 field,
+                index,
                 value,
                 reason,
-                ..
             } => Error::InvalidInput {
                 field: f(&field),
-                index: None,
+                index,
                 value,
                 reason,
             },

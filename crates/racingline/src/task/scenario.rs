@@ -23,7 +23,9 @@
 //! ```
 //!
 //! Coordinates of tasks are workpiece coordinates in m (contours in its x-y plane, normal = its +z axis;
-//! segment and point normals default to +z). Every error names the file, the line of the task, the task
+//! segment and point normals default to +z; any non-zero direction is taken and normalised; a point's
+//! `reference` defaults to the workpiece x axis in the surface plane, or its y axis where the normal is
+//! within about 6° of x: `scenario_tasks::default_reference`). Every error names the file, the line of the task, the task
 //! and the field: `scenario.yaml:14: tasks[2] (hole-2).window_deg.a = [150, 30]: lower bound must not
 //! exceed upper bound`.
 

@@ -50,6 +50,59 @@ fn v3(a: [f64; 3]) -> Vector3<f64> {
     Vector3::new(a[0], a[1], a[2])
 }
 
+/// A vector as the file wrote it, for messages: `[0, 0, 2]`.
+fn show3(a: [f64; 3]) -> String {
+    format!("[{}, {}, {}]", a[0], a[1], a[2])
+}
+
+/// The direction written at `field`: any non-zero finite vector, returned as a unit vector.
+fn unit(field: &str, written: [f64; 3]) -> Result<Vector3<f64>> {
+    let v = v3(written);
+    let n = v.norm();
+    if !(n.is_finite() && n > 1e-12) {
+        return Err(Error::invalid(
+            field,
+            None,
+            show3(written),
+            "must be a non-zero direction",
+        ));
+    }
+    Ok(v / n)
+}
+
+/// Fails unless the unit directions `u` (written as `written` at `field`) and `v` are at least 1 µrad
+/// apart.
+fn across(
+    field: &str,
+    written: [f64; 3],
+    u: &Vector3<f64>,
+    v: &Vector3<f64>,
+    other: &str,
+) -> Result<()> {
+    if u.cross(v).norm() < 1e-6 {
+        return Err(Error::invalid(
+            field,
+            None,
+            show3(written),
+            format!("must not be parallel to {other}"),
+        ));
+    }
+    Ok(())
+}
+
+/// The reference of a point task that gives none: the workpiece x axis projected into the surface plane
+/// (unit `normal`), or its y axis where the normal is within about 6° of x (the projection of x shorter
+/// than 0.1; then that of y is longer than 0.99).
+pub fn default_reference(normal: &Vector3<f64>) -> Vector3<f64> {
+    let project = |axis: Vector3<f64>| axis - normal * normal.dot(&axis);
+    let x = project(Vector3::x());
+    if x.norm() > 0.1 {
+        x.normalize()
+    } else {
+        project(Vector3::y()).normalize()
+    }
+}
+
 /// The scenario's tasks from their YAML values (`line_of(i)`: the line of task `i`), in the workpiece
 /// `frame` with the `defaults`; messages name the file, line and `tasks[i] (name).field`.
 pub(super) fn build_tasks(
@@ -114,7 +167,7 @@ fn build_task(rt: RawTask, name: &str, frame: &Frame, d: &Defaults) -> Result<Ta
             )
         })
     };
-    let normal = frame.rotate(&v3(rt.normal.unwrap_or([0.0, 0.0, 1.0])));
+    let normal = rt.normal.unwrap_or([0.0, 0.0, 1.0]);
     let only = |allowed: &[&str]| -> Result<()> {
         let given = [
             ("curve", rt.curve.is_some()),
@@ -147,19 +200,34 @@ fn build_task(rt: RawTask, name: &str, frame: &Frame, d: &Defaults) -> Result<Ta
         "segment" => {
             only(&["from", "to", "normal"])?;
             let (from, to) = (need("from", rt.from)?, need("to", rt.to)?);
+            let n = unit("normal", normal)?;
+            let d = v3(to) - v3(from);
+            if !(d.norm() > 1e-9) {
+                return Err(Error::invalid("to", None, show3(to), "must differ from `from`"));
+            }
+            across("normal", normal, &n, &d.normalize(), "the segment")?;
             TaskKind::Segment {
                 from: frame.to_global(&v3(from)),
                 to: frame.to_global(&v3(to)),
-                normal,
+                normal: frame.rotate(&n),
             }
         }
         "point" => {
             only(&["at", "normal", "reference"])?;
             let at = need("at", rt.at)?;
+            let n = unit("normal", normal)?;
+            let reference = match rt.reference {
+                Some(written) => {
+                    let r = unit("reference", written)?;
+                    across("reference", written, &r, &n, "the normal")?;
+                    r
+                }
+                None => default_reference(&n),
+            };
             TaskKind::Point {
                 at: frame.to_global(&v3(at)),
-                normal,
-                reference: frame.rotate(&v3(rt.reference.unwrap_or([1.0, 0.0, 0.0]))),
+                normal: frame.rotate(&n),
+                reference: frame.rotate(&reference),
             }
         }
         other => {

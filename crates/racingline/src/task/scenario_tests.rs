@@ -227,3 +227,43 @@ fn task_lines_follow_the_block_sequence() {
     assert_eq!((line(0), line(1)), (4, 6));
     assert_eq!(line(2), 2, "past the last item: the line of tasks");
 }
+
+#[test]
+fn point_and_segment_directions_are_normalised_and_checked() {
+    // Any non-zero direction is taken, as a unit vector; a point's default reference is the workpiece x
+    // axis in the surface plane, or its y axis where the normal is within about 6 deg of x.
+    let sc = Scenario::from_yaml(
+        &format!(
+            "{HEAD}  - name: p\n    kind: point\n    at: [0, 0, 0]\n    normal: [0, 0, 2]\n\
+             \x20 - name: q\n    kind: point\n    at: [0.1, 0, 0]\n    normal: [1, 0, 0.05]\n"
+        ),
+        "s.yaml",
+    );
+    let sc = sc.unwrap(); // HEAD's workpiece frame has no rotation
+    for (i, want) in [(0, Vector3::x()), (1, Vector3::y())] {
+        let super::super::model::TaskKind::Point {
+            normal, reference, ..
+        } = &sc.tasks[i].kind
+        else {
+            panic!("a point task")
+        };
+        assert!((normal.norm() - 1.0).abs() < 1e-15);
+        assert!((reference - want).norm() < 1e-12, "{i}: {reference}");
+    }
+    assert_eq!(
+        err("  - name: s\n    kind: segment\n    from: [0, 0, 0]\n    to: [0, 0, 0.1]\n"),
+        "s.yaml:8: tasks[0] (s).normal = [0, 0, 1]: must not be parallel to the segment"
+    );
+    assert_eq!(
+        err("  - name: s\n    kind: segment\n    from: [0, 0, 0]\n    to: [0, 0, 0]\n"),
+        "s.yaml:8: tasks[0] (s).to = [0, 0, 0]: must differ from `from`"
+    );
+    assert_eq!(
+        err("  - name: p\n    kind: point\n    at: [0, 0, 0]\n    normal: [0, 0, 0]\n"),
+        "s.yaml:8: tasks[0] (p).normal = [0, 0, 0]: must be a non-zero direction"
+    );
+    assert_eq!(
+        err("  - name: p\n    kind: point\n    at: [0, 0, 0]\n    reference: [0, 0, 2]\n"),
+        "s.yaml:8: tasks[0] (p).reference = [0, 0, 2]: must not be parallel to the normal"
+    );
+}

@@ -271,8 +271,11 @@ def test_plan_study_grid(tmp_path):
     ({"jobs": ["jobs/*.txt"]}, "s.yaml: jobs[0] = 'jobs/*.txt': matches no job file (known suffixes: .yaml"),
     ({"params": {"metric": ["time", "length"]}}, "s.yaml: params.metric[1] = 'length': must be one of time, cspace"),
     ({"params": {"eps": [1]}}, "s.yaml: params.eps: unknown parameter; valid: metric, frequency, slow_down"),
-    ({"params": {"slow_down": [0.5]}}, "s.yaml: params.slow_down[0] = 0.5: must be a number from 1 to 10"),
-    ({"params": {"frequency": [0]}}, "s.yaml: params.frequency[0] = 0: must be a positive number of Hz"),
+    ({"params": {"slow_down": [0.5]}}, "s.yaml: params.slow_down[0] = 0.5: must be a factor in [1, 10] (or null"),
+    ({"params": {"frequency": [0]}}, "s.yaml: params.frequency[0] = 0: must be in [10, 10000] Hz (or null"),
+    # the core's range, which the planner applies: 1 Hz was once accepted by the study and refused by the run
+    ({"params": {"frequency": [1]}}, "s.yaml: params.frequency[0] = 1: must be in [10, 10000] Hz (or null"),
+    ({"params": {"frequency": [float("nan")]}}, "s.yaml: params.frequency[0] = nan: must be a finite number"),
     ({"time_limit": -1}, "s.yaml: time_limit = -1: must be a positive number"),
 ])
 def test_plan_study_validation_names_the_field(tmp_path, change, message):

@@ -91,6 +91,16 @@ fn check_law(law: Option<&str>) -> PyResult<String> {
     guard(|| Ok(LawSpec::normalise_json(law).map_err(CoreError::from)?))
 }
 
+/// Checks plan settings JSON (any subset of the fields; the rest take their defaults) as `plan` does, without
+/// a scenario; raises `InvalidInputError` with the settings `field` (`settings.frequency`), `value`, `reason`.
+#[pyfunction]
+fn check_plan_settings(settings: &str) -> PyResult<()> {
+    guard(|| {
+        PlanSettings::from_json(settings).map_err(CoreError::from)?;
+        Ok(())
+    })
+}
+
 /// The scenario of a binding call: YAML text (`text`, named `source` in messages) or a name or path.
 pub(crate) fn load_scenario(scenario: &str, text: bool, source: &str) -> PyResult<Scenario> {
     let sc = if text {
@@ -105,5 +115,6 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(plan, m)?)?;
     m.add_function(wrap_pyfunction!(plan_check, m)?)?;
     m.add_function(wrap_pyfunction!(check_law, m)?)?;
+    m.add_function(wrap_pyfunction!(check_plan_settings, m)?)?;
     Ok(())
 }

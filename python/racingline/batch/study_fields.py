@@ -5,11 +5,13 @@ failure is an :class:`~racingline.InvalidInputError` naming the file, the field 
 from __future__ import annotations
 
 import glob
+import json
 import math
 import os
 from pathlib import Path
 from typing import Any, Callable, Dict, List, Mapping, Optional, Sequence, Tuple, Union
 
+from .. import _core
 from .._core import InvalidInputError
 
 #: Metrics of :func:`racingline.plan`.
@@ -179,12 +181,18 @@ def _flag(v: Any) -> ParamValue:
     raise ValueError("must be true, false or null")
 
 
-def _in_range(lo: float, hi: float, what: str, null: str) -> Callable[[Any], ParamValue]:
+def _plan_setting(key: str, null: str) -> Callable[[Any], ParamValue]:
+    """A numeric plan setting, checked by the core's own settings check (``_core.check_plan_settings``, the
+    check ``racingline plan`` makes), so a study refuses exactly what its runs would."""
     def check(v: Any) -> ParamValue:
         if v is None:
             return None
-        if not _positive_number(v) or not lo <= v <= hi:
-            raise ValueError(f"must be {what} (or null: {null})")
+        if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
+            raise ValueError(f"must be a finite number (or null: {null})")
+        try:
+            _core.check_plan_settings(json.dumps({key: float(v)}))
+        except _core.InvalidInputError as e:
+            raise ValueError(f"{getattr(e, 'reason', e)} (or null: {null})") from None
         return float(v)
 
     return check
@@ -203,8 +211,8 @@ _TSPN_PARAMS: Dict[str, Callable[[Any], ParamValue]] = {
 #: Grid parameters of plan studies: overrides of the job's ``plan`` settings.
 _PLAN_PARAMS: Dict[str, Callable[[Any], ParamValue]] = {
     "metric": _metric,
-    "frequency": _in_range(1e-300, 1e4, "a positive number of Hz up to 10000", "the job's plan.smooth.frequency"),
-    "slow_down": _in_range(1.0, 10.0, "a number from 1 to 10", "the job's plan.slow_down")}
+    "frequency": _plan_setting("frequency", "the job's plan.smooth.frequency"),
+    "slow_down": _plan_setting("slow_down", "the job's plan.slow_down")}
 
 
 def _params(c: _Checker, value: Any, spec: Mapping[str, Callable[[Any], ParamValue]],

@@ -7,7 +7,7 @@
 
 use std::f64::consts::{FRAC_PI_2, PI};
 
-use nalgebra::{Isometry3, Translation3, Unit, UnitQuaternion, Vector3};
+use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
 use racingline::kinematics::{
     preset, rotation_angle, Joints, KinematicModel, Metric, Robot, RobotSpec, PRESET_NAMES,
 };
@@ -119,28 +119,11 @@ fn ik_round_trip_with_base_and_tool() {
 }
 
 /// Independent model of the KR 30 L16 (issue text): product of exponentials in the base frame, KUKA's
-/// flange frame, joint axes [−z, +y, +y, −x, +y, −x] at all-zero joints.
-fn poe_kr30l16_flange(q: &Joints) -> Isometry3<f64> {
-    let (x, y, z) = (Vector3::x(), Vector3::y(), Vector3::z());
-    let offsets = [
-        0.815 * z,
-        0.350 * x,
-        1.200 * x,
-        1.545 * x + 0.145 * z,
-        Vector3::zeros(),
-        Vector3::zeros(),
-    ];
-    let axes = [-z, y, y, -x, y, -x];
-    let mut point = Vector3::zeros();
-    let mut t = Isometry3::identity();
-    for i in 0..6 {
-        point += offsets[i];
-        let r = UnitQuaternion::from_axis_angle(&Unit::new_normalize(axes[i]), q[i]);
-        // exp([S_i] q_i) for a revolute joint about `axes[i]` through `point`.
-        t *= Isometry3::from_parts(Translation3::from(point - r * point), r);
-    }
-    t * Isometry3::translation(point.x + 0.158, point.y, point.z)
-}
+/// flange frame (tests/common/second_check.rs, which the plan tests' second check poses the arm with).
+#[allow(dead_code)]
+#[path = "common/second_check.rs"]
+mod second_check;
+use second_check::poe_kr30l16_flange;
 
 #[test]
 fn kr30l16_fk_agrees_with_product_of_exponentials() {

@@ -3,12 +3,26 @@
 
 #[path = "common/cover.rs"]
 mod cover;
+#[path = "common/second_check.rs"]
+mod second_check;
 
 use cover::{cover, motion, quick};
 use racingline::kinematics::Metric;
 use racingline::plan::{plan, tool_robot, LawSpec, SegmentKind, TaskMotion};
 use racingline::strategy::Strategy;
 use racingline::verify::{check_plan, ViolationKind};
+
+/// The second check (tests/common/second_check.rs: own FK, own differences, own contour distance) of a
+/// plan `plan()` returned — which has passed the verifier already, so calling that again could not fail.
+fn recheck(sc: &racingline::task::Scenario, p: &racingline::plan::Plan) {
+    let vmax = racingline::kinematics::preset("kr30l16")
+        .unwrap()
+        .spec()
+        .max_velocity;
+    if let Err(e) = second_check::recheck(sc, p, &vmax) {
+        panic!("second check: {e}");
+    }
+}
 
 /// The verifier's verdict, the violation's message on failure; a known guard gap (docs/verify.md) counts as
 /// passing only if the plan carries its note.
@@ -50,7 +64,7 @@ fn plastic_cover_plan_is_feasible_and_not_worse_than_c1() {
         for note in &p.notes {
             println!("  note: {note}");
         }
-        verify_plan(&sc, &p).unwrap();
+        recheck(&sc, &p);
         assert!(p.cost.plan.cycle <= p.cost.c1.cycle + 1e-12);
         if strategy == Strategy::C1C2 {
             // With Component2's entry filter its entries have effective motions: the plan beats c1.
@@ -96,7 +110,7 @@ fn a_broken_plan_fails_the_check() {
     let mut settings = quick(Strategy::C1, Metric::PtpTime);
     settings.smooth_enabled = false;
     let p = plan(&sc, &settings, None, |_| {}).unwrap();
-    verify_plan(&sc, &p).unwrap();
+    recheck(&sc, &p);
     let mut bad = p.clone();
     // In the first supporting motion: before any effective sample (and its known window gap).
     let k = 2;
@@ -117,14 +131,36 @@ fn a_broken_plan_fails_the_check() {
         e.contains("not visited") || e.contains("structure: segments["),
         "{e}"
     );
-    // The entries' tool tips lie on their contours (tool robot FK), checked directly here too.
+    // The second check's FK is the planner's tool FK (a test-proven independent path) ...
     let r = tool_robot(&sc).unwrap();
     for t in &p.tasks {
-        let tip = r.fk(&t.entry.q.unwrap()).translation.vector;
-        assert!(
-            sc.tasks[t.task].distance(&tip.into()) <= sc.tasks[t.task].tolerance.radius() + 1e-6
-        );
+        let q = t.entry.q.unwrap();
+        let planner = r.fk(&q).translation.vector;
+        assert!((second_check::tip(&q, sc.cell.tool_length) - planner).norm() < 1e-9);
     }
+    // ... and it fails on a corrupted plan: a spike in one joint, an effective sample's tip 5 mm off.
+    let vmax = racingline::kinematics::preset("kr30l16")
+        .unwrap()
+        .spec()
+        .max_velocity;
+    let mut bad = p.clone();
+    bad.trajectory.q[2][0] += 0.05;
+    let e = second_check::recheck(&sc, &bad, &vmax).unwrap_err();
+    assert!(e.starts_with("sample 2: joint 1 at"), "{e}");
+    let mut bad = p.clone();
+    let seg = bad
+        .segments
+        .iter()
+        .find(|s| s.kind == SegmentKind::Effective)
+        .unwrap();
+    let k = (seg.start + seg.end) / 2;
+    // 5 mm along the flange x axis (the knife's axis) at one sample: nearly 5 mm off the contour.
+    bad.trajectory.q[k][2] += 0.005 / 1.6;
+    let e = second_check::recheck(&sc, &bad, &vmax).unwrap_err();
+    assert!(
+        e.starts_with(&format!("sample {k}: tip ")) && e.contains(" mm from "),
+        "{e}"
+    );
 }
 
 #[test]
@@ -134,7 +170,7 @@ fn a_stop_request_gives_an_interrupted_but_feasible_plan() {
     let stop = std::sync::atomic::AtomicBool::new(true);
     let p = plan(&sc, &settings, Some(&stop), |_| {}).unwrap();
     assert_eq!(p.status, racingline::budget::Termination::Interrupted);
-    verify_plan(&sc, &p).unwrap();
+    recheck(&sc, &p);
 }
 
 #[test]
@@ -164,7 +200,7 @@ fn slow_down_lengthens_only_the_task_that_needs_it() {
     assert!(e.contains("hole-d80") && e.contains("too short"), "{e}");
     settings.slow_down = 4.0;
     let p = plan(&sc, &settings, None, |_| {}).unwrap();
-    verify_plan(&sc, &p).unwrap();
+    recheck(&sc, &p);
     let nominal = sc.tasks[fast].length() / 0.25;
     for (i, t) in p.tasks.iter().enumerate() {
         let seg = p.segments.iter().find(|s| s.task == Some(i)).unwrap();

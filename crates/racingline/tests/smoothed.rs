@@ -266,11 +266,16 @@ fn component2_entry_points_feed_the_smoothed_rba() {
         (0..6).all(|k| (last[k] - qe[k]).abs() < 1e-6),
         "ends at the exit configuration"
     );
-    // The reported figures are those of the returned trajectories (recomputed here), and the returned path
-    // is never worse than the start path it was searched from.
+    // The reported figures are those of the returned trajectories (recomputed here), and one iteration
+    // from the Component2 entry already lowers the max jerk (the smoother returns its best so far, so
+    // "not worse" would hold for any search; a strict gain can fail).
     assert_eq!(r.final_max_jerk, r.trajectory.max_jerk());
     assert_eq!(r.initial_max_jerk, r.initial_trajectory.max_jerk());
-    assert!(r.trajectory.max_jerk() <= r.initial_trajectory.max_jerk());
+    eprintln!(
+        "hole-d120, one iteration: max jerk {} -> {}",
+        r.initial_max_jerk, r.final_max_jerk
+    );
+    assert!(r.trajectory.max_jerk() < r.initial_trajectory.max_jerk());
     assert_eq!(
         r.max_deviation,
         (0.0, 0.0),

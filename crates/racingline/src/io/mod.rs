@@ -17,8 +17,8 @@ pub mod instance;
 mod json;
 pub mod mennell;
 pub mod plan_file;
-pub mod sequence_file;
 mod probe;
+pub mod sequence_file;
 pub mod stl;
 pub(crate) mod text;
 

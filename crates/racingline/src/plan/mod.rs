@@ -21,10 +21,10 @@ pub mod effective;
 mod effective_check;
 mod effective_stage;
 mod entries;
+mod law_spec;
 pub mod limits;
 mod run;
 mod sequence;
-mod law_spec;
 pub mod settings;
 pub mod supporting;
 

@@ -203,7 +203,12 @@ fn build_task(rt: RawTask, name: &str, frame: &Frame, d: &Defaults) -> Result<Ta
             let n = unit("normal", normal)?;
             let d = v3(to) - v3(from);
             if !(d.norm() > 1e-9) {
-                return Err(Error::invalid("to", None, show3(to), "must differ from `from`"));
+                return Err(Error::invalid(
+                    "to",
+                    None,
+                    show3(to),
+                    "must differ from `from`",
+                ));
             }
             across("normal", normal, &n, &d.normalize(), "the segment")?;
             TaskKind::Segment {

@@ -2,12 +2,18 @@
 configurations, Smoothed RBA motions along the cuts, PTP motions between them) and write the program, the
 exports and the report into ./racingline-demo/.
 
+The whole run aims at :data:`DEMO_WALL` seconds of wall time (issue 17: ≤ 20 s): the planner gets what is left
+of it after the interpreter's start-up and :data:`OUTPUT_RESERVE` for loading the job and writing the outputs
+(the PNG figures, the report and the controller programs took ~4.6 s of the 24.3 s measured in round 5 when
+the planner had the job's whole 20 s).
+
 ``racingline demo --tspn`` instead solves the bundled Gentilini instance of Figure 4.4 and draws the tour.
 """
 
 from __future__ import annotations
 
 import argparse
+import os
 from importlib import resources
 from pathlib import Path
 from typing import Any
@@ -18,6 +24,12 @@ from ._common import EXIT_FAILED, EXIT_OK, deviation_pct, fmt_seconds
 DEMO_INSTANCE = "tspn2DE12_2"
 #: The packaged job of ``racingline demo``.
 DEMO_JOB = "plastic-cover"
+#: The wall time (s) of the whole ``racingline demo`` run: start-up, planning, outputs.
+DEMO_WALL = 20.0
+#: What the planner leaves of :data:`DEMO_WALL` (s) for loading the job and writing the outputs.
+OUTPUT_RESERVE = 3.5
+#: The least planning time (s) the demo gives the planner, however slow the start-up was.
+MIN_PLANNING = 5.0
 
 
 def add_parser(subparsers: Any) -> None:
@@ -34,8 +46,29 @@ def run_demo(args: argparse.Namespace) -> int:
         return _tspn_demo(args)
     from .plan import execute
 
-    args.formats, args.time_limit, args.strategy, args.metric = None, None, None, None
+    args.formats, args.strategy, args.metric = None, None, None
+    args.time_limit = planning_budget(seconds_since_start())
     return execute(DEMO_JOB, Path(args.out), args, label="racingline demo")
+
+
+def planning_budget(elapsed: float) -> float:
+    """The planner's time limit (s) when ``elapsed`` seconds of the run have gone already: the rest of
+    :data:`DEMO_WALL` less :data:`OUTPUT_RESERVE`, at least :data:`MIN_PLANNING`."""
+    return max(MIN_PLANNING, DEMO_WALL - elapsed - OUTPUT_RESERVE)
+
+
+def seconds_since_start() -> float:
+    """Wall seconds since this process started (interpreter start-up and imports), from Linux's /proc; 0.0
+    where that is not available (the start-up is then not counted)."""
+    try:
+        with open("/proc/self/stat", encoding="ascii") as f:
+            # Field 22 (starttime, clock ticks after boot) is the 20th after the command name's ")".
+            start = int(f.read().rsplit(")", 1)[1].split()[19]) / os.sysconf("SC_CLK_TCK")
+        with open("/proc/uptime", encoding="ascii") as f:
+            uptime = float(f.read().split()[0])
+    except (OSError, ValueError, IndexError, AttributeError):
+        return 0.0
+    return max(0.0, uptime - start)
 
 
 def _tspn_demo(args: argparse.Namespace) -> int:

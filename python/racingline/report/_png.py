@@ -27,8 +27,12 @@ def joints_png(plan: Dict[str, Any], dpi: int = 110) -> bytes:
     Figure = _require_matplotlib()
     t = np.asarray(plan["trajectory"]["t"], dtype=float)
     names = plan["robot"].get("joint_names") or [f"a{j + 1}" for j in range(6)]
-    fig = Figure(figsize=(12, 11), layout="constrained")
-    axes = fig.subplots(6, 3, sharex=True, squeeze=False)
+    # Fixed margins rather than layout="constrained": the constrained layout measured every tick label of
+    # the 18 axes and took ~40 % of this figure's time (cProfile of `racingline demo`, issue 17).
+    fig = Figure(figsize=(12, 11))
+    axes = fig.subplots(6, 3, sharex=True, squeeze=False,
+                        gridspec_kw={"left": 0.06, "right": 0.99, "bottom": 0.05, "top": 0.93,
+                                     "wspace": 0.2, "hspace": 0.1})
     for c, (heading, values, limits) in enumerate(_figures.columns(plan)):
         axes[0, c].set_title(heading)
         axes[5, c].set_xlabel("t [s]")

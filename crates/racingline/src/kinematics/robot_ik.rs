@@ -37,17 +37,26 @@ impl Robot {
                 .then_with(|| a.q.partial_cmp(&b.q).expect("finite joints"))
         };
         exact.sort_unstable_by(order);
-        let turns: Vec<Option<TurnChoices>> =
-            exact.iter().map(|s| self.turn_choices(&s.q)).collect();
-        let total = turns
-            .iter()
-            .flatten()
-            .map(|c| c.iter().map(|j| j.1).product::<usize>())
-            .sum();
+        // The turn choices of every exact solution (on the stack for the usual ≤ 8), then the variants in
+        // one allocation of the exact size.
+        let mut stack = [TurnChoices::EMPTY; 8];
+        let mut heap = Vec::new();
+        let turns: &mut [TurnChoices] = if exact.len() <= stack.len() {
+            &mut stack[..exact.len()]
+        } else {
+            heap.resize(exact.len(), TurnChoices::EMPTY);
+            &mut heap
+        };
+        let mut total = 0;
+        for (s, c) in exact.iter().zip(turns.iter_mut()) {
+            if self.turn_choices(&s.q, c) {
+                total += c.variants();
+            }
+        }
         let mut out = Vec::with_capacity(total);
-        for (s, choices) in exact.iter().zip(&turns) {
-            if let Some(c) = choices {
-                push_turn_variants(c, s.branch, &mut out);
+        for (s, c) in exact.iter().zip(turns.iter()) {
+            if c.n[0] > 0 {
+                push_turn_variants(s, c, (&self.spec.min, &self.spec.max), &mut out);
             }
         }
         // The variants of one solution come out in lexicographic order and the solutions are sorted by
@@ -115,64 +124,109 @@ impl Robot {
         })
     }
 
-    /// Per joint, the values `q_i + 2πk` within the limits (ascending, at most 5, clamped onto the limits)
-    /// and their count; `None` when a joint has none.
-    fn turn_choices(&self, q: &Joints) -> Option<TurnChoices> {
-        let mut choices: TurnChoices = [([0.0; 5], 0); 6];
+    /// Fills `choices` with, per joint, the turns `k` whose values `q_i + 2πk` are within the limits (at
+    /// most 5, ascending from `choices.k[i]`); `false` (and `choices.n[0] == 0`) when a joint has none.
+    fn turn_choices(&self, q: &Joints, choices: &mut TurnChoices) -> bool {
+        choices.n[0] = 0;
         for i in 0..6 {
             let (lo, hi) = (
                 self.spec.min[i] - LIMIT_TOLERANCE,
                 self.spec.max[i] + LIMIT_TOLERANCE,
             );
-            // Truncation (one instruction, unlike floor/ceil) widened by one turn each way; the range
-            // test below decides.
-            let k_lo = ((lo - q[i]) / TAU) as i64 - 1;
-            let k_hi = ((hi - q[i]) / TAU) as i64 + 1;
-            for k in k_lo..=k_hi {
-                let v = q[i] + k as f64 * TAU;
-                if v >= lo && v <= hi && choices[i].1 < 5 {
-                    // A value within LIMIT_TOLERANCE outside a limit is put on it (it moves the pose by
-                    // ~1e-12 m): every configuration IK returns is then within the limits exactly, as the
-                    // exporters and the verifier check them.
-                    choices[i].0[choices[i].1] = v.clamp(self.spec.min[i], self.spec.max[i]);
-                    choices[i].1 += 1;
-                }
+            let at = |k: i32| turned(q[i], k);
+            // `at` is monotone in k (floating-point products and sums are), so the k whose value is in
+            // [lo, hi] form one run: find its first k from a truncated estimate (off by at most one),
+            // then count up.
+            let mut k = ((lo - q[i]) * (1.0 / TAU)) as i32;
+            while at(k) < lo {
+                k += 1;
             }
-            if choices[i].1 == 0 {
-                return None;
+            while at(k - 1) >= lo {
+                k -= 1;
             }
+            let mut n = 0;
+            while n < 5 && at(k + i32::from(n)) <= hi {
+                n += 1;
+            }
+            if n == 0 {
+                choices.n[0] = 0;
+                return false;
+            }
+            (choices.k[i], choices.n[i]) = (k, n);
         }
-        Some(choices)
+        true
     }
 }
 
-/// Per joint: up to five values and how many of them are set.
-type TurnChoices = [([f64; 5], usize); 6];
+/// `q + 2πk`.
+#[inline]
+fn turned(q: f64, k: i32) -> f64 {
+    q + f64::from(k) * TAU
+}
 
-/// Pushes every combination of `choices` (one value per joint) with `branch`, as an odometer with the last
-/// joint fastest: each joint's values ascend, so the variants come out in lexicographic order. Each step
-/// changes only the joints that turn over (usually just the last), in a copy of the previous variant.
-fn push_turn_variants(choices: &TurnChoices, branch: Branch, out: &mut Vec<IkSolution>) {
-    let mut idx = [0usize; 6];
+/// Per joint of one exact solution: the first turn `k` within the limits and how many follow (`n`).
+#[derive(Debug, Clone, Copy)]
+struct TurnChoices {
+    k: [i32; 6],
+    n: [u8; 6],
+}
+
+impl TurnChoices {
+    const EMPTY: TurnChoices = TurnChoices {
+        k: [0; 6],
+        n: [0; 6],
+    };
+
+    /// The number of combinations (one value per joint).
+    fn variants(&self) -> usize {
+        self.n.iter().map(|&n| usize::from(n)).product()
+    }
+}
+
+/// Pushes every combination of the turns `choices` of `exact` (one value per joint) with its branch, as
+/// an odometer over joints 1–5 with the last joint fastest: each joint's values ascend, so the variants
+/// come out in lexicographic order. Each odometer step changes only the joints that turn over, in a copy
+/// of the previous variant; the last joint's values are then appended in one run. A value within
+/// LIMIT_TOLERANCE outside a limit is put on it (it moves the pose by ~1e-12 m): every configuration IK
+/// returns is then within the limits exactly, as the exporters and the verifier check them.
+fn push_turn_variants(
+    exact: &IkSolution,
+    choices: &TurnChoices,
+    (min, max): (&Joints, &Joints),
+    out: &mut Vec<IkSolution>,
+) {
+    let mut values = [[0.0; 5]; 6];
+    for i in 0..6 {
+        for j in 0..choices.n[i] {
+            values[i][usize::from(j)] =
+                turned(exact.q[i], choices.k[i] + i32::from(j)).clamp(min[i], max[i]);
+        }
+    }
+    let last = &values[5][..usize::from(choices.n[5])];
+    let mut idx = [0u8; 5];
     let mut cur = IkSolution {
-        q: std::array::from_fn(|i| choices[i].0[0]),
-        branch,
+        q: std::array::from_fn(|i| values[i][0]),
+        branch: exact.branch,
     };
     loop {
-        out.push(cur);
-        let mut i = 6;
+        out.extend(last.iter().map(|&v| {
+            let mut s = cur;
+            s.q[5] = v;
+            s
+        }));
+        let mut i = 5;
         loop {
             if i == 0 {
                 return;
             }
             i -= 1;
             idx[i] += 1;
-            if idx[i] < choices[i].1 {
-                cur.q[i] = choices[i].0[idx[i]];
+            if idx[i] < choices.n[i] {
+                cur.q[i] = values[i][usize::from(idx[i])];
                 break;
             }
             idx[i] = 0;
-            cur.q[i] = choices[i].0[0];
+            cur.q[i] = values[i][0];
         }
     }
 }

@@ -8,6 +8,8 @@
 //!   pattern search over the free position offsets and a, b, c inside their bounds, steps halved when no
 //!   move improves), Stage 1 OptimizeNeighborhood (Algorithm 5.2: steps on k with halving, first
 //!   improvement returned, rollback otherwise).
+//! - `ik_cache`: Stage 3's bounded memo of IK solutions per goal pose (bit for bit: a hit returns what
+//!   IK would), shared by Stage 1's two threads ([`Problem::goal_solutions`]).
 //! - [`nested_rba`]: the main loop (Algorithm 5.1) with a stopping rule by iterations, time budget or a
 //!   sweep without improvement; [`NestedResult`] carries the cost per iteration and evaluation counts.
 //!
@@ -31,6 +33,7 @@
 //! move gave the same C-space result (6.614 rad) at 30 coarse trackings per Stage 2 instead of one, four
 //! times the run time, so the cheaper rule stays.
 
+mod ik_cache;
 pub mod layered;
 pub mod stages;
 
@@ -212,6 +215,8 @@ pub struct Problem<'a> {
     /// Per task, the winding of each (direction, branch): index `8 · dir + branch` (a table, not a hash
     /// map: Stage 3 looks one up for every IK solution).
     windings: Vec<[Option<[i8; 6]>; 16]>,
+    /// Stage 3's memo of IK solutions per goal pose ([`ik_cache`]).
+    ik_cache: ik_cache::IkCache,
 }
 
 /// The slot of (direction, branch index) in [`Problem`]'s winding table.
@@ -248,7 +253,17 @@ impl<'a> Problem<'a> {
             filter: None,
             penalty: None,
             windings,
+            ik_cache: ik_cache::IkCache::default(),
         }
+    }
+    /// Every IK solution of the flange pose `goal` that the cell accepts ([`Cell::ik`]), from Stage 3's
+    /// memo when the same pose (bit for bit) was solved before.
+    pub fn goal_solutions(&self, goal: &nalgebra::Isometry3<f64>) -> std::sync::Arc<[IkSolution]> {
+        self.ik_cache.solutions(self.cell, goal)
+    }
+    /// How many [`Problem::goal_solutions`] lookups the memo answered and how many it solved afresh.
+    pub fn goal_solution_stats(&self) -> (usize, usize) {
+        self.ik_cache.stats()
     }
     /// The metric between two configurations.
     #[inline]

@@ -32,7 +32,7 @@ pub fn optimize_configuration(
     let task = &p.tasks[ep.task];
     let goal = ep.goal(task, p.cell.tool_length);
     let mut best = (f64::INFINITY, None, None);
-    for sol in p.cell.ik(&goal) {
+    for sol in p.goal_solutions(&goal).iter() {
         let c0 = p.cost(prev_exit, &sol.q);
         if c0 >= best.0 {
             continue;

@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """Issue 16's quality study: variants of ``racingline`` at equal, deterministic work (load-independent).
 
-Each configuration is a ``RACINGLINE_ILS_TUNE`` string (empty = the defaults; see ``tspn::anytime::tune``);
+Each configuration is a tuning string ``key=value,...`` (empty = the defaults; the knobs of
+``racingline::tspn::IlsTuning``, passed as ``--tune`` to the example, never through the environment);
 every run is ``racingline`` with ``--work`` point constrictions per search thread, a fixed seed and no time
 limit, through the ``tspn_work`` example, so its length depends only on the instance, the seed and the
 configuration. Results are cached in ``--cache`` (JSON, keyed by configuration, work, seed, file), so
@@ -19,7 +20,6 @@ from __future__ import annotations
 import argparse
 import csv
 import json
-import os
 import statistics
 import subprocess
 import sys
@@ -51,9 +51,13 @@ def binary() -> Path:
 
 
 def run_one(exe: Path, path: Path, tune: str, work: int, seed: int, algorithm: str) -> Dict:
-    env = dict(os.environ, RACINGLINE_ILS_TUNE=tune)
-    out = subprocess.run([str(exe), "--work", str(work), "--seeds", str(seed), "--algorithm", algorithm,
-                          str(path)], env=env, capture_output=True, text=True, check=True).stdout
+    cmd = [str(exe), "--work", str(work), "--seeds", str(seed), "--algorithm", algorithm, str(path)]
+    if tune:
+        cmd[1:1] = ["--tune", tune]
+    proc = subprocess.run(cmd, capture_output=True, text=True)
+    if proc.returncode != 0:
+        raise SystemExit(f"{path}: {proc.stderr.strip()}")
+    out = proc.stdout
     f = out.strip().split("\t")
     if f[6] != "true":
         raise RuntimeError(f"{path}: infeasible tour ({tune!r})")
@@ -63,7 +67,7 @@ def run_one(exe: Path, path: Path, tune: str, work: int, seed: int, algorithm: s
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--config", action="append", default=[], metavar="NAME=TUNE",
-                    help="a configuration (repeatable); TUNE is a RACINGLINE_ILS_TUNE string")
+                    help="a configuration (repeatable); TUNE is a tuning string key=value,...")
     ap.add_argument("--work", type=int, default=2_000_000, help="constrictions per search thread")
     ap.add_argument("--seeds", default="0", help="comma-separated seeds")
     ap.add_argument("--only", help="comma-separated substrings of the files to run")

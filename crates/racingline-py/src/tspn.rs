@@ -62,6 +62,7 @@ fn solve_tspn<'py>(
             random_pick,
             trial_eps,
             work,
+            ..SolveSettings::default()
         };
         let (r, interrupted) = solve_interruptible(py, &shapes, &settings)?;
         let dim = instance_dim(&shapes);

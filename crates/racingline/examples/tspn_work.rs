@@ -2,23 +2,37 @@
 //! solver can be compared on a loaded machine.
 //!
 //! ```text
-//! cargo run --release -p racingline --example tspn_work -- [--work N] [--seeds 0,1] [--algorithm A] FILE...
+//! cargo run --release -p racingline --example tspn_work -- [--work N] [--seeds 0,1] [--algorithm A]
+//!     [--tune key=value,...] [--trace] FILE...
 //! ```
 //!
 //! `--work N`: point constrictions per search thread ([`SolveSettings::work`]; default 2·10⁶; `none`: the
 //! default stopping rule). One line
-//! per instance and seed, tab-separated: file, algorithm, seed, work, length, constrictions, feasible. The
-//! study knobs of `RACINGLINE_ILS_TUNE` (see `tspn::anytime`) apply. No time is printed: the figure is the
-//! length at equal work.
+//! per instance and seed, tab-separated: file, algorithm, seed, work, length, constrictions, feasible.
+//! `--tune`: the study knobs ([`IlsTuning`], [`SolveSettings::tuning`]; a bad knob is an error naming it);
+//! `--trace`: stage seconds and search counters on stderr ([`SolveSettings::trace`]). No time is printed
+//! on stdout: the figure is the length at equal work.
 
 use racingline::io::read_instance;
-use racingline::tspn::{solve, verify_tour, SolveSettings};
+use racingline::tspn::{solve, verify_tour, IlsTuning, SolveSettings};
 
-fn main() -> Result<(), Box<dyn std::error::Error>> {
+fn main() -> std::process::ExitCode {
+    match run() {
+        Ok(()) => std::process::ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("tspn_work: {e}");
+            std::process::ExitCode::FAILURE
+        }
+    }
+}
+
+fn run() -> Result<(), Box<dyn std::error::Error>> {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let mut work: Option<u64> = Some(2_000_000);
     let mut seeds = vec![0u64];
     let mut algorithm = "racingline".to_string();
+    let mut tuning = IlsTuning::default();
+    let mut trace = false;
     let mut files = Vec::new();
     let mut i = 0;
     while i < args.len() {
@@ -41,6 +55,12 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                     .collect::<Result<_, _>>()?
             }
             "--algorithm" => algorithm = value()?,
+            "--tune" => tuning = value()?.parse()?,
+            "--trace" => {
+                trace = true;
+                i += 1;
+                continue;
+            }
             f => {
                 files.push(f.to_string());
                 i += 1;
@@ -56,6 +76,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 algorithm: algorithm.parse()?,
                 seed,
                 work,
+                tuning: tuning.clone(),
+                trace,
                 ..Default::default()
             };
             let r = solve(&inst.regions, &s)?;

@@ -3,8 +3,8 @@
 //! (issue 16: the final placement fits inside `--time-limit`, and every stage honours Ctrl-C).
 
 use super::{
-    ils, neighbour_lists_within, BoundingSpheres, Construction, Counts, IlsSettings, IlsStats,
-    Overlap, SolveSettings, TspnResult,
+    ils, neighbour_lists_within, BoundingSpheres, Construction, Counts, IlsSettings,
+    SolveSettings, TspnResult,
 };
 use crate::budget::Budget;
 use crate::geometry::{Point, Shape};
@@ -12,18 +12,11 @@ use crate::tpp::{mrba, Euclidean, RbaSettings, Tour};
 use crate::Result;
 use rand::SeedableRng;
 
-/// Seconds since the budget started at the end of a stage of `racingline` (RACINGLINE_ILS_STATS=1 prints
-/// them to stderr: where the time goes on large instances).
-fn log_stage(budget: &Budget, stage: &str) {
-    if std::env::var_os("RACINGLINE_ILS_STATS").is_some() {
+/// Seconds since the budget started at the end of a stage of `racingline` ([`SolveSettings::trace`]
+/// prints them to stderr: where the time goes on large instances).
+fn log_stage(settings: &SolveSettings, budget: &Budget, stage: &str) {
+    if settings.trace {
         eprintln!("{stage}: {:.3} s", budget.elapsed());
-    }
-}
-
-fn log_stats(stats: &IlsStats) {
-    // Work counters of the search for benchmarks (RACINGLINE_ILS_STATS=1 prints them to stderr).
-    if std::env::var_os("RACINGLINE_ILS_STATS").is_some() {
-        eprintln!("{stats:?}");
     }
 }
 
@@ -45,63 +38,6 @@ const SOCP_SHARE: f64 = 0.25;
 /// 100 regions to 1.4e-8 relative, and the SOCP was a third of a 16-ellipse solve's instructions
 /// (callgrind, issue 16).
 const EXACT_FROM: usize = 100;
-
-/// Neighbour-list length of `racingline`'s local search.
-const ILS_NEIGHBOURS: usize = 10;
-
-/// The study knobs of `racingline` (issue 16's quality study at equal work): `RACINGLINE_ILS_TUNE` =
-/// `key=value,...` overrides [`IlsSettings`] fields (`kick_segment`, `ruin`, `max_segment`, `window`,
-/// `sweeps`, `settle_base`, `settle_per`, `threads`, `stagnation`, `overlap_rounds`, `overlap` =
-/// off|on|odd, `cover_tol` and `min_gain` relative to the scale), `neighbours` (the list length) and
-/// `exact` = 0|1 (the SOCP placement at any size). Unknown keys or values are reported on stderr and
-/// ignored. Returns the neighbour-list length and `exact`.
-fn tune(s: &mut IlsSettings, scale: f64) -> (usize, Option<bool>) {
-    let mut neighbours = ILS_NEIGHBOURS;
-    let mut exact = None;
-    let Some(spec) = std::env::var_os("RACINGLINE_ILS_TUNE") else {
-        return (neighbours, exact);
-    };
-    for kv in spec.to_string_lossy().split(',').filter(|x| !x.is_empty()) {
-        let (k, v) = kv.split_once('=').unwrap_or((kv, ""));
-        let int = v.parse::<usize>().ok();
-        let real = v.parse::<f64>().ok();
-        let ok = match (k, int, real) {
-            ("neighbours", Some(x), _) => {
-                neighbours = x.max(1);
-                true
-            }
-            ("exact", Some(x), _) => set(&mut exact, Some(x != 0)),
-            ("kick_segment", Some(x), _) => set(&mut s.kick_segment, x),
-            ("ruin", Some(x), _) => set(&mut s.ruin, x),
-            ("max_segment", Some(x), _) => set(&mut s.max_segment, x),
-            ("window", Some(x), _) => set(&mut s.window, x),
-            ("sweeps", Some(x), _) => set(&mut s.sweeps, x),
-            ("settle_base", Some(x), _) => set(&mut s.settle_base, x),
-            ("settle_per", Some(x), _) => set(&mut s.settle_per, x),
-            ("threads", Some(x), _) => set(&mut s.threads, x),
-            ("stagnation", Some(x), _) => set(&mut s.stagnation, x),
-            ("overlap_rounds", Some(x), _) => set(&mut s.overlap_rounds, x),
-            ("cover_tol", _, Some(x)) => set(&mut s.cover_tol, x * scale),
-            ("min_gain", _, Some(x)) => set(&mut s.min_gain, x * scale),
-            ("overlap", _, _) => match v {
-                "off" => set(&mut s.overlap, Overlap::Off),
-                "on" => set(&mut s.overlap, Overlap::On),
-                "odd" => set(&mut s.overlap, Overlap::OddThreads),
-                _ => false,
-            },
-            _ => false,
-        };
-        if !ok {
-            eprintln!("RACINGLINE_ILS_TUNE: {kv}: unknown key or bad value, ignored");
-        }
-    }
-    (neighbours, exact)
-}
-
-fn set<T>(field: &mut T, v: T) -> bool {
-    *field = v;
-    true
-}
 
 /// The `racingline` algorithm: the construction on every start thread (once when it is deterministic),
 /// the iterated local search, the fine mRBA polish, and exact SOCP placement from [`EXACT_FROM`] regions
@@ -134,7 +70,9 @@ where
     if let Some(w) = settings.work {
         s.max_work = w;
     }
-    let (neighbours, use_exact) = tune(&mut s, scale);
+    settings.tuning.apply(&mut s, scale);
+    let neighbours = settings.tuning.neighbour_count();
+    let use_exact = settings.tuning.exact;
     let deterministic = !(alg.construction == Construction::Cih && random_start);
     // A deterministic start is built while the neighbour lists are (another thread): on a 16-ellipse
     // instance they are a third of the instructions before the search each.
@@ -149,7 +87,7 @@ where
             lists.join().expect("neighbour-list thread panicked"),
         )
     });
-    log_stage(budget, "construction and neighbour lists");
+    log_stage(settings, budget, "construction and neighbour lists");
     let thread_counts = std::sync::Mutex::new(Counts::default());
     let starts = |t: usize| -> Tour<Point> {
         if let Some(t0) = &shared {
@@ -174,8 +112,10 @@ where
         None => *budget,
     };
     let (mut tour, stats) = ils(&step, starts, &nb, &lb, &s, &search);
-    log_stage(budget, "search");
-    log_stats(&stats);
+    log_stage(settings, budget, "search");
+    if settings.trace {
+        eprintln!("{stats:?}");
+    }
     let tc = thread_counts.into_inner().expect("counts lock");
     counts.constrictions += tc.constrictions + stats.constrictions;
     counts.rba_sweeps += tc.rba_sweeps;
@@ -191,7 +131,7 @@ where
     let exact = (use_exact && !budget.expired())
         .then(|| super::exact::polish_within(regions, &tour, left))
         .flatten();
-    log_stage(budget, "exact placement");
+    log_stage(settings, budget, "exact placement");
     match exact {
         Some(exact) => tour = exact,
         None if !budget.expired() => counts.add(&mrba(&step, &mut tour, &polish)),

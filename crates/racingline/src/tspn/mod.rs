@@ -20,6 +20,7 @@ pub mod ils;
 pub mod kopt;
 pub mod neighbours;
 pub mod spacefill;
+pub mod tuning;
 pub mod verify;
 
 pub use crate::budget::{Budget, Termination};
@@ -32,6 +33,7 @@ pub use kopt::{k_impr, three_opt, two_opt, KOpt};
 pub use neighbours::{
     neighbour_lists, neighbour_lists_within, BoundingSpheres, Neighbour, NeighbourLists,
 };
+pub use tuning::IlsTuning;
 pub use verify::verify_tour;
 
 use crate::geometry::{validate_all, Point, Region, Shape};
@@ -202,6 +204,11 @@ pub struct SolveSettings {
     /// variants of the solver can be compared at equal work on a loaded machine. `None`: no work cap (the
     /// stagnation rule or the time limit ends the search). Other algorithms ignore it.
     pub work: Option<u64>,
+    /// Explicit overrides of `racingline`'s search settings (the equal-work study of issue 16); the
+    /// default overrides nothing. Validated by `solve` (errors name `tuning.KEY`). Other algorithms ignore it.
+    pub tuning: IlsTuning,
+    /// Print the seconds at the end of each stage of `racingline` and its search counters to stderr.
+    pub trace: bool,
 }
 
 impl Default for SolveSettings {
@@ -217,6 +224,8 @@ impl Default for SolveSettings {
             random_pick: None,
             trial_eps: None,
             work: None,
+            tuning: IlsTuning::default(),
+            trace: false,
         }
     }
 }
@@ -311,6 +320,7 @@ pub fn solve_with_stop(
             ));
         }
     }
+    settings.tuning.validate()?;
     let budget = Budget::new(settings.time_limit, stop);
     let step = Euclidean::new(regions);
     let scale = instance_scale(regions);

@@ -60,9 +60,16 @@ where
     let n = regions.len();
     let alg = settings.algorithm;
     let mut counts = Counts::default();
-    // The local search constricts to at least 1e-7 of the scale: gains of a move are exact for its
-    // placements, so a finer μ only costs time where the placement is already good.
-    let ils_mu = mu.min(1e-7 * scale);
+    // The local search constricts to at least 1e-7 of the scale from SMALL_FROM regions on: gains of a
+    // move are exact for its placements, so a finer μ only costs time where the placement is already
+    // good. Up to SMALL_FROM regions to 1e-4 of it: on the 24 Gentilini instances × seeds 0-9 the same
+    // deviations (max 0.0002 %) with 8 % fewer instructions, since the second Gauss–Seidel sweep of a
+    // move evaluation then runs only where a placement really moved (callgrind, issue 16).
+    let ils_mu = if n <= super::ils::SMALL_FROM {
+        mu.min(1e-4 * scale)
+    } else {
+        mu.min(1e-7 * scale)
+    };
     let mut s = IlsSettings::for_size(n, ils_mu, scale, settings.seed);
     if settings.time_limit.is_some() || settings.work.is_some() {
         s.stagnation = s.stagnation_timed;
@@ -102,7 +109,16 @@ where
         all.improvements += c.improvements;
         tour
     };
-    let lb = BoundingSpheres::new(regions);
+    let mut lb = BoundingSpheres::new(regions);
+    // Up to SMALL_FROM regions the new edges of a move are bounded by the list distances too: on the 24
+    // Gentilini instances × seeds 0-9 the same deviations with 17 % fewer instructions (callgrind).
+    if settings
+        .tuning
+        .tight_bounds
+        .unwrap_or(n <= super::ils::SMALL_FROM)
+    {
+        lb.tighten(&nb);
+    }
     // The search leaves time for the exact placement inside the limit.
     let search = match budget.remaining() {
         Some(left) => {

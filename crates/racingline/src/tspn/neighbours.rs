@@ -28,6 +28,9 @@ pub type NeighbourLists = Vec<Vec<Neighbour>>;
 pub struct BoundingSpheres {
     centres: Vec<Point>,
     radius: Vec<f64>,
+    /// Region distances of the pairs in the neighbour lists, row-major `n × n` (0 = unknown); empty
+    /// unless [`BoundingSpheres::tighten`] ran.
+    pairs: Vec<f64>,
 }
 
 impl BoundingSpheres {
@@ -42,7 +45,27 @@ impl BoundingSpheres {
                 (b.max - c).abs().sup(&(c - b.min).abs()).norm()
             })
             .collect();
-        BoundingSpheres { centres, radius }
+        BoundingSpheres {
+            centres,
+            radius,
+            pairs: Vec::new(),
+        }
+    }
+    /// Adds the list distances as bounds (up to [`TIGHTEN_UP_TO`] regions; larger instances keep the
+    /// spheres only). The list distance is the approximate region distance of [`region_distance`], the
+    /// same estimate the local search already trusts when it stops scanning a list.
+    pub fn tighten(&mut self, nb: &NeighbourLists) {
+        let n = self.centres.len();
+        if n > TIGHTEN_UP_TO || nb.len() != n {
+            return;
+        }
+        self.pairs = vec![0.0; n * n];
+        for (i, list) in nb.iter().enumerate() {
+            for e in list {
+                self.pairs[i * n + e.region] = e.dist;
+                self.pairs[e.region * n + i] = e.dist;
+            }
+        }
     }
     /// No bound (every edge may cost 0), for constricting steps without a Euclidean embedding.
     pub fn none() -> Self {
@@ -54,9 +77,17 @@ impl BoundingSpheres {
         if self.centres.is_empty() {
             return 0.0;
         }
-        ((self.centres[i] - self.centres[j]).norm() - self.radius[i] - self.radius[j]).max(0.0)
+        let sphere =
+            ((self.centres[i] - self.centres[j]).norm() - self.radius[i] - self.radius[j]).max(0.0);
+        match self.pairs.get(i * self.centres.len() + j) {
+            Some(&d) => sphere.max(d),
+            None => sphere,
+        }
     }
 }
+
+/// [`BoundingSpheres::tighten`] keeps an `n × n` table up to this many regions.
+pub const TIGHTEN_UP_TO: usize = 64;
 
 /// A uniform grid over points (2-D or 3-D; degenerate axes get one cell).
 struct Grid {

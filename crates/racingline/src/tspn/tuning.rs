@@ -48,10 +48,22 @@ pub struct IlsTuning {
     /// [`IlsSettings::mu`], the placement accuracy of the search's point constrictions, relative to the
     /// instance's bounding-box diagonal (finite, > 0; the final polish is at 1e-10 either way).
     pub mu: Option<f64>,
+    /// Bound the new edges of a move by the neighbour lists' region distances too, not only by
+    /// bounding spheres (at most 64 regions; see `BoundingSpheres::tighten`); default up to 30 regions.
+    pub tight_bounds: Option<bool>,
 }
 
 fn bad(key: &str, value: impl std::fmt::Display, reason: &str) -> Error {
     Error::invalid(format!("tuning.{key}"), None, value, reason)
+}
+
+/// A 0|1 knob.
+fn flag(key: &str, v: &str) -> Result<bool> {
+    match v {
+        "0" | "false" | "off" => Ok(false),
+        "1" | "true" | "on" => Ok(true),
+        _ => Err(bad(key, v, "must be 0 or 1")),
+    }
 }
 
 impl IlsTuning {
@@ -180,13 +192,8 @@ impl FromStr for IlsTuning {
                 "cover_tol" => t.cover_tol = real()?,
                 "min_gain" => t.min_gain = real()?,
                 "mu" => t.mu = real()?,
-                "exact" => {
-                    t.exact = Some(match v {
-                        "0" | "false" | "off" => false,
-                        "1" | "true" | "on" => true,
-                        _ => return Err(bad(k, v, "must be 0 or 1")),
-                    })
-                }
+                "exact" => t.exact = Some(flag(k, v)?),
+                "tight_bounds" => t.tight_bounds = Some(flag(k, v)?),
                 "overlap" => {
                     t.overlap = Some(match v {
                         "off" => Overlap::Off,

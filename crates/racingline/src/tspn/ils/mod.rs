@@ -44,9 +44,9 @@ pub enum Overlap {
 }
 
 /// The untimed stagnation rule up to [`SMALL_FROM`] regions (kicks in a row without improvement).
-const SMALL_STAGNATION: usize = 6;
+const SMALL_STAGNATION: usize = 4;
 /// See [`SMALL_STAGNATION`].
-const SMALL_FROM: usize = 30;
+pub(crate) const SMALL_FROM: usize = 30;
 
 /// Settings of the iterated local search.
 #[derive(Debug, Clone, PartialEq)]
@@ -117,10 +117,10 @@ impl IlsSettings {
             max_segment: 3,
             kick_segment: 60,
             ruin: 0,
-            // Up to 30 regions 6 kicks in a row without improvement: at 3 one of the 24 Gentilini
-            // instances stays 1.36 % above its optimum; at 4 and 6 none over seeds 0-9 (max 0.0002 %),
-            // and the search takes half the work of max(10, n) (issue 16, 1 ms per solve). Above 30
-            // regions max(10, n) as before (untested there).
+            // Up to 30 regions 4 kicks in a row without improvement: at 3 one of the 24 Gentilini
+            // instances stays 1.36 % above its optimum (seeds 0-9); at 4 and 6 none over seeds 0-9 (max
+            // 0.0002 %), and 4 takes a quarter fewer instructions than 6 (callgrind, issue 16, 1 ms per
+            // solve). Above 30 regions max(10, n) as before (untested there).
             stagnation: if n <= SMALL_FROM {
                 SMALL_STAGNATION
             } else {
@@ -291,17 +291,19 @@ where
             budget,
         )
     };
-    let results: Vec<(Tour<C::Place>, IlsStats)> = if threads == 1 {
-        vec![run(0)]
-    } else {
-        std::thread::scope(|sc| {
-            let handles: Vec<_> = (0..threads).map(|t| sc.spawn(move || run(t))).collect();
-            handles
-                .into_iter()
-                .map(|h| h.join().expect("ILS thread panicked"))
-                .collect()
-        })
-    };
+    // Thread 0 runs on the caller's thread: one spawn fewer per solve (a 10-region solve is about a
+    // millisecond, of which a thread spawn is a measurable part).
+    let results: Vec<(Tour<C::Place>, IlsStats)> = std::thread::scope(|sc| {
+        let handles: Vec<_> = (1..threads).map(|t| sc.spawn(move || run(t))).collect();
+        let first = run(0);
+        std::iter::once(first)
+            .chain(
+                handles
+                    .into_iter()
+                    .map(|h| h.join().expect("ILS thread panicked")),
+            )
+            .collect()
+    });
     let mut total = IlsStats::default();
     let mut best: Option<(f64, Tour<C::Place>)> = None;
     for (tour, st) in results {

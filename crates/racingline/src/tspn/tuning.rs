@@ -51,6 +51,8 @@ pub struct IlsTuning {
     /// Bound the new edges of a move by the neighbour lists' region distances too, not only by
     /// bounding spheres (at most 64 regions; see `BoundingSpheres::tighten`); default up to 30 regions.
     pub tight_bounds: Option<bool>,
+    /// [`IlsSettings::kick_log`].
+    pub kick_log: Option<bool>,
 }
 
 fn bad(key: &str, value: impl std::fmt::Display, reason: &str) -> Error {
@@ -150,6 +152,9 @@ impl IlsTuning {
         if let Some(o) = self.overlap {
             s.overlap = o;
         }
+        if let Some(b) = self.kick_log {
+            s.kick_log = b;
+        }
         if let Some(x) = self.cover_tol {
             s.cover_tol = x * scale;
         }
@@ -194,6 +199,7 @@ impl FromStr for IlsTuning {
                 "mu" => t.mu = real()?,
                 "exact" => t.exact = Some(flag(k, v)?),
                 "tight_bounds" => t.tight_bounds = Some(flag(k, v)?),
+                "kick_log" => t.kick_log = Some(flag(k, v)?),
                 "overlap" => {
                     t.overlap = Some(match v {
                         "off" => Overlap::Off,

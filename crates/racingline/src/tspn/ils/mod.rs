@@ -74,6 +74,8 @@ pub struct IlsSettings {
     pub max_segment: usize,
     /// Longest segment of a segment-swap kick.
     pub kick_segment: usize,
+    /// Segment lengths of a kick log-uniform in 1..=`kick_segment` instead of uniform.
+    pub kick_log: bool,
     /// Regions of a ruin-and-recreate kick (at most); 0 = segment-swap kicks only. The kind of each kick
     /// is drawn at random, half and half, when both are on.
     pub ruin: usize,
@@ -116,6 +118,7 @@ impl IlsSettings {
             sweeps: 2,
             max_segment: 3,
             kick_segment: 60,
+            kick_log: false,
             ruin: 0,
             // Up to 30 regions 4 kicks in a row without improvement: at 3 one of the 24 Gentilini
             // instances stays 1.36 % above its optimum (seeds 0-9); at 4 and 6 none over seeds 0-9 (max
@@ -228,7 +231,7 @@ pub fn ils_single<C: Constrict>(
         } else {
             // Segments of the same geometric reach when attached regions are out of the tour.
             let len = (s.kick_segment * cur.n).div_ceil(n).max(3);
-            ls.kick(&mut cur, &mut rng, len);
+            ls.kick(&mut cur, &mut rng, len, s.kick_log);
         }
         let done = ls.descend(&mut cur, budget, overlap);
         if !done {

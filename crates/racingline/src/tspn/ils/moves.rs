@@ -225,14 +225,24 @@ impl<'n> LocalSearch<'n> {
         st: &mut State<'_, C>,
         rng: &mut G,
         max_len: usize,
+        log_uniform: bool,
     ) {
         let n = st.n;
         if n < 5 {
             return;
         }
         let cap = max_len.max(1).min((n - 1) / 2);
-        let lb = rng.random_range(1..=cap);
-        let lc = rng.random_range(1..=cap.min(n - 1 - lb));
+        // Uniform in 1..=cap, or log-uniform (as many kicks of 1-2 regions as of 30-60).
+        let draw = |rng: &mut G, cap: usize| -> usize {
+            if log_uniform {
+                let x: f64 = rng.random_range(0.0..((cap + 1) as f64).ln());
+                (x.exp() as usize).clamp(1, cap)
+            } else {
+                rng.random_range(1..=cap)
+            }
+        };
+        let lb = draw(rng, cap);
+        let lc = draw(rng, cap.min(n - 1 - lb));
         let p1 = rng.random_range(0..n);
         let b0 = (p1 + 1) % n;
         let c0 = (p1 + 1 + lb) % n;

@@ -44,9 +44,9 @@ pub enum Overlap {
 }
 
 /// The untimed stagnation rule up to [`SMALL_FROM`] regions (kicks in a row without improvement).
-const SMALL_STAGNATION: usize = 6;
+const SMALL_STAGNATION: usize = 4;
 /// See [`SMALL_STAGNATION`].
-const SMALL_FROM: usize = 30;
+pub(crate) const SMALL_FROM: usize = 30;
 
 /// Settings of the iterated local search.
 #[derive(Debug, Clone, PartialEq)]
@@ -74,6 +74,8 @@ pub struct IlsSettings {
     pub max_segment: usize,
     /// Longest segment of a segment-swap kick.
     pub kick_segment: usize,
+    /// Segment lengths of a kick log-uniform in 1..=`kick_segment` instead of uniform.
+    pub kick_log: bool,
     /// Regions of a ruin-and-recreate kick (at most); 0 = segment-swap kicks only. The kind of each kick
     /// is drawn at random, half and half, when both are on.
     pub ruin: usize,
@@ -116,11 +118,12 @@ impl IlsSettings {
             sweeps: 2,
             max_segment: 3,
             kick_segment: 60,
+            kick_log: false,
             ruin: 0,
-            // Up to 30 regions 6 kicks in a row without improvement: at 3 one of the 24 Gentilini
-            // instances stays 1.36 % above its optimum; at 4 and 6 none over seeds 0-9 (max 0.0002 %),
-            // and the search takes half the work of max(10, n) (issue 16, 1 ms per solve). Above 30
-            // regions max(10, n) as before (untested there).
+            // Up to 30 regions 4 kicks in a row without improvement: at 3 one of the 24 Gentilini
+            // instances stays 1.36 % above its optimum (seeds 0-9); at 4 and 6 none over seeds 0-9 (max
+            // 0.0002 %), and 4 takes a quarter fewer instructions than 6 (callgrind, issue 16, 1 ms per
+            // solve). Above 30 regions max(10, n) as before (untested there).
             stagnation: if n <= SMALL_FROM {
                 SMALL_STAGNATION
             } else {
@@ -228,7 +231,7 @@ pub fn ils_single<C: Constrict>(
         } else {
             // Segments of the same geometric reach when attached regions are out of the tour.
             let len = (s.kick_segment * cur.n).div_ceil(n).max(3);
-            ls.kick(&mut cur, &mut rng, len);
+            ls.kick(&mut cur, &mut rng, len, s.kick_log);
         }
         let done = ls.descend(&mut cur, budget, overlap);
         if !done {
@@ -291,17 +294,19 @@ where
             budget,
         )
     };
-    let results: Vec<(Tour<C::Place>, IlsStats)> = if threads == 1 {
-        vec![run(0)]
-    } else {
-        std::thread::scope(|sc| {
-            let handles: Vec<_> = (0..threads).map(|t| sc.spawn(move || run(t))).collect();
-            handles
-                .into_iter()
-                .map(|h| h.join().expect("ILS thread panicked"))
-                .collect()
-        })
-    };
+    // Thread 0 runs on the caller's thread: one spawn fewer per solve (a 10-region solve is about a
+    // millisecond, of which a thread spawn is a measurable part).
+    let results: Vec<(Tour<C::Place>, IlsStats)> = std::thread::scope(|sc| {
+        let handles: Vec<_> = (1..threads).map(|t| sc.spawn(move || run(t))).collect();
+        let first = run(0);
+        std::iter::once(first)
+            .chain(
+                handles
+                    .into_iter()
+                    .map(|h| h.join().expect("ILS thread panicked")),
+            )
+            .collect()
+    });
     let mut total = IlsStats::default();
     let mut best: Option<(f64, Tour<C::Place>)> = None;
     for (tour, st) in results {

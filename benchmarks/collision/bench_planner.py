@@ -7,9 +7,12 @@ OMPL's RRTConnect (PyPI ompl) given racingline's configuration check as its vali
 racingline: success within --time-limit s each, median and max time, path length (sum of joint-space
 segment lengths, rad) after its smoothing, zero paths failing an independent re-check (every segment
 sampled at 0.5 mrad of the largest joint step with the configuration check, and with FCL when installed),
-identical output when re-run with the same seed. OMPL: RRTConnect + simplifySolution at the same time
+identical output when re-run with the same seed; paths failing the certified re-check (racingline's motion
+check on every segment); checks per plan (configuration checks, certified motion checks and the
+configurations these queried — speed-independent cost). OMPL: RRTConnect + simplifySolution at the same time
 limit, state validity = racingline's check, motion validation = OMPL's discrete checker at its default
-resolution (1 % of the space extent) — OMPL's paths are re-checked the same way, and failures counted.
+resolution (1 % of the space extent) — OMPL's paths are re-checked the same ways, failures counted, and its
+validity-checker calls per plan counted.
 """
 import argparse
 import statistics
@@ -57,7 +60,12 @@ def recheck(model, path, fcl_scene):
     return True
 
 
-def ompl_plan(model, lo, hi, a, b, limit):
+def certified(model, path):
+    """Whether every segment of `path` passes racingline's certified motion check."""
+    return all(model.check_motion(np.asarray(a), np.asarray(b))["free"] for a, b in zip(path[:-1], path[1:]))
+
+
+def ompl_plan(model, lo, hi, a, b, limit, calls):
     from ompl import base as ob, geometric as og
 
     space = ob.RealVectorStateSpace(6)
@@ -68,7 +76,11 @@ def ompl_plan(model, lo, hi, a, b, limit):
     space.setBounds(bounds)
     ss = og.SimpleSetup(space)
     # OMPL 2 (nanobind): a Python callable is the validity checker; states come from allocState.
-    ss.setStateValidityChecker(lambda s: model.check(np.array([s[j] for j in range(6)])) is None)
+    def valid(s):
+        calls[0] += 1
+        return model.check(np.array([s[j] for j in range(6)])) is None
+
+    ss.setStateValidityChecker(valid)
     start, goal = space.allocState(), space.allocState()
     for j in range(6):
         start[j], goal[j] = float(a[j]), float(b[j])
@@ -97,7 +109,7 @@ def main():
     # python-fcl 0.7.0.11 segfaults in fcl.distance on these scenes (see README); opt in with --fcl.
     fcl_scene = FclScene(model, np.zeros(6), 0.005) if a.fcl else None
     ps = pairs(model, lo, hi, a.pairs, np.random.default_rng(3))
-    ok, times, lens, bad, same, work = 0, [], [], 0, 0, []
+    ok, times, lens, bad, same, work, uncert, checks = 0, [], [], 0, 0, [], 0, []
     for i, (q0, q1) in enumerate(ps):
         t = time.perf_counter()
         r = model.plan(q0, q1, seed=i + 1, time_limit=a.time_limit)
@@ -107,28 +119,44 @@ def main():
             lens.append(length(r["waypoints"]))
             work.append((r["iterations"], r["evaluations"]))
             bad += not recheck(model, r["waypoints"], fcl_scene)
+            uncert += not certified(model, r["waypoints"])
+            checks.append((r["configuration_checks"], r["certified_checks"], r["certified_samples"],
+                           r["cut_edges"]))
             again = model.plan(q0, q1, seed=i + 1, time_limit=a.time_limit)
             same += again["found"] and np.array_equal(again["waypoints"], r["waypoints"])
     print(f"racingline RRT-Connect: {ok}/{len(ps)} found within {a.time_limit} s, {bad} failing the re-check, "
+          f"{uncert} failing the certified re-check, "
           f"{same}/{ok} identical on re-run with the same seed; path length median {statistics.median(lens):.3f} rad")
     if work:
         print(f"  work per found path: median {statistics.median(w[0] for w in work):.0f} tree extensions, "
-              f"{statistics.median(w[1] for w in work):.0f} edge checks (max {max(w[1] for w in work)})")
+              f"{statistics.median(w[1] for w in work):.0f} edge screenings (max {max(w[1] for w in work)})")
+        med = [statistics.median(c[k] for c in checks) for k in range(4)]
+        print(f"  checks per found path: median {med[0]:.0f} configuration checks + {med[2]:.0f} configurations "
+              f"queried by {med[1]:.0f} certified motion checks = {med[0] + med[2]:.0f} configuration queries "
+              f"(mean {statistics.mean(c[0] + c[2] for c in checks):.0f}); {med[3]:.0f} tree edges cut by the "
+              f"certified check (total {sum(c[3] for c in checks)})")
     if not a.no_timing:
         print(f"  time median {statistics.median(times) * 1e3:.1f} ms, max {max(times) * 1e3:.1f} ms")
     if a.no_ompl:
         return
-    ok, times, lens, bad = 0, [], [], 0
+    ok, times, lens, bad, uncert, calls_per = 0, [], [], 0, 0, []
     for q0, q1 in ps:
-        path, dt = ompl_plan(model, lo, hi, q0, q1, a.time_limit)
+        calls = [0]
+        path, dt = ompl_plan(model, lo, hi, q0, q1, a.time_limit, calls)
         times.append(dt)
         if path is not None:
             ok += 1
             lens.append(length(path))
+            calls_per.append(calls[0])
             bad += not recheck(model, path, fcl_scene)
+            uncert += not certified(model, path)
     med = statistics.median(lens) if lens else float("nan")
     print(f"OMPL RRTConnect (racingline's check as validity checker): {ok}/{len(ps)} found, {bad} failing the "
-          f"re-check (OMPL validates edges at a fixed resolution); path length median {med:.3f} rad")
+          f"re-check, {uncert} failing the certified re-check (OMPL validates edges at a fixed resolution); path "
+          f"length median {med:.3f} rad")
+    if calls_per:
+        print(f"  checks per found path: median {statistics.median(calls_per):.0f} configuration checks "
+              f"(validity-checker calls; mean {statistics.mean(calls_per):.0f})")
     if not a.no_timing:
         print(f"  time median {statistics.median(times) * 1e3:.1f} ms, max {max(times) * 1e3:.1f} ms")
 

@@ -210,7 +210,7 @@ impl PyCollisionModel {
         let m = self::mode(mode)?;
         let out: Vec<bool> = py.detach(|| {
             rows.iter()
-                .map(|q| self.inner.check(q, m).is_some())
+                .map(|q| self.inner.collides(q, m))
                 .collect()
         });
         Ok(Array1::from(out).into_pyarray(py))
@@ -429,6 +429,10 @@ impl PyCollisionModel {
                 d.set_item("termination", p.termination.name())?;
                 d.set_item("iterations", p.work.iterations)?;
                 d.set_item("evaluations", p.work.evaluations)?;
+                d.set_item("configuration_checks", p.checks.configurations)?;
+                d.set_item("certified_checks", p.checks.certified)?;
+                d.set_item("certified_samples", p.checks.certified_samples)?;
+                d.set_item("cut_edges", p.checks.cut_edges)?;
             }
             Err(e) => {
                 d.set_item("found", false)?;

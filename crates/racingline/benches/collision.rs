@@ -9,7 +9,8 @@
 //! - `motion/near_x100`: certified motion checks of 100 motions starting near obstacles.
 //!
 //! Fixed work for instruction counts (repeatable on a loaded machine): with `COLLISION_WORK` set to
-//! `random`, `near`, `clearance`, `motion` or `planner` (and `COLLISION_N`, the number of calls or of
+//! `random`, `near`, `near_check` (`check`: the first pair with its distance), `clearance`, `motion` or
+//! `planner` (and `COLLISION_N`, the number of calls or of
 //! planner pairs) the binary runs that work once in [`measured`] and prints its verdicts instead of
 //! benchmarking; count with
 //! `valgrind --tool=callgrind --collect-atstart=no --toggle-collect='*measured*' target/release/deps/collision-HASH`
@@ -201,6 +202,10 @@ struct Outcome {
     sum: f64,
     iterations: usize,
     evaluations: usize,
+    configurations: usize,
+    certified: usize,
+    certified_samples: usize,
+    cut_edges: usize,
 }
 
 /// The measured work (callgrind's `--toggle-collect='*measured*'`); setup stays outside.
@@ -215,6 +220,12 @@ fn measured(
 ) -> Outcome {
     let mut o = Outcome::default();
     match work {
+        "near_check" => {
+            o.hits = qs
+                .iter()
+                .filter(|q| model.check(black_box(q), Mode::Supporting).is_some())
+                .count()
+        }
         "random" | "near" => {
             o.hits = qs
                 .iter()
@@ -256,6 +267,10 @@ fn measured(
                         o.hits += 1;
                         o.iterations += p.work.iterations;
                         o.evaluations += p.work.evaluations;
+                        o.configurations += p.checks.configurations;
+                        o.certified += p.checks.certified;
+                        o.certified_samples += p.checks.certified_samples;
+                        o.cut_edges += p.checks.cut_edges;
                         o.sum += p
                             .waypoints
                             .windows(2)
@@ -286,11 +301,11 @@ fn fixed_work(work: &str) {
     let (mut qs, mut pairs) = (Vec::new(), Vec::new());
     match work {
         "random" | "clearance" => qs = (0..n).map(|_| random_q(&mut rng, &lo, &hi)).collect(),
-        "near" => qs = near(&model, &lo, &hi, "torus", 0.05, n),
+        "near" | "near_check" => qs = near(&model, &lo, &hi, "torus", 0.05, n),
         "motion" => pairs = near_motions(&model, &lo, &hi, n),
         "planner" => pairs = planner_pairs(&model, (&lo, &hi), n),
         _ => panic!(
-            "COLLISION_WORK: unknown work {work:?} (random, near, clearance, motion, planner)"
+            "COLLISION_WORK: unknown work {work:?} (random, near, near_check, clearance, motion, planner)"
         ),
     }
     let o = measured(work, &model, &qs, &pairs, &lo, &hi);

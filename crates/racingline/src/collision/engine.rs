@@ -9,14 +9,14 @@ use parry3d_f64::math::Matrix;
 use parry3d_f64::math::{Pose, Rot3, Vec3};
 use parry3d_f64::partitioning::{Bvh, BvhBuildStrategy};
 use parry3d_f64::query::{self, ClosestPoints};
-use parry3d_f64::shape::{HalfSpace, Shape as PShape, SharedShape, TriMesh, TriMeshFlags};
+use parry3d_f64::shape::{HalfSpace, Shape as PShape, SharedShape, TriMeshFlags};
 
 use super::Shape;
 use crate::error::{Error, Result};
 
 #[path = "engine_prim.rs"]
 mod prim;
-use prim::{mesh_segment_sq, prim_gap, Prim};
+use prim::{mesh_convex_distance, mesh_hits, mesh_segment_sq, prim_gap, Obb, Prim};
 
 /// An axis-aligned box in world coordinates.
 #[derive(Debug, Clone, Copy)]
@@ -192,6 +192,12 @@ impl Geom {
             let hit = mesh_segment_sq(&seg.prim, ps, tm, pm, reach, true).is_some();
             return hit || self.inside(p1, o, p2);
         }
+        // A cylinder (the flange): apart when the capsule holding it is; against a mesh, the library's
+        // test only on the triangles near that capsule.
+        let m = self.grown_by.max(o.grown_by);
+        if let Some(d) = self.cylinder_bound(p1, o, p2, m, true) {
+            return d.is_some();
+        }
         // The grown solid's oriented box against the other's world box first (neither can then touch or
         // hold the other).
         let apart = |g: &SharedShape, pg: &Pose, other: &Geom, po: &Pose| {
@@ -229,15 +235,57 @@ impl Geom {
         o: &'g Geom,
         p2: &'g Pose,
     ) -> Option<(&'g Geom, &'g Pose, &'g Geom, &'g Pose)> {
-        let seg = |g: &Geom| matches!(g.prim, Prim::Segment { .. });
+        self.with_mesh(p1, o, p2, |p| matches!(p, Prim::Segment { .. }))
+    }
+
+    /// `(solid, its pose, mesh, its pose)` when one of `self` at `p1` and `o` at `p2` is a mesh and the
+    /// other's primitive passes `kind`.
+    fn with_mesh<'g>(
+        &'g self,
+        p1: &'g Pose,
+        o: &'g Geom,
+        p2: &'g Pose,
+        kind: impl Fn(&Prim) -> bool,
+    ) -> Option<(&'g Geom, &'g Pose, &'g Geom, &'g Pose)> {
         let mesh = |g: &Geom| g.shape.as_trimesh().is_some();
-        if seg(self) && mesh(o) {
+        if kind(&self.prim) && mesh(o) {
             Some((self, p1, o, p2))
-        } else if seg(o) && mesh(self) {
+        } else if kind(&o.prim) && mesh(self) {
             Some((o, p2, self, p1))
         } else {
             None
         }
+    }
+
+    /// A cylinder against a primitive with closed forms or a mesh, through the capsule that holds the
+    /// cylinder (its axis, its radius: a triangle or solid farther than `limit` from the capsule is
+    /// farther from the cylinder). `Some(None)`: at least `limit` apart (proven by the capsule; not
+    /// inside a mesh); `Some(Some(d))`: against a mesh, the distance `d < limit` (with `first`: some
+    /// distance `≤ limit`) from the triangles near the capsule; `None`: not decided here.
+    fn cylinder_bound(
+        &self,
+        p1: &Pose,
+        o: &Geom,
+        p2: &Pose,
+        limit: f64,
+        first: bool,
+    ) -> Option<Option<f64>> {
+        let cyl = |p: &Prim| matches!(p, Prim::Cylinder { .. });
+        if !(cyl(&self.prim) || cyl(&o.prim)) || !limit.is_finite() {
+            return None;
+        }
+        let limit = limit.max(0.0);
+        if let Some((sq, radii)) = prim_gap(&self.prim.outer(), p1, &o.prim.outer(), p2) {
+            let reach = radii + limit;
+            return (sq > reach * reach).then_some(None);
+        }
+        let (c, pc, mesh, pm) = self.with_mesh(p1, o, p2, cyl)?;
+        let tm = mesh.shape.as_trimesh()?;
+        let d = mesh_convex_distance(&c.prim.outer(), &*c.shape, pc, tm, pm, limit, first);
+        if d.is_none_or(|d| d > 0.0) && self.inside(p1, o, p2) {
+            return Some(Some(0.0));
+        }
+        Some(d.filter(|d| first || *d < limit))
     }
 
     /// The pose of the parry shape in the solid's frame: parry's cylinder runs along y, ours along z.
@@ -334,6 +382,9 @@ impl Geom {
             }
             return (d < limit).then_some(d);
         }
+        if let Some(d) = self.cylinder_bound(p1, o, p2, limit, false) {
+            return d;
+        }
         if !limit.is_finite() {
             let d = query::distance(p1, &*self.shape, p2, &*o.shape).map_or(0.0, |d| d.distance);
             return Some(if d > 0.0 && self.inside(p1, o, p2) {
@@ -391,86 +442,6 @@ fn intersects(p1: &Pose, g1: &dyn PShape, p2: &Pose, g2: &dyn PShape) -> bool {
             |r| r.intersecting,
         ),
     }
-}
-
-/// A shape's oriented bounding box (its local box posed) in some frame, with the separating-axis test
-/// against axis-aligned boxes of that frame on the six face axes of the two boxes (conservative: it may
-/// report an overlap that the nine edge axes would refute, never the reverse). A capsule also tests a
-/// box's bounding ball against its axis.
-struct Obb {
-    centre: Vec3,
-    axes: [Vec3; 3],
-    half: Vec3,
-    /// Extent along each frame axis k: Σ_i half_i |axes_i[k]|.
-    reach: Vec3,
-    /// A capsule's axis: start, direction (end − start), its squared length, radius.
-    axis: Option<(Vec3, Vec3, f64, f64)>,
-}
-
-impl Obb {
-    /// The box of `g` whose pose in the frame is `rel`.
-    fn new(g: &dyn PShape, rel: &Pose) -> Obb {
-        let local = g.compute_local_aabb();
-        let half = local.half_extents();
-        let r = Matrix::from_quat(rel.rotation);
-        let axes = [r.x_axis, r.y_axis, r.z_axis];
-        let reach = axes[0].abs() * half.x + axes[1].abs() * half.y + axes[2].abs() * half.z;
-        let axis = g.as_capsule().map(|c| {
-            let (a, b) = (
-                rel.transform_point(c.segment.a),
-                rel.transform_point(c.segment.b),
-            );
-            (a, b - a, (b - a).length_squared(), c.radius)
-        });
-        Obb {
-            centre: rel.transform_point(local.center()),
-            axes,
-            half,
-            reach,
-            axis,
-        }
-    }
-
-    fn overlaps(&self, mins: Vec3, maxs: Vec3) -> bool {
-        let (c, h) = ((mins + maxs) * 0.5, (maxs - mins) * 0.5);
-        let t = self.centre - c;
-        if t.x.abs() > h.x + self.reach.x
-            || t.y.abs() > h.y + self.reach.y
-            || t.z.abs() > h.z + self.reach.z
-        {
-            return false;
-        }
-        // A node's box lies in the ball of its half-diagonal about its centre, which misses the capsule
-        // when farther than radius + half-diagonal from its axis.
-        if let Some((a, ab, l2, radius)) = self.axis {
-            let s = if l2 > 0.0 {
-                ((c - a).dot(ab) / l2).clamp(0.0, 1.0)
-            } else {
-                0.0
-            };
-            let reach = radius + h.length();
-            if (a + ab * s - c).length_squared() > reach * reach {
-                return false;
-            }
-        }
-        (0..3).all(|i| t.dot(self.axes[i]).abs() <= self.half[i] + h.dot(self.axes[i].abs()))
-    }
-}
-
-/// Whether the convex shape `g` at `pg` meets a triangle of `mesh` at `pm` (surface only: containment is
-/// [`Geom::within`]'s). The mesh's hierarchy is culled against `g`'s oriented box ([`Obb`]) — tighter
-/// than the world box of a long, slanted capsule, which takes in hundreds of triangles — and the first
-/// triangle `g` meets ends it.
-fn mesh_hits(mesh: &TriMesh, pm: &Pose, g: &dyn PShape, pg: &Pose) -> bool {
-    let rel = pm.inv_mul(pg);
-    let obb = Obb::new(g, &rel);
-    mesh.bvh()
-        .leaves(|node| obb.overlaps(node.mins(), node.maxs()))
-        .any(|leaf| {
-            let tri = mesh.triangle(leaf);
-            query::intersection_test(&Pose::IDENTITY, &tri, &rel, g)
-                .map_or(true, |r| r.intersecting)
-        })
 }
 
 /// A bounding-volume hierarchy of world boxes (the static obstacles).

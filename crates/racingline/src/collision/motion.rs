@@ -35,11 +35,25 @@ impl CollisionModel {
     /// a certified lower bound on the clearance along the segment; `Err`: the first sample found within the
     /// margin (or within [`MOTION_TOLERANCE`] of it).
     pub fn check_motion(&self, q0: &Joints, q1: &Joints, mode: Mode) -> Result<f64, MotionContact> {
+        self.check_motion_counted(q0, q1, mode, &mut 0)
+    }
+
+    /// [`CollisionModel::check_motion`], adding the number of configurations it queried (distance queries
+    /// of the advancement) to `samples`.
+    pub(crate) fn check_motion_counted(
+        &self,
+        q0: &Joints,
+        q1: &Joints,
+        mode: Mode,
+        samples: &mut usize,
+    ) -> Result<f64, MotionContact> {
         let m = self.settings.margin;
+        let queried = std::cell::Cell::new(0usize);
         let total = self.displacement_bound(q0, q1);
         let at = |t: f64| -> Joints { std::array::from_fn(|j| q0[j] + t * (q1[j] - q0[j])) };
         let probe = |t: f64, cap: f64| -> Result<f64, MotionContact> {
             let q = at(t);
+            queried.set(queried.get() + 1);
             let (s, a, b) = self.slack(&q, mode, m, 2.0, cap);
             if s < MOTION_TOLERANCE {
                 // Report the pair with its true distance (slack of a moving pair is halved).
@@ -58,20 +72,24 @@ impl CollisionModel {
             Ok(s)
         };
         let cap = |t: f64| (total * (1.0 - t)).clamp(MOTION_TOLERANCE * 2.0, SLACK_CAP);
-        let mut t = 0.0;
-        let mut s = probe(0.0, cap(0.0))?;
-        let mut lower = s;
-        while t < 1.0 {
-            // No point moves more than `total · Δt`; the slack is 1-Lipschitz in that displacement.
-            let step = if total > 0.0 { s / total } else { 1.0 };
-            let next = (t + step).min(1.0);
-            let s_next = probe(next, cap(next))?;
-            let travelled = total * (next - t);
-            // Between two samples the slack is at least max(s − x, s_next − (L − x)) ≥ (s + s_next − L)/2.
-            lower = lower.min((0.5 * (s + s_next - travelled)).max(0.0).min(s.min(s_next)));
-            t = next;
-            s = s_next;
-        }
-        Ok(m + lower)
+        let result = (|| {
+            let mut t = 0.0;
+            let mut s = probe(0.0, cap(0.0))?;
+            let mut lower = s;
+            while t < 1.0 {
+                // No point moves more than `total · Δt`; the slack is 1-Lipschitz in that displacement.
+                let step = if total > 0.0 { s / total } else { 1.0 };
+                let next = (t + step).min(1.0);
+                let s_next = probe(next, cap(next))?;
+                let travelled = total * (next - t);
+                // Between two samples the slack is at least max(s − x, s_next − (L − x)) ≥ (s + s_next − L)/2.
+                lower = lower.min((0.5 * (s + s_next - travelled)).max(0.0).min(s.min(s_next)));
+                t = next;
+                s = s_next;
+            }
+            Ok(m + lower)
+        })();
+        *samples += queried.get();
+        result
     }
 }

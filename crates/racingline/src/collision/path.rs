@@ -33,8 +33,37 @@ impl CollisionModel {
     /// `collision::path`). `Ok(c)`: free all along with certified clearance `c` (≥ margin; at most margin
     /// + 0.25 m: slacks are capped there); `Err`: the first piece that is not.
     pub fn check_samples(&self, qs: &[Joints], mode: Mode) -> Result<f64, SampledContact> {
+        self.check_samples_counted(qs, mode, &mut 0)
+    }
+
+    /// [`CollisionModel::check_samples`], adding the number of configurations it queried to `samples`.
+    pub(crate) fn check_samples_counted(
+        &self,
+        qs: &[Joints],
+        mode: Mode,
+        samples: &mut usize,
+    ) -> Result<f64, SampledContact> {
+        let queried = std::cell::Cell::new(0usize);
+        let r = self.check_samples_in(qs, mode, &queried);
+        *samples += queried.get();
+        r
+    }
+
+    fn check_samples_in(
+        &self,
+        qs: &[Joints],
+        mode: Mode,
+        queried: &std::cell::Cell<usize>,
+    ) -> Result<f64, SampledContact> {
         let m = self.settings.margin;
+        let motion = |a: &Joints, b: &Joints| {
+            let mut n = 0;
+            let r = self.check_motion_counted(a, b, mode, &mut n);
+            queried.set(queried.get() + n);
+            r
+        };
         let slack = |k: usize| -> Result<f64, SampledContact> {
+            queried.set(queried.get() + 1);
             let (s, a, b) = self.slack(&qs[k], mode, m, 2.0, SAMPLE_SLACK_CAP);
             if s >= MOTION_TOLERANCE {
                 return Ok(s);
@@ -63,7 +92,7 @@ impl CollisionModel {
                 Ok(x) => x,
                 // The first contact may lie inside this piece: the motion check finds it (or the sample).
                 Err(at_next) => {
-                    return Err(match self.check_motion(&qs[k], &qs[k + 1], mode) {
+                    return Err(match motion(&qs[k], &qs[k + 1]) {
                         Err(contact) => SampledContact { sample: k, contact },
                         Ok(_) => at_next,
                     })
@@ -74,7 +103,7 @@ impl CollisionModel {
             if between >= MOTION_TOLERANCE {
                 lower = lower.min(between.min(s.min(s_next)));
             } else {
-                match self.check_motion(&qs[k], &qs[k + 1], mode) {
+                match motion(&qs[k], &qs[k + 1]) {
                     Ok(c) => lower = lower.min(c - m),
                     Err(contact) => return Err(SampledContact { sample: k, contact }),
                 }

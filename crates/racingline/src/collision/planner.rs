@@ -1,10 +1,14 @@
 //! Collision-free supporting motions: bidirectional RRT-Connect (Kuffner and LaValle, ICRA 2000) in joint
-//! space within the joint limits, every edge validated by the certified motion check (so a returned path
-//! is free on every straight segment between its waypoints, not only at its nodes), then shortcut
-//! smoothing (Geraerts and Overmars 2007: random shortcuts between points on the path). Seeded and
-//! deterministic per seed: the same model, request and seed give the same path, unless the time budget
-//! cuts the search. Distances are the displacement bound `Σ_j R_j |Δq_j|` of the motion check (m), so a
-//! step means the same workspace motion for the base joint as for the wrist.
+//! space within the joint limits, with lazy certification (as in Bohlin and Kavraki's lazy PRM, ICRA 2000,
+//! and LaValle's LazyRRT): tree edges are screened by boolean configuration checks spaced
+//! [`SCREEN_SPACING`] apart; when the trees meet, only the edges of that path go to the certified motion
+//! check, and an edge that fails it is cut from its tree with everything grown beyond it, and the search
+//! goes on. A returned path is therefore free on every straight segment between its waypoints (each
+//! segment passed the certified check), not only at its samples. Then shortcut smoothing (Geraerts and
+//! Overmars 2007: random shortcuts between points on the path), every accepted shortcut certified.
+//! Seeded and deterministic per seed: the same model, request and seed give the same path, unless the
+//! time budget cuts the search. Distances are the displacement bound `Σ_j R_j |Δq_j|` of the motion
+//! check (m), so a step means the same workspace motion for the base joint as for the wrist.
 //!
 //! Dissertation Section 3.1.2: collision-free path planning (PRM, RRT/BiRRT), smoothing, then a velocity
 //! profile ([`crate::motion::path`]).
@@ -49,8 +53,23 @@ pub struct PlannedPath {
     pub clearance: f64,
     /// `Converged` when found (the search ends with the path).
     pub termination: Termination,
-    /// Tree extensions (iterations) and motion checks (evaluations).
+    /// Tree extensions (iterations) and edge screenings (evaluations).
     pub work: Work,
+    /// The checks the search made (speed-independent cost figures).
+    pub checks: PlanChecks,
+}
+
+/// How many checks a plan made.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct PlanChecks {
+    /// Boolean configuration checks ([`CollisionModel::collides`]) of the screening.
+    pub configurations: usize,
+    /// Certified motion checks ([`CollisionModel::check_motion`]) of tree edges and shortcuts.
+    pub certified: usize,
+    /// Configurations the certified checks queried (distance queries of the advancement).
+    pub certified_samples: usize,
+    /// Tree edges cut because the certified check refused them.
+    pub cut_edges: usize,
 }
 
 /// Why no path was found.
@@ -98,9 +117,18 @@ impl std::fmt::Display for PlanFailure {
 /// Spacing of the screening samples of an edge, m of displacement bound (see `Search::free_edge`).
 const SCREEN_SPACING: f64 = 0.05;
 
+/// A waypoint with the certified clearance of the segment into it (`None`: screened only; the first
+/// waypoint's: infinite).
+type Waypoint = (Joints, Option<f64>);
+
+/// A search tree; a node's edge is the straight motion from its parent. Parents precede their children.
 struct Tree {
     nodes: Vec<Joints>,
     parent: Vec<usize>,
+    /// The certified clearance of the edge from the parent (`None`: screened only).
+    clearance: Vec<Option<f64>>,
+    /// Cut from the tree (an edge on the way from the root failed the certified check).
+    dead: Vec<bool>,
 }
 
 impl Tree {
@@ -108,12 +136,25 @@ impl Tree {
         Tree {
             nodes: vec![root],
             parent: vec![usize::MAX],
+            clearance: vec![Some(f64::INFINITY)],
+            dead: vec![false],
         }
+    }
+
+    fn push(&mut self, q: Joints, parent: usize) -> usize {
+        self.nodes.push(q);
+        self.parent.push(parent);
+        self.clearance.push(None);
+        self.dead.push(false);
+        self.nodes.len() - 1
     }
 
     fn nearest(&self, q: &Joints, d: &impl Fn(&Joints, &Joints) -> f64) -> (usize, f64) {
         let mut best = (0, f64::INFINITY);
         for (i, n) in self.nodes.iter().enumerate() {
+            if self.dead[i] {
+                continue;
+            }
             let x = d(n, q);
             if x < best.1 {
                 best = (i, x);
@@ -122,13 +163,67 @@ impl Tree {
         best
     }
 
-    fn path_to_root(&self, mut i: usize) -> Vec<Joints> {
+    /// Cuts node `i` and every node grown from it.
+    fn cut(&mut self, i: usize) {
+        self.dead[i] = true;
+        for k in i + 1..self.nodes.len() {
+            if self.parent[k] != usize::MAX && self.dead[self.parent[k]] {
+                self.dead[k] = true;
+            }
+        }
+    }
+
+    /// The nodes from the root to `i`.
+    fn chain(&self, mut i: usize) -> Vec<usize> {
         let mut out = Vec::new();
         while i != usize::MAX {
-            out.push(self.nodes[i]);
+            out.push(i);
             i = self.parent[i];
         }
+        out.reverse();
         out
+    }
+
+    /// Certifies the uncertified edges from the root to `i` as one polyline (the certified check of
+    /// sampled paths, which queries each waypoint once and needs no further query on a piece whose ends
+    /// leave enough slack); `false` (and the first failing edge cut with its subtree) when one collides.
+    fn certify(&mut self, i: usize, search: &mut Search) -> bool {
+        let chain = self.chain(i);
+        let Some(first) = chain.iter().position(|&n| self.clearance[n].is_none()) else {
+            return true;
+        };
+        let run: Vec<Joints> = chain[first - 1..].iter().map(|&n| self.nodes[n]).collect();
+        search.checks.certified += 1;
+        let samples = &mut search.checks.certified_samples;
+        match search
+            .model
+            .check_samples_counted(&run, search.mode, samples)
+        {
+            Ok(c) => {
+                for &n in &chain[first..] {
+                    self.clearance[n] = Some(c);
+                }
+                true
+            }
+            Err(e) => {
+                // The pieces before the failing one are free with the margin (the check's guarantee).
+                let m = search.model.settings.margin;
+                for &n in &chain[first..first + e.sample] {
+                    self.clearance[n] = Some(m);
+                }
+                search.checks.cut_edges += 1;
+                self.cut(chain[first + e.sample]);
+                false
+            }
+        }
+    }
+
+    /// The nodes from the root to `i` with the clearance of the edge into each (the root's: infinite).
+    fn path_from_root(&self, i: usize) -> Vec<Waypoint> {
+        self.chain(i)
+            .into_iter()
+            .map(|n| (self.nodes[n], self.clearance[n]))
+            .collect()
     }
 }
 
@@ -143,6 +238,9 @@ struct Search<'a> {
     mode: Mode,
     settings: &'a PlannerSettings,
     work: Work,
+    checks: PlanChecks,
+    /// Shortcuts are screened only (certified after smoothing, see [`finish`]).
+    lazy: bool,
 }
 
 impl Search<'_> {
@@ -150,13 +248,46 @@ impl Search<'_> {
         self.model.displacement_bound(a, b)
     }
 
-    /// Whether the straight motion `a → b` is free (the certified motion check decides). Most candidate
-    /// edges collide: they are first screened by boolean checks of `b` and of samples
-    /// [`SCREEN_SPACING`] apart, coarse to fine (cheap, and a colliding sample proves the edge
-    /// colliding), so that the certified check runs mainly on edges that are free.
-    fn free_edge(&mut self, a: &Joints, b: &Joints) -> bool {
+    /// One boolean configuration check (counted).
+    fn collides(&mut self, q: &Joints) -> bool {
+        self.checks.configurations += 1;
+        self.model.collides(q, self.mode)
+    }
+
+    /// The certified check of `a → b` (counted): its certified clearance, `None` when not free.
+    fn certified(&mut self, a: &Joints, b: &Joints) -> Option<f64> {
+        self.checks.certified += 1;
+        let s = &mut self.checks.certified_samples;
+        self.model.check_motion_counted(a, b, self.mode, s).ok()
+    }
+
+    /// The certified clearance of the straight motion `a → b` when it is free: screened first
+    /// ([`Search::screened`]), then the certified check decides.
+    fn free_edge(&mut self, a: &Joints, b: &Joints) -> Option<f64> {
+        if !self.screened(a, b) {
+            return None;
+        }
+        self.certified(a, b)
+    }
+
+    /// A shortcut `a → b`: `None` when refuted; `Some(c)` when free, `c` its certified clearance, or
+    /// `Some(None)` when only screened (lazy smoothing).
+    fn shortcut_edge(&mut self, a: &Joints, b: &Joints) -> Option<Option<f64>> {
+        if !self.screened(a, b) {
+            return None;
+        }
+        if self.lazy {
+            return Some(None);
+        }
+        self.certified(a, b).map(Some)
+    }
+
+    /// The screening of `a → b`: boolean checks of `b` and of samples [`SCREEN_SPACING`] apart, coarse
+    /// to fine (a colliding edge is usually refuted by an early sample). `false` proves the edge
+    /// colliding; `true` does not prove it free (the certified check does).
+    fn screened(&mut self, a: &Joints, b: &Joints) -> bool {
         self.work.evaluations += 1;
-        if self.model.collides(b, self.mode) {
+        if self.collides(b) {
             return false;
         }
         let n = (self.dist(a, b) / SCREEN_SPACING).ceil() as usize;
@@ -171,16 +302,17 @@ impl Search<'_> {
             for k in (s..n).step_by(2 * s) {
                 let t = k as f64 / n as f64;
                 let q: Joints = std::array::from_fn(|j| a[j] + t * (b[j] - a[j]));
-                if self.model.collides(&q, self.mode) {
+                if self.collides(&q) {
                     return false;
                 }
             }
             s /= 2;
         }
-        self.model.check_motion(a, b, self.mode).is_ok()
+        true
     }
 
-    /// One RRT extension of `tree` towards `target`, at most `step` long.
+    /// One RRT extension of `tree` towards `target`, at most `step` long; the new edge is screened only
+    /// (certified when it lies on a path that joins the trees).
     fn extend(&mut self, tree: &mut Tree, target: &Joints) -> Grow {
         let d = |a: &Joints, b: &Joints| self.dist(a, b);
         let (near, dn) = tree.nearest(target, &d);
@@ -192,12 +324,10 @@ impl Search<'_> {
             let s = self.settings.step / dn;
             std::array::from_fn(|j| from[j] + s * (target[j] - from[j]))
         };
-        if !self.free_edge(&from, &new) {
+        if !self.screened(&from, &new) {
             return Grow::Trapped;
         }
-        tree.nodes.push(new);
-        tree.parent.push(near);
-        let id = tree.nodes.len() - 1;
+        let id = tree.push(new, near);
         if reach {
             Grow::Reached(id)
         } else {
@@ -246,23 +376,25 @@ pub fn plan(
         mode,
         settings,
         work: Work::default(),
+        checks: PlanChecks::default(),
+        lazy: false,
     };
-    let direct = match model.check_motion(start, goal, mode) {
-        Ok(_) => return Ok(finish(&mut search, vec![*start, *goal], None)),
-        Err(c) => c,
-    };
+    if let Some(c) = search.free_edge(start, goal) {
+        return Ok(finish(
+            &mut search,
+            vec![(*start, Some(f64::INFINITY)), (*goal, Some(c))],
+            None,
+        ));
+    }
     let mut rng = ChaCha8Rng::seed_from_u64(settings.seed);
     let (mut a, mut b) = (Tree::new(*start), Tree::new(*goal));
     let mut a_is_start = true;
     let mut gap = search.dist(start, goal);
+    let mut stop = Termination::IterationLimit;
     while search.work.iterations < settings.max_iterations {
         if let Some(t) = budget.reason() {
-            return Err(PlanFailure::NotFound {
-                direct,
-                gap,
-                termination: t,
-                work: search.work,
-            });
+            stop = t;
+            break;
         }
         search.work.iterations += 1;
         let target: Joints = std::array::from_fn(|j| rng.random_range(lo[j]..=hi[j]));
@@ -275,62 +407,127 @@ pub fn plan(
             let d = |x: &Joints, y: &Joints| search.dist(x, y);
             gap = gap.min(b.nearest(&q, &d).1);
             if let Some(k) = search.connect(&mut b, &q) {
-                let mut path = a.path_to_root(i);
-                path.reverse();
-                path.extend(b.path_to_root(k).into_iter().skip(1));
-                if !a_is_start {
-                    path.reverse();
+                // Lazy certification: the joined path's edges, each tree from its root.
+                if a.certify(i, &mut search) && b.certify(k, &mut search) {
+                    let mut path = a.path_from_root(i);
+                    // b's path runs goal-wards: each edge's clearance moves to the node before it.
+                    let tail = b.path_from_root(k);
+                    let mut c_next = tail.last().and_then(|x| x.1);
+                    for w in tail.iter().rev().skip(1) {
+                        path.push((w.0, c_next));
+                        c_next = w.1;
+                    }
+                    if !a_is_start {
+                        path = reversed(path);
+                    }
+                    return Ok(finish(&mut search, path, Some(&mut rng)));
                 }
-                return Ok(finish(&mut search, path, Some(&mut rng)));
             }
         }
         std::mem::swap(&mut a, &mut b);
         a_is_start = !a_is_start;
     }
+    // The straight motion's obstruction (the screening refuted it, so the certified check does too).
+    let direct = model
+        .check_motion(start, goal, mode)
+        .err()
+        .unwrap_or_else(|| MotionContact {
+            fraction: 0.0,
+            q: *start,
+            contact: Contact {
+                a: String::new(),
+                b: String::new(),
+                distance: 0.0,
+            },
+        });
     Err(PlanFailure::NotFound {
         direct,
         gap,
-        termination: Termination::IterationLimit,
+        termination: stop,
         work: search.work,
     })
 }
 
-/// Shortcut smoothing and the path's certified clearance.
-fn finish(search: &mut Search, mut path: Vec<Joints>, rng: Option<&mut ChaCha8Rng>) -> PlannedPath {
-    if let Some(rng) = rng {
-        shortcut_greedy(search, &mut path);
-        for _ in 0..search.settings.shortcuts {
-            shortcut_random(search, &mut path, rng);
-        }
-        shortcut_greedy(search, &mut path);
-    }
-    let clearance = path
-        .windows(2)
-        .map(|w| {
-            search
-                .model
-                .check_motion(&w[0], &w[1], search.mode)
-                .unwrap_or(0.0)
+/// The path walked the other way: each waypoint keeps the clearance of the segment into it.
+fn reversed(path: Vec<Waypoint>) -> Vec<Waypoint> {
+    let n = path.len();
+    (0..n)
+        .map(|i| {
+            let c = if i == 0 {
+                Some(f64::INFINITY)
+            } else {
+                path[n - i].1
+            };
+            (path[n - 1 - i].0, c)
         })
+        .collect()
+}
+
+/// Shortcut smoothing and the path's certified clearance. `path`: certified waypoints. The shortcuts
+/// are first taken lazily (screened only) and the smoothed path's new segments certified at the end;
+/// should one fail, the smoothing is redone from `path` with every shortcut certified when taken.
+fn finish(search: &mut Search, path: Vec<Waypoint>, rng: Option<&mut ChaCha8Rng>) -> PlannedPath {
+    let mut out = path.clone();
+    if let Some(rng) = rng {
+        search.lazy = true;
+        smooth(search, &mut out, rng);
+        search.lazy = false;
+        if !certify_path(search, &mut out) {
+            out = path;
+            smooth(search, &mut out, rng);
+        }
+    }
+    let clearance = out
+        .iter()
+        .skip(1)
+        .map(|w| w.1.unwrap_or(0.0))
         .fold(f64::INFINITY, f64::min);
     PlannedPath {
-        waypoints: path,
+        waypoints: out.into_iter().map(|w| w.0).collect(),
         clearance,
         termination: Termination::Converged,
         work: search.work,
+        checks: search.checks,
     }
 }
 
+fn smooth(search: &mut Search, path: &mut Vec<Waypoint>, rng: &mut ChaCha8Rng) {
+    shortcut_greedy(search, path);
+    for _ in 0..search.settings.shortcuts {
+        shortcut_random(search, path, rng);
+    }
+    shortcut_greedy(search, path);
+}
+
+/// Certifies the segments of `path` that were only screened; `false` when one is not free.
+fn certify_path(search: &mut Search, path: &mut [Waypoint]) -> bool {
+    for k in 1..path.len() {
+        if path[k].1.is_none() {
+            match search.certified(&path[k - 1].0, &path[k].0) {
+                Some(c) => path[k].1 = Some(c),
+                None => return false,
+            }
+        }
+    }
+    true
+}
+
 /// From each waypoint, jump to the farthest later waypoint reachable in a straight line.
-fn shortcut_greedy(search: &mut Search, path: &mut Vec<Joints>) {
+fn shortcut_greedy(search: &mut Search, path: &mut Vec<Waypoint>) {
     let mut out = vec![path[0]];
     let mut i = 0;
     while i + 1 < path.len() {
         let mut j = path.len() - 1;
-        while j > i + 1 && !search.free_edge(&path[i], &path[j]) {
+        let mut c = None;
+        while j > i + 1 {
+            c = search.shortcut_edge(&path[i].0, &path[j].0);
+            if c.is_some() {
+                break;
+            }
             j -= 1;
         }
-        out.push(path[j]);
+        // The segment i → i + 1 keeps its clearance.
+        out.push((path[j].0, c.unwrap_or(path[j].1)));
         i = j;
     }
     *path = out;
@@ -338,7 +535,7 @@ fn shortcut_greedy(search: &mut Search, path: &mut Vec<Joints>) {
 
 /// Joins two random points on the path (on segments, not only at waypoints) when the straight motion
 /// between them is free and shorter.
-fn shortcut_random(search: &mut Search, path: &mut Vec<Joints>, rng: &mut ChaCha8Rng) {
+fn shortcut_random(search: &mut Search, path: &mut Vec<Waypoint>, rng: &mut ChaCha8Rng) {
     if path.len() < 3 {
         return;
     }
@@ -354,20 +551,25 @@ fn shortcut_random(search: &mut Search, path: &mut Vec<Joints>, rng: &mut ChaCha
     let lerp = |a: &Joints, b: &Joints, t: f64| -> Joints {
         std::array::from_fn(|j| a[j] + t * (b[j] - a[j]))
     };
-    let p1 = lerp(&path[s1], &path[s1 + 1], t1);
-    let p2 = lerp(&path[s2], &path[s2 + 1], t2);
-    let old: f64 = search.dist(&p1, &path[s1 + 1])
+    let p1 = lerp(&path[s1].0, &path[s1 + 1].0, t1);
+    let p2 = lerp(&path[s2].0, &path[s2 + 1].0, t2);
+    let old: f64 = search.dist(&p1, &path[s1 + 1].0)
         + path[s1 + 1..=s2]
             .windows(2)
-            .map(|w| search.dist(&w[0], &w[1]))
+            .map(|w| search.dist(&w[0].0, &w[1].0))
             .sum::<f64>()
-        + search.dist(&path[s2], &p2);
-    if search.dist(&p1, &p2) >= old - 1e-9 || !search.free_edge(&p1, &p2) {
+        + search.dist(&path[s2].0, &p2);
+    if search.dist(&p1, &p2) >= old - 1e-9 {
         return;
     }
-    // p1 and p2 lie on checked segments, so the pieces path[s1]→p1 and p2→path[s2+1] are free.
-    let mut out: Vec<Joints> = path[..=s1].to_vec();
-    out.extend([p1, p2]);
-    out.extend_from_slice(&path[s2 + 1..]);
+    let Some(c) = search.shortcut_edge(&p1, &p2) else {
+        return;
+    };
+    // p1 and p2 lie on segments of the path, so the pieces path[s1]→p1 and p2→path[s2+1] keep those
+    // segments' clearances (a piece of a certified segment is free with at least its bound).
+    let mut out: Vec<Waypoint> = path[..=s1].to_vec();
+    out.extend([(p1, path[s1 + 1].1), (p2, c)]);
+    out.push((path[s2 + 1].0, path[s2 + 1].1));
+    out.extend_from_slice(&path[s2 + 2..]);
     *path = out;
 }

@@ -383,7 +383,6 @@ pub fn plan(
         return Ok(finish(
             &mut search,
             vec![(*start, Some(f64::INFINITY)), (*goal, Some(c))],
-            None,
         ));
     }
     let mut rng = ChaCha8Rng::seed_from_u64(settings.seed);
@@ -407,20 +406,20 @@ pub fn plan(
             let d = |x: &Joints, y: &Joints| search.dist(x, y);
             gap = gap.min(b.nearest(&q, &d).1);
             if let Some(k) = search.connect(&mut b, &q) {
-                // Lazy certification: the joined path's edges, each tree from its root.
+                // Lazy certification: first the smoothed path only (its shortcuts screened), then,
+                // should a segment of it fail, the trees' path (cutting a failing edge) and smoothing
+                // with every shortcut certified.
+                let mut out = joined(&a, i, &b, k, a_is_start);
+                search.lazy = true;
+                smooth(&mut search, &mut out, &mut rng);
+                search.lazy = false;
+                if certify_path(&mut search, &mut out) {
+                    return Ok(finish(&mut search, out));
+                }
                 if a.certify(i, &mut search) && b.certify(k, &mut search) {
-                    let mut path = a.path_from_root(i);
-                    // b's path runs goal-wards: each edge's clearance moves to the node before it.
-                    let tail = b.path_from_root(k);
-                    let mut c_next = tail.last().and_then(|x| x.1);
-                    for w in tail.iter().rev().skip(1) {
-                        path.push((w.0, c_next));
-                        c_next = w.1;
-                    }
-                    if !a_is_start {
-                        path = reversed(path);
-                    }
-                    return Ok(finish(&mut search, path, Some(&mut rng)));
+                    let mut out = joined(&a, i, &b, k, a_is_start);
+                    smooth(&mut search, &mut out, &mut rng);
+                    return Ok(finish(&mut search, out));
                 }
             }
         }
@@ -463,20 +462,26 @@ fn reversed(path: Vec<Waypoint>) -> Vec<Waypoint> {
         .collect()
 }
 
-/// Shortcut smoothing and the path's certified clearance. `path`: certified waypoints. The shortcuts
-/// are first taken lazily (screened only) and the smoothed path's new segments certified at the end;
-/// should one fail, the smoothing is redone from `path` with every shortcut certified when taken.
-fn finish(search: &mut Search, path: Vec<Waypoint>, rng: Option<&mut ChaCha8Rng>) -> PlannedPath {
-    let mut out = path.clone();
-    if let Some(rng) = rng {
-        search.lazy = true;
-        smooth(search, &mut out, rng);
-        search.lazy = false;
-        if !certify_path(search, &mut out) {
-            out = path;
-            smooth(search, &mut out, rng);
-        }
+/// The path from the start to the goal through the trees `a` (to node `i`) and `b` (to node `k`, the
+/// same configuration), each waypoint with the clearance of the tree edge into it.
+fn joined(a: &Tree, i: usize, b: &Tree, k: usize, a_is_start: bool) -> Vec<Waypoint> {
+    let mut path = a.path_from_root(i);
+    // b's path runs goal-wards: each edge's clearance moves to the node before it.
+    let tail = b.path_from_root(k);
+    let mut c_next = tail.last().and_then(|x| x.1);
+    for w in tail.iter().rev().skip(1) {
+        path.push((w.0, c_next));
+        c_next = w.1;
     }
+    if a_is_start {
+        path
+    } else {
+        reversed(path)
+    }
+}
+
+/// The planned path from certified waypoints: its clearance the smallest of its segments'.
+fn finish(search: &mut Search, out: Vec<Waypoint>) -> PlannedPath {
     let clearance = out
         .iter()
         .skip(1)
@@ -491,6 +496,7 @@ fn finish(search: &mut Search, path: Vec<Waypoint>, rng: Option<&mut ChaCha8Rng>
     }
 }
 
+/// Shortcut smoothing: greedy, random, greedy.
 fn smooth(search: &mut Search, path: &mut Vec<Waypoint>, rng: &mut ChaCha8Rng) {
     shortcut_greedy(search, path);
     for _ in 0..search.settings.shortcuts {

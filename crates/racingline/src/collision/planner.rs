@@ -3,9 +3,11 @@
 //! and LaValle's LazyRRT): tree edges are screened by boolean configuration checks spaced
 //! [`SCREEN_SPACING`] apart; when the trees meet, only the edges of that path go to the certified motion
 //! check, and an edge that fails it is cut from its tree with everything grown beyond it, and the search
-//! goes on. A returned path is therefore free on every straight segment between its waypoints (each
-//! segment passed the certified check), not only at its samples. Then shortcut smoothing (Geraerts and
-//! Overmars 2007: random shortcuts between points on the path), every accepted shortcut certified.
+//! goes on. Smoothing (Geraerts and Overmars 2007: greedy and random shortcuts between points on the
+//! path) runs first with screened shortcuts, and only the smoothed path's segments are certified; should
+//! one fail, the trees' path is certified (cutting a failing edge as above) and smoothed again with every
+//! shortcut certified. A returned path is therefore free on every straight segment between its waypoints
+//! (each segment passed the certified check), not only at its samples.
 //! Seeded and deterministic per seed: the same model, request and seed give the same path, unless the
 //! time budget cuts the search. Distances are the displacement bound `Σ_j R_j |Δq_j|` of the motion
 //! check (m), so a step means the same workspace motion for the base joint as for the wrist.
@@ -17,8 +19,12 @@ use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
 use super::{CollisionModel, Contact, Mode, MotionContact};
+
+#[path = "planner_shortcut.rs"]
+mod shortcut;
 use crate::budget::{Budget, Termination, Work};
 use crate::kinematics::Joints;
+use shortcut::{certify_path, joined, smooth};
 
 /// Planner settings.
 #[derive(Debug, Clone, PartialEq)]
@@ -114,8 +120,10 @@ impl std::fmt::Display for PlanFailure {
     }
 }
 
-/// Spacing of the screening samples of an edge, m of displacement bound (see `Search::free_edge`).
-const SCREEN_SPACING: f64 = 0.05;
+/// Spacing of the screening samples of an edge, m of displacement bound (see `Search::screened`). On the
+/// benchmark shelf (10 pairs) 0.05 m took 28 123 boolean checks and 14 630 certified queries, 584 M
+/// instructions; 0.1 m 17 490, 17 220 and 522 M.
+const SCREEN_SPACING: f64 = 0.1;
 
 /// A waypoint with the certified clearance of the segment into it (`None`: screened only; the first
 /// waypoint's: infinite).
@@ -447,39 +455,6 @@ pub fn plan(
     })
 }
 
-/// The path walked the other way: each waypoint keeps the clearance of the segment into it.
-fn reversed(path: Vec<Waypoint>) -> Vec<Waypoint> {
-    let n = path.len();
-    (0..n)
-        .map(|i| {
-            let c = if i == 0 {
-                Some(f64::INFINITY)
-            } else {
-                path[n - i].1
-            };
-            (path[n - 1 - i].0, c)
-        })
-        .collect()
-}
-
-/// The path from the start to the goal through the trees `a` (to node `i`) and `b` (to node `k`, the
-/// same configuration), each waypoint with the clearance of the tree edge into it.
-fn joined(a: &Tree, i: usize, b: &Tree, k: usize, a_is_start: bool) -> Vec<Waypoint> {
-    let mut path = a.path_from_root(i);
-    // b's path runs goal-wards: each edge's clearance moves to the node before it.
-    let tail = b.path_from_root(k);
-    let mut c_next = tail.last().and_then(|x| x.1);
-    for w in tail.iter().rev().skip(1) {
-        path.push((w.0, c_next));
-        c_next = w.1;
-    }
-    if a_is_start {
-        path
-    } else {
-        reversed(path)
-    }
-}
-
 /// The planned path from certified waypoints: its clearance the smallest of its segments'.
 fn finish(search: &mut Search, out: Vec<Waypoint>) -> PlannedPath {
     let clearance = out
@@ -494,88 +469,4 @@ fn finish(search: &mut Search, out: Vec<Waypoint>) -> PlannedPath {
         work: search.work,
         checks: search.checks,
     }
-}
-
-/// Shortcut smoothing: greedy, random, greedy.
-fn smooth(search: &mut Search, path: &mut Vec<Waypoint>, rng: &mut ChaCha8Rng) {
-    shortcut_greedy(search, path);
-    for _ in 0..search.settings.shortcuts {
-        shortcut_random(search, path, rng);
-    }
-    shortcut_greedy(search, path);
-}
-
-/// Certifies the segments of `path` that were only screened; `false` when one is not free.
-fn certify_path(search: &mut Search, path: &mut [Waypoint]) -> bool {
-    for k in 1..path.len() {
-        if path[k].1.is_none() {
-            match search.certified(&path[k - 1].0, &path[k].0) {
-                Some(c) => path[k].1 = Some(c),
-                None => return false,
-            }
-        }
-    }
-    true
-}
-
-/// From each waypoint, jump to the farthest later waypoint reachable in a straight line.
-fn shortcut_greedy(search: &mut Search, path: &mut Vec<Waypoint>) {
-    let mut out = vec![path[0]];
-    let mut i = 0;
-    while i + 1 < path.len() {
-        let mut j = path.len() - 1;
-        let mut c = None;
-        while j > i + 1 {
-            c = search.shortcut_edge(&path[i].0, &path[j].0);
-            if c.is_some() {
-                break;
-            }
-            j -= 1;
-        }
-        // The segment i → i + 1 keeps its clearance.
-        out.push((path[j].0, c.unwrap_or(path[j].1)));
-        i = j;
-    }
-    *path = out;
-}
-
-/// Joins two random points on the path (on segments, not only at waypoints) when the straight motion
-/// between them is free and shorter.
-fn shortcut_random(search: &mut Search, path: &mut Vec<Waypoint>, rng: &mut ChaCha8Rng) {
-    if path.len() < 3 {
-        return;
-    }
-    let n = path.len() - 1;
-    let (mut s1, mut s2) = (rng.random_range(0..n), rng.random_range(0..n));
-    if s1 > s2 {
-        std::mem::swap(&mut s1, &mut s2);
-    }
-    if s1 == s2 {
-        return;
-    }
-    let (t1, t2): (f64, f64) = (rng.random(), rng.random());
-    let lerp = |a: &Joints, b: &Joints, t: f64| -> Joints {
-        std::array::from_fn(|j| a[j] + t * (b[j] - a[j]))
-    };
-    let p1 = lerp(&path[s1].0, &path[s1 + 1].0, t1);
-    let p2 = lerp(&path[s2].0, &path[s2 + 1].0, t2);
-    let old: f64 = search.dist(&p1, &path[s1 + 1].0)
-        + path[s1 + 1..=s2]
-            .windows(2)
-            .map(|w| search.dist(&w[0].0, &w[1].0))
-            .sum::<f64>()
-        + search.dist(&path[s2].0, &p2);
-    if search.dist(&p1, &p2) >= old - 1e-9 {
-        return;
-    }
-    let Some(c) = search.shortcut_edge(&p1, &p2) else {
-        return;
-    };
-    // p1 and p2 lie on segments of the path, so the pieces path[s1]→p1 and p2→path[s2+1] keep those
-    // segments' clearances (a piece of a certified segment is free with at least its bound).
-    let mut out: Vec<Waypoint> = path[..=s1].to_vec();
-    out.extend([(p1, path[s1 + 1].1), (p2, c)]);
-    out.push((path[s2 + 1].0, path[s2 + 1].1));
-    out.extend_from_slice(&path[s2 + 2..]);
-    *path = out;
 }

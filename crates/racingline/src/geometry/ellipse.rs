@@ -321,19 +321,6 @@ impl Conic {
             }
         };
         let g = |t: f64| detour(a, &self.at(t), b);
-        // g'(t) and the boundary point at t, from one sin_cos.
-        let dg = |t: f64| {
-            let (sn, cs) = t.sin_cos();
-            let p = self.global(self.a * cs, self.b * sn);
-            let (du, dv) = (-self.a * sn, self.b * cs);
-            let (tx, ty) = (self.cos * du - self.sin * dv, self.sin * du + self.cos * dv);
-            let (ua, ub) = (p - a, p - b);
-            let (na, nb) = (ua.norm().max(1e-300), ub.norm().max(1e-300));
-            (
-                tx * (ua.x / na + ub.x / nb) + ty * (ua.y / na + ub.y / nb),
-                p,
-            )
-        };
         let t_near = param(near).unwrap_or(0.0);
         let mut t0 = t_near;
         let mut g0 = g(t_near);
@@ -355,57 +342,73 @@ impl Conic {
                 }
             }
         }
-        let scale = self.a.max(self.b);
-        let tol = (mu / scale).max(1e-15);
-        let (mut f0, p0) = dg(t0);
-        if f0 == 0.0 {
-            return self.best_of(p0, current, a, b);
+        let tol = (mu / self.a.max(self.b)).max(1e-15);
+        let p = self.descend(a, b, t0, tol);
+        self.best_of(p, current, a, b)
+    }
+
+    /// `g'(t)`, `g''(t)` of the detour `g(t) = |p(t) − a| + |p(t) − b|` and the boundary point `p(t)`, from
+    /// one `sin_cos`: with `p' = R(−a sin t, b cos t)` and `p'' = −(p − centre)`, each term `n = |p − q|`
+    /// has `n' = p'·u / n` and `n'' = (p''·u + |p'|²) / n − n'² / n` (`u = p − q`).
+    #[inline]
+    fn detour_derivatives(&self, a: &Point, b: &Point, t: f64) -> (f64, f64, Point) {
+        let (sn, cs) = t.sin_cos();
+        let (lu, lv) = (self.a * cs, self.b * sn);
+        let p = self.global(lu, lv);
+        let (du, dv) = (-self.a * sn, self.b * cs);
+        let (tx, ty) = (self.cos * du - self.sin * dv, self.sin * du + self.cos * dv);
+        let (px, py) = (-(p.x - self.cx), -(p.y - self.cy));
+        let speed2 = tx * tx + ty * ty;
+        let (mut d1, mut d2) = (0.0, 0.0);
+        for q in [a, b] {
+            let u = p - q;
+            let n = u.norm().max(1e-300);
+            let n1 = (tx * u.x + ty * u.y) / n;
+            d1 += n1;
+            d2 += (px * u.x + py * u.y + speed2) / n - n1 * n1 / n;
         }
-        // Bracket the sign change of g' walking downhill, with doubling steps.
-        let dir = -f0.signum();
-        let mut h = (0.05f64).max(4.0 * tol);
-        let mut t1 = t0 + dir * h;
-        let (mut f1, mut p1) = dg(t1);
-        let mut walked = h;
-        while f1 * f0 > 0.0 {
-            if walked > 2.0 * PI {
-                // No sign change found (degenerate): keep the best point seen.
-                return self.best_of(p1, current, a, b);
-            }
-            t0 = t1;
-            f0 = f1;
-            h *= 2.0;
-            t1 = t0 + dir * h;
-            (f1, p1) = dg(t1);
-            walked += h;
-        }
-        // Illinois regula falsi on g' in [t0, t1]; the latest iterate is the answer (the bracket around it
-        // is narrower than the accuracy when the loop ends).
-        let (mut ta, mut fa, mut tb, mut fb, mut pb) = (t0, f0, t1, f1, p1);
+        (d1, d2, p)
+    }
+
+    /// The boundary point of the local minimum of the detour reached downhill from `t0`, to `tol` in the
+    /// angle parameter: Newton steps on `g'` (at most 0.5 rad each; a fixed 0.05 rad step downhill where
+    /// `g'' ≤ 0`), bisection inside the bracket once `g'` has changed sign.
+    fn descend(&self, a: &Point, b: &Point, t0: f64, tol: f64) -> Point {
+        let (mut t, (mut f, mut h, mut p)) = (t0, self.detour_derivatives(a, b, t0));
+        // `bracket`: (t, g'(t)) on each side of the root, once g' has changed sign.
+        let mut bracket: Option<[(f64, f64); 2]> = None;
+        let mut walked = 0.0;
         for _ in 0..200 {
-            if (tb - ta).abs() <= tol {
+            if f == 0.0 {
                 break;
             }
-            let mut tc = tb - fb * (tb - ta) / (fb - fa);
-            if !tc.is_finite() || (tc - ta) * (tc - tb) > 0.0 {
-                tc = 0.5 * (ta + tb);
+            let step = if h > 0.0 { -f / h } else { -f.signum() * 0.05 };
+            let mut tn = t + step.clamp(-0.5, 0.5);
+            if let Some([(ta, _), (tb, _)]) = bracket {
+                let (lo, hi) = (ta.min(tb), ta.max(tb));
+                if !(lo < tn && tn < hi) {
+                    tn = 0.5 * (ta + tb);
+                }
             }
-            let (fc, pc) = dg(tc);
-            if fc == 0.0 {
-                pb = pc;
+            let (fn_, hn, pn) = self.detour_derivatives(a, b, tn);
+            bracket = match bracket {
+                None if fn_ * f < 0.0 => Some([(t, f), (tn, fn_)]),
+                Some([ea, eb]) => Some(if fn_ * ea.1 > 0.0 {
+                    [(tn, fn_), eb]
+                } else {
+                    [ea, (tn, fn_)]
+                }),
+                none => none,
+            };
+            walked += (tn - t).abs();
+            let converged = (tn - t).abs() <= tol
+                || bracket.is_some_and(|[(ta, _), (tb, _)]| (ta - tb).abs() <= tol);
+            (t, f, h, p) = (tn, fn_, hn, pn);
+            if converged || (bracket.is_none() && walked > 2.0 * PI) {
                 break;
             }
-            if fc * fb < 0.0 {
-                ta = tb;
-                fa = fb;
-            } else {
-                fa *= 0.5;
-            }
-            tb = tc;
-            fb = fc;
-            pb = pc;
         }
-        self.best_of(pb, current, a, b)
+        p
     }
 
     /// The better of a boundary point and the current point (when the current point is in the region).

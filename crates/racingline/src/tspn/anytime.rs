@@ -3,8 +3,8 @@
 //! (issue 16: the final placement fits inside `--time-limit`, and every stage honours Ctrl-C).
 
 use super::{
-    ils, neighbour_lists_within, BoundingSpheres, Construction, Counts, IlsSettings,
-    SolveSettings, TspnResult,
+    ils, neighbour_lists_within, BoundingSpheres, Construction, Counts, IlsSettings, SolveSettings,
+    TspnResult,
 };
 use crate::budget::Budget;
 use crate::geometry::{Point, Shape};

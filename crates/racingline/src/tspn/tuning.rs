@@ -118,11 +118,19 @@ impl IlsTuning {
         }
         for (key, v) in [("cover_tol", self.cover_tol), ("min_gain", self.min_gain)] {
             if let Some(x) = v.filter(|x| !(x.is_finite() && *x >= 0.0)) {
-                return Err(bad(key, x, "must be a finite number >= 0 (relative to the instance's size)"));
+                return Err(bad(
+                    key,
+                    x,
+                    "must be a finite number >= 0 (relative to the instance's size)",
+                ));
             }
         }
         if let Some(x) = self.mu.filter(|x| !(x.is_finite() && *x > 0.0)) {
-            return Err(bad("mu", x, "must be a finite number > 0 (relative to the instance's size)"));
+            return Err(bad(
+                "mu",
+                x,
+                "must be a finite number > 0 (relative to the instance's size)",
+            ));
         }
         Ok(())
     }
@@ -235,7 +243,10 @@ mod tests {
             (s.kick_segment, s.ruin, s.max_segment, s.window, s.sweeps),
             (40, 5, 2, 2, 3)
         );
-        assert_eq!((s.settle_base, s.settle_per, s.threads, s.stagnation), (4, 2, 1, 7));
+        assert_eq!(
+            (s.settle_base, s.settle_per, s.threads, s.stagnation),
+            (4, 2, 1, 7)
+        );
         assert_eq!((s.overlap_rounds, s.overlap), (2, Overlap::On));
         assert!((s.cover_tol - 1e-4).abs() < 1e-15 && (s.min_gain - 2e-4).abs() < 1e-15);
     }
@@ -265,7 +276,9 @@ mod tests {
         ] {
             let e = spec.parse::<IlsTuning>().unwrap_err();
             match &e {
-                Error::InvalidInput { field: f, value: v, .. } => {
+                Error::InvalidInput {
+                    field: f, value: v, ..
+                } => {
                     assert_eq!((f.as_str(), v.as_str()), (field, value), "{spec}: {e}")
                 }
                 _ => panic!("{spec}: {e}"),
@@ -290,7 +303,10 @@ mod tests {
         assert!(e.starts_with("tuning.sweeps: 0: must be at least 1"), "{e}");
         // The old study variable changes nothing any more.
         let plain = crate::tspn::solve(&regions, &Default::default()).unwrap();
-        std::env::set_var("RACINGLINE_ILS_TUNE", "threads=1,kick_segment=3,stagnation=1");
+        std::env::set_var(
+            "RACINGLINE_ILS_TUNE",
+            "threads=1,kick_segment=3,stagnation=1",
+        );
         let again = crate::tspn::solve(&regions, &Default::default()).unwrap();
         std::env::remove_var("RACINGLINE_ILS_TUNE");
         assert_eq!((plain.order, plain.length), (again.order, again.length));

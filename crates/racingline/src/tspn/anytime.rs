@@ -39,6 +39,25 @@ const SOCP_SHARE: f64 = 0.25;
 /// (callgrind, issue 16).
 const EXACT_FROM: usize = 100;
 
+/// The local search's settings for `n` regions: its μ (see [`ils_solve`]), the stagnation rule of a timed
+/// or work-limited run, the work cap and the study's tuning.
+fn search_settings(settings: &SolveSettings, n: usize, mu: f64, scale: f64) -> IlsSettings {
+    let ils_mu = if n <= super::ils::SMALL_FROM {
+        mu.min(1e-4 * scale)
+    } else {
+        mu.min(1e-7 * scale)
+    };
+    let mut s = IlsSettings::for_size(n, ils_mu, scale, settings.seed);
+    if settings.time_limit.is_some() || settings.work.is_some() {
+        s.stagnation = s.stagnation_timed;
+    }
+    if let Some(w) = settings.work {
+        s.max_work = w;
+    }
+    settings.tuning.apply(&mut s, scale);
+    s
+}
+
 /// The `racingline` algorithm: the construction on every start thread (once when it is deterministic),
 /// the iterated local search, the fine mRBA polish, and exact SOCP placement from [`EXACT_FROM`] regions
 /// when every region is convex (kept only when shorter and feasible).
@@ -65,19 +84,7 @@ where
     // good. Up to SMALL_FROM regions to 1e-4 of it: on the 24 Gentilini instances × seeds 0-9 the same
     // deviations (max 0.0002 %) with 8 % fewer instructions, since the second Gauss–Seidel sweep of a
     // move evaluation then runs only where a placement really moved (callgrind, issue 16).
-    let ils_mu = if n <= super::ils::SMALL_FROM {
-        mu.min(1e-4 * scale)
-    } else {
-        mu.min(1e-7 * scale)
-    };
-    let mut s = IlsSettings::for_size(n, ils_mu, scale, settings.seed);
-    if settings.time_limit.is_some() || settings.work.is_some() {
-        s.stagnation = s.stagnation_timed;
-    }
-    if let Some(w) = settings.work {
-        s.max_work = w;
-    }
-    settings.tuning.apply(&mut s, scale);
+    let s = search_settings(settings, n, mu, scale);
     let neighbours = settings.tuning.neighbour_count();
     let use_exact = settings.tuning.exact;
     let deterministic = !(alg.construction == Construction::Cih && random_start);

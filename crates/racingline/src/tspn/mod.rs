@@ -284,21 +284,9 @@ pub fn solve(regions: &[Shape], settings: &SolveSettings) -> Result<TspnResult> 
     solve_with_stop(regions, settings, None)
 }
 
-/// [`solve`], interruptible through `stop` (set it from another thread, e.g. on Ctrl-C).
-pub fn solve_with_stop(
-    regions: &[Shape],
-    settings: &SolveSettings,
-    stop: Option<&AtomicBool>,
-) -> Result<TspnResult> {
-    if regions.is_empty() {
-        return Err(Error::invalid(
-            "regions",
-            None,
-            0,
-            "the instance has no regions",
-        ));
-    }
-    validate_all(regions)?;
+/// The numbers of `settings` a solve refuses: ε, μ and the trial ε positive, the time limit a positive
+/// number of seconds, the study's tuning knobs in their ranges.
+fn validate_settings(settings: &SolveSettings) -> Result<()> {
     for (name, v) in [
         ("eps", settings.eps),
         ("mu", settings.mu),
@@ -320,7 +308,25 @@ pub fn solve_with_stop(
             ));
         }
     }
-    settings.tuning.validate()?;
+    settings.tuning.validate()
+}
+
+/// [`solve`], interruptible through `stop` (set it from another thread, e.g. on Ctrl-C).
+pub fn solve_with_stop(
+    regions: &[Shape],
+    settings: &SolveSettings,
+    stop: Option<&AtomicBool>,
+) -> Result<TspnResult> {
+    if regions.is_empty() {
+        return Err(Error::invalid(
+            "regions",
+            None,
+            0,
+            "the instance has no regions",
+        ));
+    }
+    validate_all(regions)?;
+    validate_settings(settings)?;
     let budget = Budget::new(settings.time_limit, stop);
     let step = Euclidean::new(regions);
     let scale = instance_scale(regions);

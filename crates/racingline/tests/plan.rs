@@ -15,10 +15,7 @@ use racingline::verify::{check_plan, ViolationKind};
 /// The second check (tests/common/second_check.rs: own FK, own differences, own contour distance) of a
 /// plan `plan()` returned — which has passed the verifier already, so calling that again could not fail.
 fn recheck(sc: &racingline::task::Scenario, p: &racingline::plan::Plan) {
-    let vmax = racingline::kinematics::preset("kr30l16")
-        .unwrap()
-        .spec()
-        .max_velocity;
+    let vmax = second_check::kr30l16_vmax();
     if let Err(e) = second_check::recheck(sc, p, &vmax) {
         panic!("second check: {e}");
     }
@@ -139,10 +136,7 @@ fn a_broken_plan_fails_the_check() {
         assert!((second_check::tip(&q, sc.cell.tool_length) - planner).norm() < 1e-9);
     }
     // ... and it fails on a corrupted plan: a spike in one joint, an effective sample's tip 5 mm off.
-    let vmax = racingline::kinematics::preset("kr30l16")
-        .unwrap()
-        .spec()
-        .max_velocity;
+    let vmax = second_check::kr30l16_vmax();
     let mut bad = p.clone();
     bad.trajectory.q[2][0] += 0.05;
     let e = second_check::recheck(&sc, &bad, &vmax).unwrap_err();

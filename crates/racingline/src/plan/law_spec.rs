@@ -149,7 +149,7 @@ impl LawSpec {
         let spec: LawSpec = match json {
             None => LawSpec::default(),
             Some(text) => serde_json::from_str(text)
-                .map_err(|e| Error::invalid("law", None, "", e.to_string()))?,
+                .map_err(|e| Error::invalid("law", None, text, e.to_string()))?,
         };
         spec.validate()?;
         serde_json::to_string(&spec).map_err(|e| Error::invalid("law", None, "", e.to_string()))
@@ -196,5 +196,10 @@ mod tests {
             "law.s: 4 values for 3 times: need one per time"
         );
         assert!(message(r#"{"type": "trapezoidal", "accel": 0}"#).starts_with("law.accel: 0: "));
+        let e = message(r#"{"type": "cubic"}"#);
+        assert!(
+            e.starts_with(r#"law: {"type": "cubic"}: unknown variant `cubic`"#),
+            "{e}"
+        );
     }
 }

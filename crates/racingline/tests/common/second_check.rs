@@ -34,6 +34,14 @@ pub fn poe_kr30l16_flange(q: &[f64; 6]) -> Isometry3<f64> {
     t * Isometry3::translation(point.x + 0.158, point.y, point.z)
 }
 
+/// The KR 30 L16's joint speed bounds (rad/s), the preset's data.
+pub fn kr30l16_vmax() -> [f64; 6] {
+    racingline::kinematics::preset("kr30l16")
+        .unwrap()
+        .spec()
+        .max_velocity
+}
+
 /// The knife tip at `q`: `tool_length` along the flange's x axis.
 pub fn tip(q: &[f64; 6], tool_length: f64) -> Vector3<f64> {
     let f = poe_kr30l16_flange(q);

@@ -212,7 +212,14 @@ impl<const D: usize> CubicSpline<D> {
         let n = self.x.len();
         let i = if self.uniform {
             let h = (self.x[n - 1] - self.x[0]) / (n - 1) as f64;
-            ((x - self.x[0]) / h).floor().max(0.0) as usize
+            // Truncation is the floor for r ≥ 0 (and NaN or a negative r gives interval 0), without
+            // the libm call `floor` is on targets without SSE4.1.
+            let r = (x - self.x[0]) / h;
+            if r > 0.0 {
+                r as usize
+            } else {
+                0
+            }
         } else {
             self.x.partition_point(|&k| k <= x).saturating_sub(1)
         };

@@ -150,8 +150,9 @@ impl LimitCheck {
                     ratio: f64::INFINITY,
                 });
             }
-            let rv = qd[i].abs() / self.vmax[i];
-            if rv > 1.0 || rv.is_nan() {
+            // The ratios are only formed for a violation (no division per sample).
+            if qd[i].abs() > self.vmax[i] || qd[i].is_nan() {
+                let rv = qd[i].abs() / self.vmax[i];
                 self.note(Violation {
                     kind: LimitKind::Velocity,
                     joint: i,
@@ -161,8 +162,8 @@ impl LimitCheck {
                     ratio: rv,
                 });
             }
-            let ra = qdd[i].abs() / self.amax[i];
-            if ra > 1.0 || ra.is_nan() {
+            if qdd[i].abs() > self.amax[i] || qdd[i].is_nan() {
+                let ra = qdd[i].abs() / self.amax[i];
                 self.note(Violation {
                     kind: LimitKind::Acceleration,
                     joint: i,

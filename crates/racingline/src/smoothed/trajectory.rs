@@ -30,7 +30,9 @@ use nalgebra::{Isometry3, Point3, Vector3};
 
 use super::task::SmoothTask;
 use crate::kinematics::{Joints, Robot};
-use crate::motion::{Boundary, CspaceTrajectory, CubicSpline, LimitCheck, MotionLaw, Violation};
+use crate::motion::{
+    Boundary, CspaceTrajectory, CubicSpline, Derivatives, LawPoint, LimitCheck, MotionLaw, Violation,
+};
 use crate::{Error, Result};
 
 /// Samples per via interval for the arc-length function.
@@ -105,6 +107,9 @@ pub struct Evaluator {
     law: MotionLaw,
     /// Output samples minus one.
     n_out: usize,
+    /// The law at the output instants `(t_i, ML(t_i))`, `i = 0..=n_out` (fixed for the evaluator's life:
+    /// every evaluation samples the same instants).
+    law_samples: Vec<(f64, LawPoint)>,
     u_via: Vec<f64>,
     path: CubicSpline<6>,
     u_sub: Vec<f64>,
@@ -142,6 +147,7 @@ impl Evaluator {
             tip,
             law: law.clone(),
             n_out,
+            law_samples: law_samples(law, n_out),
             u_via: Vec::new(),
             path: CubicSpline::default(),
             u_sub: Vec::new(),
@@ -187,6 +193,7 @@ impl Evaluator {
         let f = self.n_out as f64 / self.law.duration();
         self.n_out = ((f * law.duration()).round() as usize).max(2);
         self.law = law.clone();
+        self.law_samples = law_samples(law, self.n_out);
     }
 
     /// Sampling period of the output, s.
@@ -289,15 +296,13 @@ impl Evaluator {
 
     /// Runs the output samples through `sink(t, q, q̇, q̈, q⃛)`; `false` if σ is not monotone.
     fn sweep(&mut self, mut sink: impl FnMut(f64, &Joints, &Joints, &Joints, &Joints)) -> bool {
-        let dur = self.law.duration();
-        let mut u = 0.0;
-        for i in 0..=self.n_out {
-            let t = dur * i as f64 / self.n_out as f64;
-            let l = self.law.eval(t);
-            let Some((u1, d)) = invert(&self.arc, l.s, u) else {
+        // The previous sample's (u, σ derivatives at u): where its inversion starts.
+        let mut prev: Option<(f64, Derivatives<1>)> = None;
+        for &(t, l) in &self.law_samples {
+            let Some((u, d)) = invert(&self.arc, l.s, prev) else {
                 return false;
             };
-            u = u1;
+            prev = Some((u, d));
             let (s1, s2, s3) = (d.d1[0], d.d2[0], d.d3[0]);
             let us = 1.0 / s1;
             let uss = -s2 * us * us * us;
@@ -377,12 +382,30 @@ impl Evaluator {
     }
 }
 
-/// `u` with `σ(u) = s`, by Newton's method safeguarded by bisection on `[lo, 1]` (σ is increasing).
-fn invert(arc: &CubicSpline<1>, s: f64, lo: f64) -> Option<(f64, crate::motion::Derivatives<1>)> {
+/// The law at the `n_out + 1` output instants `t_i = i·T/n_out`.
+fn law_samples(law: &MotionLaw, n_out: usize) -> Vec<(f64, LawPoint)> {
+    let dur = law.duration();
+    (0..=n_out)
+        .map(|i| {
+            let t = dur * i as f64 / n_out as f64;
+            (t, law.eval(t))
+        })
+        .collect()
+}
+
+/// `u` with `σ(u) = s`, by Newton's method safeguarded by bisection on `[lo, 1]` (σ is increasing),
+/// started at the previous sample's `(lo, σ(lo) and its derivatives)` (`None`: `lo = 0`, evaluated here).
+fn invert(
+    arc: &CubicSpline<1>,
+    s: f64,
+    start: Option<(f64, Derivatives<1>)>,
+) -> Option<(f64, Derivatives<1>)> {
+    let lo = start.map_or(0.0, |(u, _)| u);
     let (mut a, mut b) = (lo, 1.0);
     let mut u = lo;
+    let mut known = start.map(|(_, d)| d);
     for _ in 0..60 {
-        let d = arc.eval(u);
+        let d = known.take().unwrap_or_else(|| arc.eval(u));
         let f = d.y[0] - s;
         if f.abs() <= 1e-14 {
             return (d.d1[0] > 0.0).then_some((u, d));

@@ -93,8 +93,9 @@ pub struct SmoothSettings {
     pub global_sigma: f64,
     /// Seed of the CMA-ES samples.
     pub seed: u64,
-    /// After this fraction of the time budget the CMA-ES stage also runs when the pattern search has not
-    /// converged yet (once; afterwards only on convergence).
+    /// After this fraction of the budget (of the evaluations when [`SmoothSettings::max_evaluations`] is
+    /// set, else of the time limit) the CMA-ES stage also runs when the pattern search has not converged
+    /// yet (once; afterwards only on convergence).
     pub global_after: f64,
     /// Via placement: 0 = uniform in the path parameter `k` (`k_j = j / m`); 1 = uniform in the law's time
     /// (`k_j = ML(j·T/m)`: dense where the tool moves slowly, in the ramps); in between, the blend

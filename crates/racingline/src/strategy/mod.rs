@@ -12,13 +12,15 @@
 //!   (`strategy/insertion.rs`): every trial and kept insertion gives the whole tour the layered graph's
 //!   configurations and constricts the new entry, its neighbours and every entry whose configuration
 //!   changed with the Nested RBA's stages ([`NestedStep`]), with the robot metric; then, as the closing
-//!   polish (Component1 closes with mRBA), the Nested RBA on the constructed sequence. Why it can still end
+//!   polish (Component1 closes with mRBA), the Nested RBA on the constructed sequence, and an or-opt local
+//!   search over the order evaluated by the same step (`strategy/relocate.rs`). Why it can still end
 //!   above `c1-c2`, measured: benchmarks/strategies/README.md.
 //!
 //! Every result passes [`verify_sequence`], the independent feasibility check.
 
 mod c1;
 mod insertion;
+mod relocate;
 mod step;
 mod verify;
 
@@ -263,18 +265,25 @@ pub fn sequence_scored(
             let step = NestedStep::new(scenario, &problem, settings.coarsening, stop)?;
             let budget = Budget::new(settings.nested.time_limit, stop);
             let tour = insertion::cih_nested(&step, &budget);
-            let mut c = step.counts();
             // Final polish, as CIH's closing mRBA in Component1: the Nested RBA on the constructed sequence
-            // (layered-graph configurations, then the stages) with what is left of the budget.
-            let mut polish = problem.clone();
-            polish.settings.time_limit = settings
-                .nested
-                .time_limit
-                .map(|t| (t - budget.elapsed()).max(1e-3));
-            let res = nested_rba(&polish, &tour.places, stop);
-            c.add(&res.counts);
+            // (layered-graph configurations, then the stages) with what is left of the budget; then the
+            // or-opt local search over the order with the robot metric (`strategy/relocate.rs`).
+            let polish = || {
+                let mut p = problem.clone();
+                p.settings.time_limit = settings
+                    .nested
+                    .time_limit
+                    .map(|t| (t - budget.elapsed()).max(1e-3));
+                p
+            };
+            let first = nested_rba(&polish(), &tour.places, stop);
             let mut history = vec![problem.objective(&tour.places)];
-            history.extend_from_slice(&res.history[1..]);
+            history.extend_from_slice(&first.history[1..]);
+            let mut c = first.counts;
+            let (res, moved) = relocate::relocate(&step, polish, first, &budget, stop);
+            history.extend_from_slice(&moved.history);
+            c.add(&moved.counts);
+            c.add(&step.counts());
             let status = budget.reason().unwrap_or(res.status);
             (res.entries, None, history, status, c)
         }

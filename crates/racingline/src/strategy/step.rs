@@ -56,6 +56,8 @@ pub struct NestedStep<'a> {
     /// Nested RBA polish refines at full accuracy).
     kept: Problem<'a>,
     starts: Vec<EntryPoint>,
+    /// Whether independent trials run two at a time ([`crate::nested::NestedSettings::parallel`] of the problem).
+    two_threads: bool,
     deadline: Deadline<'a>,
     counts: Mutex<NestedCounts>,
 }
@@ -84,13 +86,17 @@ impl<'a> NestedStep<'a> {
         };
         let kept = coarse(coarsening.kept);
         let mut trial = coarse(coarsening.trial);
-        // Trial placements are reverted; the insertion that is kept is constricted again.
+        // Trial placements are checked by coarse tracking; a trial tour that is kept is checked in full.
         trial.settings.coarse_verify = true;
+        // Trials run two at a time instead of Stage 1's two neighbours (`strategy/insertion.rs`).
+        let two_threads = problem.settings.parallel;
+        trial.settings.parallel = false;
         Ok(NestedStep {
             problem,
             trial,
             kept,
             starts,
+            two_threads,
             deadline: Deadline::new(problem.settings.time_limit, stop),
             counts: Mutex::new(NestedCounts::default()),
         })
@@ -103,6 +109,17 @@ impl<'a> NestedStep<'a> {
         let r = layered_configurations(p, places, &mut c);
         self.counts.lock().expect("counts").add(&c);
         r
+    }
+    /// Whether `ep` passes the full check of a returned entry (tracking and the problem's filter).
+    pub fn verified(&self, ep: &EntryPoint) -> bool {
+        let mut c = NestedCounts::default();
+        let ok = self.kept.verify(ep, &mut c);
+        self.counts.lock().expect("counts").add(&c);
+        ok
+    }
+    /// Whether independent trials run two at a time.
+    pub fn two_threads(&self) -> bool {
+        self.two_threads
     }
     /// The work done so far.
     pub fn counts(&self) -> NestedCounts {

@@ -95,7 +95,7 @@ pub(super) fn cih_nested(step: &NestedStep<'_>, budget: &Budget<'_>) -> Tour<Ent
         let (at, best) = settle_best(
             step,
             trials,
-            env_or("RL_TRIAL_SETTLED", TRIAL_SETTLED),
+            TRIAL_SETTLED,
             &trial,
         );
         match best {
@@ -112,16 +112,6 @@ pub(super) fn cih_nested(step: &NestedStep<'_>, budget: &Budget<'_>) -> Tour<Ent
         mrba(step, &mut tour, &kept);
     }
     tour
-}
-
-/// The count `name` from the environment, else `default`: the experiments' override of
-/// [`TRIAL_SETTLED`] (`RL_TRIAL_SETTLED`) and of `strategy/relocate.rs`'s rounds and all-moves bound
-/// (`RL_RELOCATE_ROUNDS`, `RL_RELOCATE_SETTLED`); benchmarks/strategies/README.md has the figures.
-pub(super) fn env_or(name: &str, default: usize) -> usize {
-    std::env::var(name)
-        .ok()
-        .and_then(|v| v.parse().ok())
-        .unwrap_or(default)
 }
 
 /// `tour` with `r`'s entry `p` inserted at `at`.

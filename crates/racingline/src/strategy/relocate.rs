@@ -9,7 +9,7 @@
 //! configurations of a partial tour; on the plastic cover (time) the order it builds differs from
 //! C1→C2's in one task, and on C1→C2's order the same entries end 3 % lower.
 
-use super::insertion::{adopt, env_or, screen_all, settle_best, SWEEP_GAIN, TRIAL_SETTLED};
+use super::insertion::{adopt, screen_all, settle_best, SWEEP_GAIN, TRIAL_SETTLED};
 use super::step::NestedStep;
 use super::TRIAL_MU;
 use crate::budget::Budget;
@@ -48,7 +48,7 @@ pub(super) fn relocate<'p>(
 ) -> (NestedResult, Relocated) {
     let mut done = Relocated::default();
     let rba = RbaSettings::new(SWEEP_GAIN, TRIAL_MU);
-    let rounds = env_or("RL_RELOCATE_ROUNDS", ROUNDS);
+    let rounds = ROUNDS;
     for _ in 0..rounds {
         let n = res.entries.len();
         if n < 4 || budget.expired() || !res.cost.is_finite() {
@@ -59,10 +59,10 @@ pub(super) fn relocate<'p>(
             places: res.entries.clone(),
         };
         let trials = screen_all(step, moves(&tour));
-        let all = env_or("RL_RELOCATE_SETTLED", SETTLED_ALL);
+        let all = SETTLED_ALL;
         let keep = match trials.len() {
             m if m <= all => m,
-            _ => env_or("RL_TRIAL_SETTLED", TRIAL_SETTLED),
+            _ => TRIAL_SETTLED,
         };
         let (_, best) = settle_best(step, trials, keep, &rba);
         // The trial is constricted at the trial accuracies only, the tour to convergence: the Nested RBA

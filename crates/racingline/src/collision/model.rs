@@ -96,6 +96,9 @@ pub struct CollisionModel {
     pub(crate) self_slots: [Vec<(usize, usize)>; 2],
     /// `reach[j]`: bound on the distance of any moving point beyond joint j+1 from that joint's axis, m.
     pub(crate) reach: [f64; 6],
+    /// `rates[i][j]`: the same bound for the points of moving solid `i` alone (0 when joint j+1 does not
+    /// move it); `reach[j]` is the largest over `i` (`motion.rs`).
+    pub(crate) rates: Vec<[f64; 6]>,
 }
 
 impl std::fmt::Debug for CollisionModel {
@@ -241,9 +244,11 @@ impl CollisionModel {
             self_pairs: [Vec::new(), Vec::new()],
             self_slots: [Vec::new(), Vec::new()],
             reach: [0.0; 6],
+            rates: Vec::new(),
         };
         model.build_pairs()?;
-        model.reach = model.joint_reach();
+        model.rates = model.body_rates();
+        model.reach = std::array::from_fn(|j| model.rates.iter().map(|r| r[j]).fold(0.0, f64::max));
         Ok(model)
     }
 
@@ -384,40 +389,6 @@ impl CollisionModel {
             f -= 1;
         }
         Some(p)
-    }
-
-    /// `R_j`: for each joint, a bound on the distance from its axis of any point of a solid beyond it
-    /// (module docs, "The certified motion check"). In the joint's own frame (which turns about the axis,
-    /// so the axis stays put) a point is `o + v`, `o` the next joint's origin — or the solid's own offset
-    /// when it rides on this joint — and `v` the rest; its distance from the axis is at most the part of
-    /// `o` across the axis plus `|v|`, which is at most the lengths of the origins further out (rotations
-    /// keep lengths) plus the solid's offset and reach about its frame.
-    fn joint_reach(&self) -> [f64; 6] {
-        let tv = |k: usize| {
-            if k < 6 {
-                self.chain.joints[k].origin.translation.vector
-            } else {
-                self.chain.tip.translation.vector
-            }
-        };
-        std::array::from_fn(|j| {
-            let axis = self.chain.joints[j].axis.into_inner();
-            let across = |v: nalgebra::Vector3<f64>| (v - axis * axis.dot(&v)).norm();
-            self.moving
-                .iter()
-                .filter(|b| b.frame > j)
-                .map(|b| {
-                    let o = b.offset.translation.vector;
-                    if b.frame == j + 1 {
-                        across(o) + b.geom.reach()
-                    } else {
-                        // From joint j+1 (frame j+1) out to the body's frame b.frame.
-                        let rest: f64 = (j + 2..b.frame).map(|k| tv(k).norm()).sum();
-                        across(tv(j + 1)) + rest + o.norm() + b.geom.reach()
-                    }
-                })
-                .fold(0.0, f64::max)
-        })
     }
 
     /// Whether `name` is a moving solid (a link 1–6 or tool solid).

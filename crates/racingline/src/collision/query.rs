@@ -3,10 +3,12 @@
 //! slack the certified checks advance by. The moving solids are posed once per query into a buffer on
 //! the stack (no allocation for up to [`STACK_SOLIDS`] solids).
 
+use nalgebra::Isometry3;
 use parry3d_f64::math::Pose;
 
 use super::engine::{self, Aabb};
 use super::model::{mode_index, Clearance, CollisionModel, Contact, Mode, Other};
+use super::motion::{Advance, Group, MOTION_TOLERANCE, SLACK_CAP};
 use crate::kinematics::Joints;
 
 /// A moving solid posed at a configuration: its index in the model, pose and world box.
@@ -33,8 +35,17 @@ impl CollisionModel {
     /// Calls `f` with the moving solids of `mode` posed at `q`, in the order of `by_mode` (the slots of
     /// `self_slots`).
     pub(crate) fn with_posed<R>(&self, q: &Joints, mode: Mode, f: impl FnOnce(&[Posed]) -> R) -> R {
+        self.with_posed_at(&self.frames(q), mode, f)
+    }
+
+    /// [`CollisionModel::with_posed`] at the robot frames `frames` ([`CollisionModel::frames`]).
+    pub(crate) fn with_posed_at<R>(
+        &self,
+        frames: &[Isometry3<f64>; 8],
+        mode: Mode,
+        f: impl FnOnce(&[Posed]) -> R,
+    ) -> R {
         let ids = &self.by_mode[mode_index(mode)];
-        let frames = self.frames(q);
         let pose = |out: &mut [Posed]| {
             for (o, &i) in out.iter_mut().zip(ids) {
                 let b = &self.moving[i];
@@ -190,20 +201,7 @@ impl CollisionModel {
                 }
             };
             if best.0.is_finite() {
-                let mut cands = [0usize; 64];
-                let mut n = 0;
-                let mut more = Vec::new();
-                self.tree.near(bb, margin + best.0, |f| {
-                    if n < cands.len() {
-                        cands[n] = f;
-                        n += 1;
-                    } else {
-                        more.push(f);
-                    }
-                });
-                for &f in cands[..n].iter().chain(&more) {
-                    check(f, &mut best);
-                }
+                self.each_near(bb, margin + best.0, |f| check(f, &mut best));
             } else {
                 (0..nf).for_each(|f| check(f, &mut best));
             }
@@ -220,5 +218,100 @@ impl CollisionModel {
             }
         }
         best
+    }
+
+    /// One sample of the per-solid advancement (`motion.rs`) at the robot frames `frames`: `groups[g]`
+    /// bounds how far group `g` (the moving solids of `mode` in slot order, then `self_slots`) moves over a
+    /// step, `left` is the fraction of the segment still ahead. Writes each group's slack `d − margin` (m)
+    /// into `low`, computed up to `clamp(D_g(step), 2 tol, SLACK_CAP)` with `step` the smallest step found
+    /// so far (a lower bound beyond that), and returns the step (`left` at most, each group's
+    /// [`Group::step`] at most) and the smallest slack with its pair.
+    pub(crate) fn advance(
+        &self,
+        frames: &[Isometry3<f64>; 8],
+        mode: Mode,
+        groups: &[Group],
+        left: f64,
+        low: &mut [f64],
+    ) -> Advance<'_> {
+        self.with_posed_at(frames, mode, |posed| {
+            self.advance_posed(posed, mode, groups, left, low)
+        })
+    }
+
+    fn advance_posed<'s>(
+        &'s self,
+        posed: &[Posed],
+        mode: Mode,
+        groups: &[Group],
+        left: f64,
+        low: &mut [f64],
+    ) -> Advance<'s> {
+        let m = self.settings.margin;
+        let nf = self.fixed.len();
+        let mut step = left;
+        let mut out_low = (f64::INFINITY, "", "");
+        let cutoff = |g: &Group, step: f64| g.moved(step).clamp(2.0 * MOTION_TOLERANCE, SLACK_CAP);
+        let mut settle = |g: usize, s: f64, a: &'s str, b: &'s str, step: &mut f64| {
+            low[g] = s;
+            *step = step.min(groups[g].step(s));
+            if s < out_low.0 {
+                out_low = (s, a, b);
+            }
+        };
+        for (g, s) in posed.iter().enumerate() {
+            let (p, bb, b) = (&s.pose, &s.aabb, &self.moving[s.i]);
+            let mut best = (cutoff(&groups[g], step), "");
+            if let Some(fp) = &self.floor {
+                if !self.skip[s.i][nf] {
+                    if let Some(d) = b.geom.distance_upto(p, &self.floor_geom, fp, m + best.0) {
+                        best = (d - m, "floor");
+                    }
+                }
+            }
+            self.each_near(bb, m + best.0, |f| {
+                let fx = &self.fixed[f];
+                if self.skip[s.i][f] || bb.distance(&fx.aabb) >= m + best.0 {
+                    return;
+                }
+                if let Some(d) = b.geom.distance_upto(p, &fx.geom, &fx.pose, m + best.0) {
+                    best = (d - m, fx.name.as_str());
+                }
+            });
+            settle(g, best.0, b.name.as_str(), best.1, &mut step);
+        }
+        let k0 = posed.len();
+        for (k, &(x, y)) in self.self_slots[mode_index(mode)].iter().enumerate() {
+            let (pi, pj) = (&posed[x], &posed[y]);
+            let (a, b) = (&self.moving[pi.i], &self.moving[pj.i]);
+            let mut s = cutoff(&groups[k0 + k], step);
+            if pi.aabb.distance(&pj.aabb) < m + s {
+                if let Some(d) = a.geom.distance_upto(&pi.pose, &b.geom, &pj.pose, m + s) {
+                    s = d - m;
+                }
+            }
+            settle(k0 + k, s, &a.name, &b.name, &mut step);
+        }
+        Advance {
+            step,
+            low: out_low,
+        }
+    }
+
+    /// Calls `f` with each static solid whose box lies within `r` of `bb`, listed first (so that `f`
+    /// may tighten its own cut-off while the hierarchy is not borrowed).
+    fn each_near(&self, bb: &Aabb, r: f64, mut f: impl FnMut(usize)) {
+        let mut cands = [0usize; 64];
+        let mut n = 0;
+        let mut more = Vec::new();
+        self.tree.near(bb, r, |k| {
+            if n < cands.len() {
+                cands[n] = k;
+                n += 1;
+            } else {
+                more.push(k);
+            }
+        });
+        cands[..n].iter().chain(&more).for_each(|&k| f(k));
     }
 }

@@ -405,8 +405,10 @@ impl CollisionModel {
     pub fn frames(&self, q: &Joints) -> [Isometry3<f64>; 8] {
         let f = self.chain.frames(q);
         let mut out = [self.base; 8];
+        // A base at the cell origin (the usual case) changes nothing: skip the seven products.
+        let at_origin = self.base == Isometry3::identity();
         for k in 0..7 {
-            out[k + 1] = self.base * f[k];
+            out[k + 1] = if at_origin { f[k] } else { self.base * f[k] };
         }
         out
     }

@@ -249,6 +249,9 @@ struct Search<'a> {
     checks: PlanChecks,
     /// Shortcuts are screened only (certified after smoothing, see [`finish`]).
     lazy: bool,
+    /// Shortcuts the screening refuted (their ends' bits): the greedy passes and a second smoothing ask
+    /// again about pairs of waypoints that survived, and the screening's verdict cannot change.
+    refuted: std::collections::HashSet<[u64; 12]>,
 }
 
 impl Search<'_> {
@@ -281,7 +284,9 @@ impl Search<'_> {
     /// A shortcut `a → b`: `None` when refuted; `Some(c)` when free, `c` its certified clearance, or
     /// `Some(None)` when only screened (lazy smoothing).
     fn shortcut_edge(&mut self, a: &Joints, b: &Joints) -> Option<Option<f64>> {
-        if !self.screened(a, b) {
+        let key: [u64; 12] = std::array::from_fn(|k| if k < 6 { a[k] } else { b[k - 6] }.to_bits());
+        if self.refuted.contains(&key) || !self.screened(a, b) {
+            self.refuted.insert(key);
             return None;
         }
         if self.lazy {
@@ -386,6 +391,7 @@ pub fn plan(
         work: Work::default(),
         checks: PlanChecks::default(),
         lazy: false,
+        refuted: Default::default(),
     };
     if let Some(c) = search.free_edge(start, goal) {
         return Ok(finish(

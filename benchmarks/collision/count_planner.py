@@ -1,18 +1,17 @@
-"""Instruction counts per plan, racingline against OMPL, on bench_planner.py's shelf pairs (a
-speed-independent stand-in for the median-time comparison, for loaded machines). Run under callgrind:
+"""Instruction counts per plan of racingline's planner on bench_planner.py's shelf pairs (the same
+draw, seeds 1..N): a speed-independent figure for the median plan, for loaded machines. Run under callgrind:
 
+    cd benchmarks/collision
     valgrind --tool=callgrind --collect-atstart=no \
         --toggle-collect='racingline::collision::planner::plan' --dump-after='racingline::collision::planner::plan' \
-        --toggle-collect='*SimpleSetup::solve*' --toggle-collect='*SimpleSetup::simplifySolution*' \
-        --dump-after='*SimpleSetup::simplifySolution*' --callgrind-out-file=OUT/cg.out \
-        python benchmarks/collision/count_planner.py --pairs 100
-    python benchmarks/collision/count_planner.py --summarize OUT
+        --callgrind-out-file=OUT/cg.out python count_planner.py --pairs 100
+    python count_planner.py --summarize OUT
 
-Counted: racingline's `plan` (the Rust core, without the Python dict it returns); OMPL's `solve` plus
-`simplifySolution`, with the Python validity checker they call (racingline's `check` behind it) — what
-bench_planner.py times for each, less the path's conversion to arrays. OMPL's sampler is not seeded, so
-its counts vary from run to run. The time limit is raised to 100 s (valgrind runs ~50x slower), so that no
-plan is cut by the clock.
+Counted: racingline's `plan` (the Rust core, without the Python dict it returns). The time limit is raised
+to 100 s (valgrind runs ~50x slower), so that no plan is cut by the clock. OMPL (`--ompl`, toggling
+`*SimpleSetup::solve*` and `*SimpleSetup::simplifySolution*`, dumping after the latter) is counted too, but
+that count is NOT usable: it came out at a median 2.3 M instructions per plan, less than its 812 validity
+checks through Python would cost, so the checker's calls are not collected; compare OMPL by time only.
 """
 import argparse
 import glob
@@ -41,15 +40,14 @@ def summarize(out):
         if v:
             print(f"{k}: {len(v)} plans, median {statistics.median(v) / 1e6:.2f} M instructions, "
                   f"mean {statistics.mean(v) / 1e6:.2f} M, max {max(v) / 1e6:.1f} M")
-    r, o = runs["racingline"], runs["ompl"]
-    if r and o:
-        print(f"median ratio racingline/OMPL: {statistics.median(r) / statistics.median(o):.2f}")
+    if runs["ompl"]:
+        print("  (the OMPL count misses its Python validity checker's calls: not comparable, see the docstring)")
 
 
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--pairs", type=int, default=100)
-    ap.add_argument("--no-ompl", action="store_true")
+    ap.add_argument("--ompl", action="store_true", help="also run OMPL (its count is not usable, see above)")
     ap.add_argument("--summarize", metavar="OUT", help="print the counts of the dumps in OUT")
     a = ap.parse_args()
     if a.summarize:
@@ -63,7 +61,7 @@ def main():
     ps = bp.pairs(model, lo, hi, a.pairs, np.random.default_rng(3))
     found = sum(model.plan(q0, q1, seed=i + 1, time_limit=100.0)["found"] for i, (q0, q1) in enumerate(ps))
     print(f"racingline: {found}/{len(ps)} found")
-    if not a.no_ompl:
+    if a.ompl:
         found = sum(bp.ompl_plan(model, lo, hi, q0, q1, 100.0, [0])[0] is not None for q0, q1 in ps)
         print(f"OMPL: {found}/{len(ps)} found")
 

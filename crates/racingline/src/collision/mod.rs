@@ -51,7 +51,10 @@
 //! no point moves more than `D = Σ_j R_j |Δq_j|` between two configurations. At a sample with distances
 //! `d_p` per pair the *slack* `s = min_p (d_p − margin)/w_p` (`w_p` = 1 against static solids, 2 between two
 //! moving solids) is 1-Lipschitz in that displacement, so the next sample is taken where `D` has used up
-//! the slack. **Guarantee**: when it returns `Ok(c)`, every checked pair stays at least `margin` apart at
+//! the slack. The check itself steps by each solid's own bound (`motion.rs`: `D_i = Σ_j R_ij |Δq_j|`
+//! for solid *i*, and tighter from its distances to the joint axes at the sample), so a slow solid near
+//! an obstacle does not hold the whole arm to the fastest point's step; `D` stays the planner's metric.
+//! **Guarantee**: when it returns `Ok(c)`, every checked pair stays at least `margin` apart at
 //! every `t ∈ [0, 1]` — no collision between samples is possible, whatever their spacing — and `c ≥ margin`
 //! is a certified lower bound on the clearance along the segment. It reports a contact when a sample is
 //! within the margin, or when the slack falls below [`MOTION_TOLERANCE`] (a motion grazing the margin by

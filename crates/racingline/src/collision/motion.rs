@@ -179,13 +179,16 @@ impl CollisionModel {
         while t < 1.0 {
             let next = (t + step).min(1.0);
             let step_next = probe(next, &mut low_next, &mut ahead)?;
-            // Between the samples group g moves at most groups[g].moved(next − t) from the first (the step
-            // keeps that within its slack) and at most rate·(next − t) in all: its slack stays at least
-            // the larger of low − moved and (low + low_next − rate·(next − t))/2 (1-Lipschitz from both ends).
-            for (g, x) in groups.iter().enumerate() {
+            // Between the samples group g moves at most M = the larger of its bounds over the step from
+            // either end, and at most the fraction x/Δ of M over a part x of it (each bound is the smaller
+            // of a linear and a convex function of the step, zero at zero): its slack stays at least
+            // (low + low_next − M)/2, and at least low − M from the first sample (the step keeps that ≥ 0).
+            let span = next - t;
+            for (g, (x, y)) in groups.iter().zip(&ahead).enumerate() {
                 let (a, b) = (low[g], low_next[g]);
-                let fwd = a - x.moved(next - t);
-                let both = 0.5 * (a + b - x.rate * (next - t));
+                let moved = x.moved(span).max(y.moved(span));
+                let fwd = a - x.moved(span);
+                let both = 0.5 * (a + b - moved);
                 lower = lower.min(fwd.max(both).max(0.0).min(a.min(b)));
             }
             t = next;

@@ -193,48 +193,6 @@ impl Conic {
         ((p2 - q).norm_squared() + p.z * p.z).sqrt() <= tol
     }
 
-    /// Closest point in the filled ellipse (Eberly's robust bisection on the Lagrange multiplier).
-    pub(crate) fn closest_point(&self, p: &Point) -> Point {
-        if let Some((p0, p1)) = self.segment() {
-            return segment_closest(&Point::new(p.x, p.y, 0.0), &p0, &p1).1;
-        }
-        let (u, v) = self.local(p);
-        if (u / self.a).powi(2) + (v / self.b).powi(2) <= 1.0 {
-            return Point::new(p.x, p.y, 0.0);
-        }
-        // Solve in the first quadrant, with e0 >= e1.
-        let (swap, e0, e1, y0, y1) = if self.a >= self.b {
-            (false, self.a, self.b, u.abs(), v.abs())
-        } else {
-            (true, self.b, self.a, v.abs(), u.abs())
-        };
-        let (x0, x1) = if y1 > 0.0 {
-            if y0 > 0.0 {
-                let z0 = y0 / e0;
-                let z1 = y1 / e1;
-                let g = z0 * z0 + z1 * z1 - 1.0;
-                let r0 = (e0 / e1).powi(2);
-                let sbar = bisect_root(r0, z0, z1, g);
-                (r0 * y0 / (sbar + r0), y1 / (sbar + 1.0))
-            } else {
-                (0.0, e1)
-            }
-        } else {
-            let numer0 = e0 * y0;
-            let denom0 = e0 * e0 - e1 * e1;
-            if numer0 < denom0 {
-                let xde0 = numer0 / denom0;
-                (e0 * xde0, e1 * (1.0 - xde0 * xde0).max(0.0).sqrt())
-            } else {
-                (e0, 0.0)
-            }
-        };
-        let (mut lu, mut lv) = if swap { (x1, x0) } else { (x0, x1) };
-        lu = lu.copysign(u);
-        lv = lv.copysign(v);
-        self.global(lu, lv)
-    }
-
     /// Point constriction: see the module documentation.
     pub(crate) fn constrict(&self, a: &Point, b: &Point, current: &Point, mu: f64) -> Point {
         if let Some((p0, p1)) = self.segment() {
@@ -298,7 +256,7 @@ impl Conic {
         self.constrict_boundary(a, b, current, &near, !on_plane, mu)
     }
 
-    /// Minimise `g(t)` over the boundary, starting from the better of the current point's parameter and the
+    /// Minimise `g` over the boundary, starting from the better of the current point's direction and the
     /// near-side direction.
     ///
     /// With neighbours off the plane the detour can have two local minima on the boundary: then a coarse
@@ -312,77 +270,90 @@ impl Conic {
         multimodal: bool,
         mu: f64,
     ) -> Point {
-        let param = |p: &Point| {
+        let dir = |p: &Point| {
             let (s, t) = self.scaled(p);
-            if s * s + t * t < 1e-24 {
-                None
-            } else {
-                Some(t.atan2(s))
-            }
+            Dir::of(s, t)
         };
-        let g = |t: f64| detour(a, &self.at(t), b);
-        let t_near = param(near).unwrap_or(0.0);
-        let mut t0 = t_near;
-        let mut g0 = g(t_near);
-        if let Some(tc) = param(current) {
-            let gc = g(tc);
-            if gc < g0 {
-                t0 = tc;
-                g0 = gc;
+        let u_near = dir(near).unwrap_or(Dir { c: 1.0, s: 0.0 });
+        let mut start = (u_near, self.detour_derivatives(a, b, u_near));
+        if let Some(uc) = dir(current) {
+            let ec = self.detour_derivatives(a, b, uc);
+            if ec.g < start.1.g {
+                start = (uc, ec);
             }
         }
         if multimodal {
             const SAMPLES: usize = 24;
+            let mut sample = None;
+            let mut g0 = start.1.g;
             for k in 0..SAMPLES {
-                let t = 2.0 * PI * k as f64 / SAMPLES as f64;
-                let gt = g(t);
+                let (s, c) = (2.0 * PI * k as f64 / SAMPLES as f64).sin_cos();
+                let u = Dir { c, s };
+                let gt = detour(a, &self.boundary(u), b);
                 if gt < g0 {
-                    t0 = t;
+                    sample = Some(u);
                     g0 = gt;
                 }
             }
+            if let Some(u) = sample {
+                start = (u, self.detour_derivatives(a, b, u));
+            }
         }
         let tol = (mu / self.a.max(self.b)).max(1e-15);
-        let p = self.descend(a, b, t0, tol);
+        let p = self.descend(a, b, start.0, start.1, tol);
         self.best_of(p, current, a, b)
     }
 
-    /// `g'(t)`, `g''(t)` of the detour `g(t) = |p(t) − a| + |p(t) − b|` and the boundary point `p(t)`, from
-    /// one `sin_cos`: with `p' = R(−a sin t, b cos t)` and `p'' = −(p − centre)`, each term `n = |p − q|`
-    /// has `n' = p'·u / n` and `n'' = (p''·u + |p'|²) / n − n'² / n` (`u = p − q`).
+    /// The boundary point in direction `u` of the angle parameter.
     #[inline]
-    fn detour_derivatives(&self, a: &Point, b: &Point, t: f64) -> (f64, f64, Point) {
-        let (sn, cs) = t.sin_cos();
-        let (lu, lv) = (self.a * cs, self.b * sn);
-        let p = self.global(lu, lv);
+    fn boundary(&self, u: Dir) -> Point {
+        self.global(self.a * u.c, self.b * u.s)
+    }
+
+    /// `g`, `g'`, `g''` of the detour `g(t) = |p(t) − a| + |p(t) − b|` in the angle parameter at direction
+    /// `u = (cos t, sin t)`, and the boundary point `p(t)`: with `p' = R(−a sin t, b cos t)` and
+    /// `p'' = −(p − centre)`, each term `n = |p − q|` has `n' = p'·w / n` and
+    /// `n'' = (p''·w + |p'|²) / n − n'² / n` (`w = p − q`). No trigonometric call.
+    #[inline]
+    fn detour_derivatives(&self, a: &Point, b: &Point, u: Dir) -> Detour {
+        let (sn, cs) = (u.s, u.c);
+        let p = self.global(self.a * cs, self.b * sn);
         let (du, dv) = (-self.a * sn, self.b * cs);
         let (tx, ty) = (self.cos * du - self.sin * dv, self.sin * du + self.cos * dv);
         let (px, py) = (-(p.x - self.cx), -(p.y - self.cy));
         let speed2 = tx * tx + ty * ty;
-        let (mut d1, mut d2) = (0.0, 0.0);
+        let (mut g, mut d1, mut d2) = (0.0, 0.0, 0.0);
         for q in [a, b] {
-            let u = p - q;
-            let n = u.norm().max(1e-300);
-            let n1 = (tx * u.x + ty * u.y) / n;
+            let w = p - q;
+            let n = w.norm().max(1e-300);
+            let n1 = (tx * w.x + ty * w.y) / n;
+            g += n;
             d1 += n1;
-            d2 += (px * u.x + py * u.y + speed2) / n - n1 * n1 / n;
+            d2 += (px * w.x + py * w.y + speed2) / n - n1 * n1 / n;
         }
-        (d1, d2, p)
+        Detour { g, d1, d2, p }
     }
 
-    /// The boundary point of the local minimum of the detour reached downhill from `t0`, to `tol` in the
-    /// angle parameter: Newton steps on `g'` (at most 0.5 rad each; a fixed 0.05 rad step downhill where
-    /// `g'' ≤ 0`), bisection inside the bracket once `g'` has changed sign.
-    fn descend(&self, a: &Point, b: &Point, t0: f64, tol: f64) -> Point {
-        let (mut t, (mut f, mut h, mut p)) = (t0, self.detour_derivatives(a, b, t0));
+    /// The boundary point of the local minimum of the detour reached downhill from direction `u0` (where
+    /// the detour is `e0`), to `tol` in the angle parameter: Newton steps on `g'` (at most 0.5 rad each; a
+    /// fixed 0.05 rad step downhill where `g'' ≤ 0`), bisection inside the bracket once `g'` has changed
+    /// sign. Angles are kept relative to `u0`; a step turns the direction by [`Dir::turned`], so no
+    /// trigonometric call is made. A step of at most `tol` ends the descent without evaluating the
+    /// detour there.
+    fn descend(&self, a: &Point, b: &Point, u0: Dir, e0: Detour, tol: f64) -> Point {
+        let (mut u, mut t, mut e) = (u0, 0.0f64, e0);
         // `bracket`: (t, g'(t)) on each side of the root, once g' has changed sign.
         let mut bracket: Option<[(f64, f64); 2]> = None;
         let mut walked = 0.0;
         for _ in 0..200 {
-            if f == 0.0 {
+            if e.d1 == 0.0 {
                 break;
             }
-            let step = if h > 0.0 { -f / h } else { -f.signum() * 0.05 };
+            let step = if e.d2 > 0.0 {
+                -e.d1 / e.d2
+            } else {
+                -e.d1.signum() * 0.05
+            };
             let mut tn = t + step.clamp(-0.5, 0.5);
             if let Some([(ta, _), (tb, _)]) = bracket {
                 let (lo, hi) = (ta.min(tb), ta.max(tb));
@@ -390,25 +361,28 @@ impl Conic {
                     tn = 0.5 * (ta + tb);
                 }
             }
-            let (fn_, hn, pn) = self.detour_derivatives(a, b, tn);
+            let un = u.turned(tn - t);
+            if (tn - t).abs() <= tol {
+                return self.boundary(un);
+            }
+            let en = self.detour_derivatives(a, b, un);
             bracket = match bracket {
-                None if fn_ * f < 0.0 => Some([(t, f), (tn, fn_)]),
-                Some([ea, eb]) => Some(if fn_ * ea.1 > 0.0 {
-                    [(tn, fn_), eb]
+                None if en.d1 * e.d1 < 0.0 => Some([(t, e.d1), (tn, en.d1)]),
+                Some([ea, eb]) => Some(if en.d1 * ea.1 > 0.0 {
+                    [(tn, en.d1), eb]
                 } else {
-                    [ea, (tn, fn_)]
+                    [ea, (tn, en.d1)]
                 }),
                 none => none,
             };
             walked += (tn - t).abs();
-            let converged = (tn - t).abs() <= tol
-                || bracket.is_some_and(|[(ta, _), (tb, _)]| (ta - tb).abs() <= tol);
-            (t, f, h, p) = (tn, fn_, hn, pn);
+            let converged = bracket.is_some_and(|[(ta, _), (tb, _)]| (ta - tb).abs() <= tol);
+            (u, t, e) = (un, tn, en);
             if converged || (bracket.is_none() && walked > 2.0 * PI) {
                 break;
             }
         }
-        p
+        e.p
     }
 
     /// The better of a boundary point and the current point (when the current point is in the region).
@@ -422,35 +396,60 @@ impl Conic {
     }
 }
 
-/// Root of `F(s) = (r0 z0 / (s + r0))^2 + (z1 / (s + 1))^2 - 1` by bisection (Eberly, "Distance from a
-/// point to an ellipse").
-fn bisect_root(r0: f64, z0: f64, z1: f64, g: f64) -> f64 {
-    let n0 = r0 * z0;
-    let mut s0 = z1 - 1.0;
-    let mut s1 = if g < 0.0 {
-        0.0
-    } else {
-        (n0 * n0 + z1 * z1).sqrt() - 1.0
-    };
-    let mut s = 0.0;
-    for _ in 0..1100 {
-        s = 0.5 * (s0 + s1);
-        if s == s0 || s == s1 {
-            break;
-        }
-        let ratio0 = n0 / (s + r0);
-        let ratio1 = z1 / (s + 1.0);
-        let gs = ratio0 * ratio0 + ratio1 * ratio1 - 1.0;
-        if gs > 0.0 {
-            s0 = s;
-        } else if gs < 0.0 {
-            s1 = s;
-        } else {
-            break;
-        }
-    }
-    s
+/// A direction `(cos t, sin t)` of the angle parameter of a conic's boundary.
+#[derive(Debug, Clone, Copy)]
+struct Dir {
+    c: f64,
+    s: f64,
 }
+
+impl Dir {
+    /// The direction of `(x, y)`; `None` at (nearly) the origin.
+    #[inline]
+    fn of(x: f64, y: f64) -> Option<Dir> {
+        let r2 = x * x + y * y;
+        if r2 < 1e-24 {
+            return None;
+        }
+        let r = r2.sqrt();
+        Some(Dir { c: x / r, s: y / r })
+    }
+
+    /// Turned by `d` radians, `|d| ≤ 0.5`: Taylor polynomials of `sin d` and `cos d` to degrees 13 and 14
+    /// (truncation error below 3e-17 there) and a first-order renormalisation, instead of a `sin_cos`.
+    #[inline]
+    fn turned(self, d: f64) -> Dir {
+        debug_assert!(d.abs() <= 0.5 + 1e-9, "turn of {d} rad");
+        let x = d * d;
+        let term = |k: f64, inner: f64| 1.0 - x * (1.0 / k) * inner;
+        let sd = d * term(
+            6.0,
+            term(20.0, term(42.0, term(72.0, term(110.0, term(156.0, 1.0))))),
+        );
+        let cd = term(
+            2.0,
+            term(
+                12.0,
+                term(30.0, term(56.0, term(90.0, term(132.0, term(182.0, 1.0))))),
+            ),
+        );
+        let (c, s) = (self.c * cd - self.s * sd, self.s * cd + self.c * sd);
+        let k = 1.5 - 0.5 * (c * c + s * s);
+        Dir { c: c * k, s: s * k }
+    }
+}
+
+/// The detour `g`, its first two derivatives in the angle parameter and the boundary point.
+#[derive(Debug, Clone, Copy)]
+struct Detour {
+    g: f64,
+    d1: f64,
+    d2: f64,
+    p: Point,
+}
+
+#[path = "ellipse_closest.rs"]
+mod closest;
 
 #[cfg(test)]
 #[path = "ellipse_tests.rs"]

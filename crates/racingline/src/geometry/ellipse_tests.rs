@@ -88,3 +88,19 @@ fn zero_semi_axis_is_a_segment_and_both_zero_a_point() {
     );
     assert!((pt.distance(&p(4.0, 6.0)) - 5.0).abs() < 1e-12);
 }
+
+#[test]
+fn turned_direction_matches_sin_cos() {
+    let mut worst = 0.0f64;
+    for i in 0..=400 {
+        let t = 0.05 * i as f64 - 10.0;
+        let u = Dir::of(t.cos(), t.sin()).unwrap();
+        for k in 0..=100 {
+            let d = -0.5 + 0.01 * k as f64;
+            let v = u.turned(d);
+            let (s, c) = (t + d).sin_cos();
+            worst = worst.max((v.c - c).abs().max((v.s - s).abs()));
+        }
+    }
+    assert!(worst < 1e-15, "largest error {worst}");
+}

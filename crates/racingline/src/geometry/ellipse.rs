@@ -326,10 +326,11 @@ impl Conic {
         for q in [a, b] {
             let w = p - q;
             let n = w.norm().max(1e-300);
-            let n1 = (tx * w.x + ty * w.y) / n;
+            let inv = 1.0 / n;
+            let n1 = (tx * w.x + ty * w.y) * inv;
             g += n;
             d1 += n1;
-            d2 += (px * w.x + py * w.y + speed2) / n - n1 * n1 / n;
+            d2 += (px * w.x + py * w.y + speed2 - n1 * n1) * inv;
         }
         Detour { g, d1, d2, p }
     }

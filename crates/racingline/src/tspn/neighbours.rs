@@ -214,6 +214,9 @@ pub fn neighbour_lists_within<R: Region + Sync>(
     }
     let k = k.min(n - 1);
     let centres: Vec<Point> = regions.iter().map(|r| r.center()).collect();
+    if n <= 3 * k + 1 {
+        return all_pairs_lists(regions, &centres, k);
+    }
     // Bounding-sphere radius around the centre.
     let radius: Vec<f64> = regions
         .iter()
@@ -246,6 +249,49 @@ pub fn neighbour_lists_within<R: Region + Sync>(
     });
     a.extend(b);
     a
+}
+
+/// The lists when every list ranks all other regions (up to `3k + 1` regions the candidate pool of
+/// [`ListContext::list`] is everyone): each pair's [`region_distance`] once (from the higher index's
+/// centre), half the work of one per list entry, and the same order rule.
+fn all_pairs_lists<R: Region>(regions: &[R], centres: &[Point], k: usize) -> NeighbourLists {
+    let n = regions.len();
+    let mut dist = vec![0.0; n * n];
+    for i in 0..n {
+        for j in i + 1..n {
+            let d = region_distance(&regions[i], &regions[j]);
+            dist[i * n + j] = d;
+            dist[j * n + i] = d;
+        }
+    }
+    (0..n)
+        .map(|i| {
+            let mut nb: Vec<(Neighbour, f64)> = (0..n)
+                .filter(|&j| j != i)
+                .map(|j| {
+                    let dist = dist[i * n + j];
+                    (
+                        Neighbour { region: j, dist },
+                        (centres[j] - centres[i]).norm(),
+                    )
+                })
+                .collect();
+            sort_list(&mut nb);
+            nb.truncate(k);
+            nb.into_iter().map(|x| x.0).collect()
+        })
+        .collect()
+}
+
+/// Ascending by distance; ties (overlapping regions are all at distance 0) to the nearer centre, then the
+/// lower index.
+fn sort_list(nb: &mut [(Neighbour, f64)]) {
+    nb.sort_by(|a, b| {
+        a.0.dist
+            .total_cmp(&b.0.dist)
+            .then(a.1.total_cmp(&b.1))
+            .then(a.0.region.cmp(&b.0.region))
+    });
 }
 
 /// What the neighbour-list threads share.
@@ -326,12 +372,7 @@ impl<R: Region> ListContext<'_, R> {
                 )
             })
             .collect();
-        nb.sort_by(|a, b| {
-            a.0.dist
-                .total_cmp(&b.0.dist)
-                .then(a.1.total_cmp(&b.1))
-                .then(a.0.region.cmp(&b.0.region))
-        });
+        sort_list(&mut nb);
         nb.truncate(k);
         nb.into_iter().map(|x| x.0).collect()
     }
@@ -379,6 +420,38 @@ mod tests {
             let want: Vec<f64> = brute[..6].iter().map(|x| x.0).collect();
             for (g, w) in got.iter().zip(&want) {
                 assert!((g - w).abs() < 1e-9, "region {i}: {got:?} vs {want:?}");
+            }
+        }
+    }
+
+    #[test]
+    fn small_instances_rank_every_pair_once() {
+        // 12 ellipses and k = 10: the all-pairs path (n <= 3k + 1). Each pair's distance is the
+        // alternating projection from the higher index's centre, in both lists (3 rounds do not converge
+        // on every pair: from the other centre one pair here differs by 0.2 %), and each list holds the
+        // k nearest by it.
+        use crate::geometry::Ellipse;
+        let regions: Vec<Shape> = (0..12)
+            .map(|i| {
+                let (x, y) = (((i * 37) % 23) as f64, ((i * 53) % 19) as f64);
+                Shape::Ellipse(Ellipse::rotated(
+                    x,
+                    y,
+                    1.0 + 0.1 * i as f64,
+                    0.5,
+                    0.3 * i as f64,
+                ))
+            })
+            .collect();
+        let lists = neighbour_lists(&regions, 10);
+        let pair = |i: usize, j: usize| region_distance(&regions[i.min(j)], &regions[i.max(j)]);
+        for (i, nb) in lists.iter().enumerate() {
+            assert_eq!(nb.len(), 10);
+            let mut all: Vec<f64> = (0..12).filter(|&j| j != i).map(|j| pair(i, j)).collect();
+            all.sort_by(|a, b| a.total_cmp(b));
+            for (e, want) in nb.iter().zip(&all) {
+                assert_eq!(e.dist, pair(i, e.region), "region {i}");
+                assert_eq!(e.dist, *want, "region {i}: {nb:?}");
             }
         }
     }

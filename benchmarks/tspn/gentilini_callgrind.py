@@ -29,8 +29,10 @@ from typing import List, Tuple
 ROOT = Path(__file__).resolve().parents[2]
 GENT = ROOT / "benchmarks" / "instances" / "gentilini"
 CIH = "racingline::tspn::construct::cih "
-LISTS = "racingline::tspn::neighbours::ListContext<R>::lists "
-SEARCH_ON_CALLER = "racingline::tspn::ils::ils::{{closure}} "
+# Inclusive counts of these (the list thread's entry, both list paths; the search of thread 0 on the caller):
+# names that survive inlining in the release build.
+LISTS = "racingline::tspn::neighbours::neighbour_lists_within "
+SEARCH_ON_CALLER = "racingline::tspn::ils::ils_single "
 
 
 def inclusive(path: str, name: str) -> Tuple[int, int]:

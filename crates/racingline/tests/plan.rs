@@ -10,19 +10,15 @@ use racingline::plan::{plan, tool_robot, LawSpec, SegmentKind, TaskMotion};
 use racingline::strategy::Strategy;
 use racingline::verify::{check_plan, ViolationKind};
 
-/// The verifier's verdict, the violation's message on failure; a known guard gap (docs/verify.md) counts as
-/// passing only if the plan carries its note.
+/// The verifier's verdict, the violation's message on failure (no exception: the planner refuses every
+/// plan that fails, docs/verify.md).
 fn verify_plan(sc: &racingline::task::Scenario, p: &racingline::plan::Plan) -> Result<(), String> {
-    match check_plan(sc, p) {
-        Ok(_) => Ok(()),
-        Err(v)
-            if racingline::verify::is_guard_gap(&v)
-                && p.notes.iter().any(|n| n.contains(&v.to_string())) =>
-        {
-            Ok(())
-        }
-        Err(v) => Err(v.to_string()),
-    }
+    assert!(
+        !p.notes.iter().any(|n| n.contains("independent check")),
+        "{:?}",
+        p.notes
+    );
+    check_plan(sc, p).map(|_| ()).map_err(|v| v.to_string())
 }
 
 #[test]

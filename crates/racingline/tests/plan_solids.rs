@@ -14,7 +14,7 @@ use racingline::motion::ptp_trajectory;
 use racingline::plan::{plan, Plan, SegmentKind};
 use racingline::strategy::Strategy;
 use racingline::task::Scenario;
-use racingline::verify::{check_plan, is_guard_gap, verify, ViolationKind};
+use racingline::verify::{check_plan, verify, ViolationKind};
 
 /// The rounded plastic cover of the plan tests, with `extra` appended (YAML top-level keys).
 fn cover_with(extra: &str) -> Scenario {
@@ -31,10 +31,8 @@ fn cover_with(extra: &str) -> Scenario {
 }
 
 fn verified(sc: &Scenario, p: &Plan) {
-    match check_plan(sc, p) {
-        Ok(_) => {}
-        Err(v) if is_guard_gap(&v) && p.notes.iter().any(|n| n.contains(&v.to_string())) => {}
-        Err(v) => panic!("{v}"),
+    if let Err(v) = check_plan(sc, p) {
+        panic!("{v}");
     }
 }
 
@@ -145,10 +143,8 @@ fn nominal_plan() -> (Scenario, Plan) {
 fn a_supporting_motion_edited_through_a_solid_is_caught() {
     let (sc, p) = nominal_plan();
     let file = PlanFile::from_plan(&sc, &p).unwrap();
-    // The nominal paths may carry a known gap of the guard (docs/verify.md), later than segment 0.
-    if let Err(v) = verify(&sc, &file) {
-        assert!(is_guard_gap(&v), "{v}");
-    }
+    // The unedited plan passes (its nominal paths keep the plane and the window).
+    verify(&sc, &file).unwrap();
     // The supporting motion from home to the first task, through a configuration that pushes the arm
     // down into the board or the floor (A2 forward, A3 down from the segment's middle).
     let j = 0;
@@ -167,10 +163,7 @@ fn a_supporting_motion_edited_through_a_solid_is_caught() {
     let bad = through(&sc, &file, j, &via);
     // The same file without the clearance check: the edit keeps every other requirement up to the costs.
     let other = racingline::verify::verify_with(&sc, &bad, None).unwrap_err();
-    assert!(
-        other.kind == ViolationKind::Cost || is_guard_gap(&other),
-        "{other}"
-    );
+    assert_eq!(other.kind, ViolationKind::Cost, "{other}");
     let v = verify(&sc, &bad).unwrap_err();
     assert_eq!(v.kind, ViolationKind::Clearance, "{v}");
     let msg = v.to_string();

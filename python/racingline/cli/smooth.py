@@ -51,6 +51,7 @@ def _payload(r: Any) -> dict:
         "final_max_jerk_double_frequency": r.final_max_jerk_double_frequency,
         "reduction_pct": r.reduction,
         "iterations": r.iterations,
+        "evaluations": r.evaluations,
         "seconds": r.seconds,
         "feasible": r.feasible,
         "status": r.status,

@@ -10,7 +10,7 @@ use super::settings::TaskMotion;
 use crate::budget::{Termination, Work};
 use crate::kinematics::Joints;
 use crate::motion::{CspaceTrajectory, MotionLaw};
-use crate::smoothed::{chain_ik, smooth_entry, Evaluator, SmoothSettings};
+use crate::smoothed::{chain_ik, smooth_entry, Evaluator, SmoothSettings, SmoothTask};
 use crate::task::{get_goal, Cell, EntryPoint, Relaxation, Task, TaskKind};
 use crate::{Error, Result};
 
@@ -126,12 +126,38 @@ pub fn effective_motion(
         Some(s) if smoothable(task) => {
             // Too few via points for the contour's curvature make the start path leave the relaxation
             // between them: double them (up to MAX_VIAS) until it stays inside.
-            let mut settings = SmoothSettings { frequency, ..*s };
+            // If no via count up to MAX_VIAS gives a feasible start path (the knife turning at a tight
+            // bend: the spline through fewer vias overshoots the window, through more it turns faster
+            // than A6 may accelerate), the search repairs the start path at the settings' count instead.
+            // A retry gets what is left of the budget.
+            let mut settings = SmoothSettings {
+                frequency,
+                repair_outside: false,
+                ..*s
+            };
             let mut progress = progress;
+            let started = std::time::Instant::now();
             let r = loop {
-                match smooth_entry(cell, task, ep, &law, &settings, stop, &mut progress) {
-                    Err(Error::BetweenVias { .. }) if 2 * settings.vias <= MAX_VIAS => {
+                let r = smooth_entry(cell, task, ep, &law, &settings, stop, &mut progress);
+                let left = (s.time_limit - started.elapsed().as_secs_f64()).max(0.0);
+                match r {
+                    Err(Error::BetweenVias { .. })
+                        if !settings.repair_outside && 2 * settings.vias <= MAX_VIAS =>
+                    {
                         settings.vias *= 2;
+                        settings.time_limit = left;
+                    }
+                    Err(_)
+                        if !settings.repair_outside
+                            && settings.vias > s.vias
+                            && s.iterations != Some(0) =>
+                    {
+                        settings = SmoothSettings {
+                            repair_outside: true,
+                            vias: s.vias,
+                            time_limit: left,
+                            ..settings
+                        };
                     }
                     other => break other.map_err(|e| named(task, e))?,
                 }
@@ -208,8 +234,12 @@ pub fn nominal_trajectory(
     frequency: f64,
     q0: &Joints,
 ) -> Result<CspaceTrajectory> {
-    // Double the via points until the sampled tool tip stays within the position relaxation.
+    // Double the via points until the sampled tool tip stays within the position relaxation (and, where
+    // the Smoothed RBA's task model applies, the disk's plane and the orientation window).
     let radius = task.tolerance.radius();
+    let guard = smoothable(task)
+        .then(|| SmoothTask::from_task(task, cell.tool_length, ep.k, ep.dir))
+        .transpose()?;
     let mut m = vias.max(3);
     let tr = loop {
         let poses: Vec<_> = (0..=m)
@@ -240,16 +270,21 @@ pub fn nominal_trajectory(
             tr.q.iter()
                 .map(|q| task.distance(&cell.tip(q)))
                 .fold(0.0, f64::max);
-        if worst <= radius + 1e-7 {
+        let outside = guard.as_ref().is_some_and(|g| {
+            tr.q.iter()
+                .any(|q| g.deviation(&cell.robot().fk(q)) != (0.0, 0.0))
+        });
+        if worst <= radius + 1e-7 && !outside {
             break tr;
         }
         if 2 * m > MAX_VIAS {
             return Err(Error::task_infeasible(
                 &task.name,
                 format!(
-                    "the nominal path through {} via points leaves the relaxation by {:.6} m",
+                    "the nominal path through {} via points leaves the relaxation by {:.6} m{}",
                     m + 1,
-                    worst - radius
+                    (worst - radius).max(0.0),
+                    if outside { " or the orientation window" } else { "" }
                 ),
             ));
         }

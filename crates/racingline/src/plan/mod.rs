@@ -227,19 +227,10 @@ pub fn plan(
         );
     }
     // 6. The independent check.
-    match crate::verify::check_plan(scenario, &out) {
-        Ok(_) => {}
-        // The two known gaps of the Smoothed RBA's guard (docs/verify.md, Findings): reported, not refused.
-        Err(v) if crate::verify::is_guard_gap(&v) => {
-            // The gap is noted, but a collision anywhere (also after it) refuses the plan.
-            if let Some(c) = crate::verify::check_plan_clearance(scenario, &out) {
-                return Err(Error::Unverified(Box::new(c)));
-            }
-            out.notes.push(format!(
-                "the independent check fails: {v} (a known gap of the Smoothed RBA's guard, docs/verify.md)"
-            ))
-        }
-        Err(v) => return Err(Error::Unverified(Box::new(v))),
+    // Every violation refuses the plan (the Smoothed RBA's guard keeps the disk's plane and the whole
+    // window between its via points: docs/verify.md, Findings).
+    if let Err(v) = crate::verify::check_plan(scenario, &out) {
+        return Err(Error::Unverified(Box::new(v)));
     }
     Ok(out)
 }

@@ -26,6 +26,7 @@
 //! The result is never worse than the start; the cost after every iteration is reported (Figure 7.10).
 
 mod cma;
+pub mod deviation;
 pub mod law_opt;
 pub mod limits;
 mod pattern;
@@ -93,13 +94,19 @@ pub struct SmoothSettings {
     pub global_sigma: f64,
     /// Seed of the CMA-ES samples.
     pub seed: u64,
-    /// After this fraction of the time budget the CMA-ES stage also runs when the pattern search has not
-    /// converged yet (once; afterwards only on convergence).
+    /// After this fraction of the budget (of the evaluations when [`SmoothSettings::max_evaluations`] is
+    /// set, else of the time limit) the CMA-ES stage also runs when the pattern search has not converged
+    /// yet (once; afterwards only on convergence).
     pub global_after: f64,
     /// Via placement: 0 = uniform in the path parameter `k` (`k_j = j / m`); 1 = uniform in the law's time
     /// (`k_j = ML(j·T/m)`: dense where the tool moves slowly, in the ramps); in between, the blend
     /// `(1 − w)·j/m + w·ML(j·T/m)`. The spline knots follow the vias.
     pub via_spacing: f64,
+    /// Whether a start path that leaves the guard between its via points (e.g. the knife turning late at a
+    /// tight bend) is searched from, to be moved inside (the repair phase, [`start::GUARD_SCALE`]); `false`:
+    /// such a start is the error [`Error::BetweenVias`] and the caller adds via points (the planner does,
+    /// and repairs only when more via points do not give a feasible start path).
+    pub repair_outside: bool,
 }
 
 impl Default for SmoothSettings {
@@ -118,6 +125,7 @@ impl Default for SmoothSettings {
             seed: 0,
             global_after: 0.1,
             via_spacing: 0.0,
+            repair_outside: true,
         }
     }
 }
@@ -252,6 +260,14 @@ pub fn finish(search: Search<'_>, status: Termination) -> Result<SmoothResult> {
         q_via = q_start;
         xs = vias.iter().map(|v| v.nominal()).collect();
         trajectory = initial_trajectory.clone();
+    }
+    if deviation(&trajectory) != (0.0, 0.0) {
+        // The start path itself leaves the relaxation between its via points and the search did not
+        // repair it: more via points (the planner doubles them).
+        return Err(Error::BetweenVias {
+            task: task.name.clone(),
+            vias: vias.len(),
+        });
     }
     if let Some(v) = trajectory.check_limits(robot) {
         if !start_feasible && v.kind != crate::motion::LimitKind::Position {

@@ -8,7 +8,7 @@
 //! [`super::SmoothSettings::moves_per_visit`] moves per visit; otherwise that via's steps halve.
 
 use super::search::Search;
-use super::start::{search_key, INFEASIBLE_SCALE};
+use super::start::{search_key, GUARD_SCALE, INFEASIBLE_SCALE};
 use super::task::ViaVars;
 use super::trajectory::{ik_nearest, Evaluator};
 use super::{on_workers, Worker};
@@ -58,6 +58,11 @@ pub(super) fn visit(s: &mut Search<'_>, j: usize) -> Result<bool> {
             break;
         }
         active = true;
+        // While the path is outside the guard (repair), polls outside it are graded, not rejected.
+        let graded = s.cost.0 >= GUARD_SCALE;
+        for w in s.workers.iter_mut() {
+            w.0.set_graded(graded);
+        }
         let cands = candidates(s, j, &h);
         let best = poll(&mut s.workers, &s.q_via, &cands)?;
         let accept = match best {

@@ -231,6 +231,7 @@ impl SmoothScenario {
                     },
                     hood: Neighbourhood {
                         radius: tolerance,
+                        plane: super::deviation::PLANE_TOLERANCE,
                         window: [
                             [d(w.a[0]), d(w.a[1])],
                             [d(w.b[0]), d(w.b[1])],
@@ -242,6 +243,7 @@ impl SmoothScenario {
                         nominal_length: tool_length,
                     },
                     entry: None,
+                    corner_turn: 0.0,
                 }
             }
             RawTask::Arc {
@@ -266,6 +268,7 @@ impl SmoothScenario {
                     },
                     hood: Neighbourhood {
                         radius: 0.0,
+                        plane: 0.0,
                         window: [
                             [half - d(cone_deg), half + d(cone_deg)],
                             [-d(cone_deg), d(cone_deg)],
@@ -277,9 +280,15 @@ impl SmoothScenario {
                         nominal_length: distance,
                     },
                     entry: None,
+                    corner_turn: 0.0,
                 }
             }
         };
+        let mut task = task;
+        if task.is_closed() {
+            // The dissertation's corner rule (module docs of `deviation`): one via interval.
+            task.corner_turn = task.length() / raw.vias.max(1) as f64;
+        }
         task.validate()
             .map_err(|e| Error::parse(origin, 0, "task", "", e.to_string()))?;
         Ok(SmoothScenario {
@@ -346,6 +355,15 @@ pub fn run_scenario(
     use super::{nominal_start, optimise_law, smooth_until, tip_offset, Evaluator, GUARD_MARGIN};
     let base = sc.law.clone();
     super::limits::check(settings, base.duration())?;
+    // The corner turn spans one via interval of this run (`--vias` may differ from the file's).
+    let mut task = sc.task.clone();
+    if task.corner_turn > 0.0 {
+        task.corner_turn = task.length() / settings.vias.max(1) as f64;
+    }
+    let sc = &SmoothScenario {
+        task,
+        ..sc.clone()
+    };
     let mut ev = Evaluator::new(&sc.robot, tip_offset(&sc.task), &base, settings.frequency)?;
     ev.set_guard(&sc.task, GUARD_MARGIN);
     let (q_via, e0) = nominal_start(&sc.robot, &sc.task, &mut ev, settings.vias, None, None)?;

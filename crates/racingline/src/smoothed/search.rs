@@ -104,7 +104,8 @@ impl<'a> Search<'a> {
             ev.set_knots(&ks);
             fine.set_knots(&ks);
         }
-        let (q_via, start) = start_path(robot, task, &mut ev, &ks, entry, exit, true)?;
+        let repair = (true, settings.repair_outside);
+        let (q_via, start) = start_path(robot, task, &mut ev, &ks, entry, exit, repair)?;
         let vias = task.discretise_at(&ks);
         let xs = vias.iter().map(|v| v.nominal()).collect();
         let steps = vias.iter().map(|v| v.ranges().map(|r| 0.5 * r)).collect();
@@ -186,9 +187,7 @@ impl<'a> Search<'a> {
         self.sweeps += 1;
         self.iterations += 1;
         self.history.push(self.cost.0);
-        let late = !self.global_done
-            && self.clock.elapsed().as_secs_f64()
-                > self.settings.global_after * self.settings.time_limit;
+        let late = !self.global_done && self.spent() > self.settings.global_after;
         if !active || (late && self.settings.global_sigma > 0.0) {
             return self.after_sweep(active);
         }
@@ -271,6 +270,15 @@ impl<'a> Search<'a> {
             self.iterations = self.iterations.min(cap);
         }
         Ok(o.improved)
+    }
+
+    /// The fraction of the budget spent: of the evaluations under [`SmoothSettings::max_evaluations`]
+    /// (runs at equal work follow the same schedule on any machine), else of the time limit.
+    fn spent(&self) -> f64 {
+        match self.settings.max_evaluations {
+            Some(cap) => self.evaluations() as f64 / cap.max(1) as f64,
+            None => self.clock.elapsed().as_secs_f64() / self.settings.time_limit,
+        }
     }
 
     /// Evaluations left under [`SmoothSettings::max_evaluations`] (`usize::MAX` without a cap).

@@ -88,7 +88,7 @@ pub fn nominal_start(
     entry: Option<Joints>,
     exit: Option<Joints>,
 ) -> Result<(Vec<Joints>, Evaluation)> {
-    start_path(robot, task, ev, &via_params(m), entry, exit, false)
+    start_path(robot, task, ev, &via_params(m), entry, exit, (false, false))
 }
 
 /// Velocity or acceleration excess of an infeasible start path is scored as this factor times its worst
@@ -96,11 +96,20 @@ pub fn nominal_start(
 /// is within the limits (repair), then minimises the jerk (see [`smooth_until`]).
 pub const INFEASIBLE_SCALE: f64 = 1e12;
 
+/// A path outside the guard (graded, see [`Evaluator::set_graded`]) is scored as this factor times one
+/// plus the sum of its excesses over the arc samples, above every path inside it: the repair phase first
+/// moves the path into the relaxation (e.g. the knife turning late at a tight corner: the spline between
+/// the start path's vias, each in its window, overshoots the window of `c`), then within the limits, then
+/// minimises the jerk.
+pub const GUARD_SCALE: f64 = 1e18;
+
 /// The search key of an evaluation: `(max jerk, L8)` when feasible; `(INFEASIBLE_SCALE · ratio, ∞)` for a
 /// velocity or acceleration violation; `(∞, ∞)` otherwise (position limits, degenerate or outside).
 pub(super) fn search_key(e: &Evaluation) -> (f64, f64) {
     if e.feasible() {
         (e.max_jerk, e.l8)
+    } else if e.outside > 0.0 && e.max_jerk.is_finite() {
+        (GUARD_SCALE * (1.0 + e.outside_sum), f64::INFINITY)
     } else {
         match e.violation {
             Some(v)
@@ -108,7 +117,7 @@ pub(super) fn search_key(e: &Evaluation) -> (f64, f64) {
                     && e.max_jerk.is_finite()
                     && e.outside == 0.0 =>
             {
-                (INFEASIBLE_SCALE * v.ratio, f64::INFINITY)
+                ((INFEASIBLE_SCALE * v.ratio).min(0.5 * GUARD_SCALE), f64::INFINITY)
             }
             _ => (f64::INFINITY, f64::INFINITY),
         }
@@ -132,8 +141,9 @@ pub(super) fn too_short(dur: f64, v: &crate::motion::Violation, what: &str) -> E
     )
 }
 
-/// [`nominal_start`]; with `repair`, a start path that only exceeds velocity or acceleration bounds is
-/// returned (infeasible) instead of an error, for the search to repair.
+/// [`nominal_start`]; with `repair.0`, a start path that exceeds velocity or acceleration bounds, with
+/// `repair.1` one that leaves the guard between its via points, is returned (infeasible) instead of an
+/// error, for the search to repair (into the guard first, then into the limits).
 #[allow(clippy::too_many_arguments)]
 pub(super) fn start_path(
     robot: &Robot,
@@ -142,8 +152,9 @@ pub(super) fn start_path(
     ks: &[f64],
     entry: Option<Joints>,
     exit: Option<Joints>,
-    repair: bool,
+    (repair, repair_outside): (bool, bool),
 ) -> Result<(Vec<Joints>, Evaluation)> {
+    let repair_outside = repair && repair_outside;
     task.validate()?;
     let m = ks.len().saturating_sub(1);
     if m < 3 {
@@ -170,6 +181,8 @@ pub(super) fn start_path(
     let mut least_bad: Option<(Vec<Joints>, Evaluation)> = None;
     let mut worst_violation = None;
     let mut outside = false;
+    let mut least_outside: Option<(Vec<Joints>, Evaluation)> = None;
+    ev.set_graded(repair_outside);
     for q0 in entries {
         let Some(q_via) = chain_ik(robot, &poses, &q0) else {
             continue;
@@ -187,6 +200,16 @@ pub(super) fn start_path(
             }
         }
         let e = ev.evaluate(&q_via)?;
+        if repair_outside && e.outside > 0.0 && search_key(&e).0.is_finite() {
+            if least_outside
+                .as_ref()
+                .map_or(true, |(_, b)| search_key(&e) < search_key(b))
+            {
+                least_outside = Some((q_via, e));
+            }
+            outside = true;
+            continue;
+        }
         if e.feasible() {
             if best.as_ref().map_or(true, |(_, b)| e.max_jerk < b.max_jerk) {
                 best = Some((q_via, e));
@@ -206,9 +229,11 @@ pub(super) fn start_path(
             outside = true;
         }
     }
+    ev.set_graded(false);
     match (best, worst_violation) {
         (Some(b), _) => Ok(b),
         (None, Some(_)) if repair && least_bad.is_some() => Ok(least_bad.expect("checked")),
+        (None, _) if least_outside.is_some() => Ok(least_outside.expect("checked")),
         (None, Some(v)) if v.kind != crate::motion::LimitKind::Position => {
             Err(too_short(ev.law().duration(), &v, "the nominal path"))
         }

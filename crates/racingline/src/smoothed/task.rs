@@ -49,6 +49,9 @@ pub enum NominalPath {
 pub struct Neighbourhood {
     /// Radius of the tip-offset disk in the Y_w–Z_w plane, m.
     pub radius: f64,
+    /// Largest offset of the tool tip off that plane (along X_w), m: the via points lie in the plane, the
+    /// path between them may leave it by this much ([`super::deviation::PLANE_TOLERANCE`] for a disk).
+    pub plane: f64,
     /// `[a_l, a_u]`, `[b_l, b_u]`, `[c_l, c_u]`, rad.
     pub window: [[f64; 2]; 3],
     /// The nominal angles (start of the search), rad.
@@ -146,6 +149,7 @@ impl Neighbourhood {
     pub fn shrunk(&self, f: f64) -> Neighbourhood {
         let mut h = *self;
         h.radius *= f;
+        h.plane *= f;
         for i in 0..3 {
             let [lo, hi] = h.window[i];
             h.window[i] = [
@@ -175,6 +179,11 @@ pub struct SmoothTask {
     /// Variables of the entry via (and of the exit via of a closed contour) when they are given, e.g. by
     /// an entry point of Component2; `None`: the nominal ones.
     pub entry: Option<ViaVars>,
+    /// Arc length (m) beyond the disk's radius over which the knife may still turn at a sharp corner
+    /// ([`SmoothTask::deviation`]): 0 from [`SmoothTask::from_task`] (the knife turns while the tip is in the
+    /// corner's disk, what the independent verifier checks); one via interval for the dissertation's case
+    /// studies ([`super::scenario`]), whose rectangle has sharp corners.
+    pub corner_turn: f64,
 }
 
 /// Unit approach `(sin a cos b, sin a sin b, cos a)`.
@@ -231,6 +240,11 @@ impl SmoothTask {
             },
             hood: Neighbourhood {
                 radius,
+                plane: if radius > 0.0 {
+                    super::deviation::PLANE_TOLERANCE
+                } else {
+                    0.0
+                },
                 window: [w.a, w.b, w.c],
                 nominal: w.middle(),
                 cone: None,
@@ -238,6 +252,7 @@ impl SmoothTask {
                 nominal_length: tool_length,
             },
             entry: None,
+            corner_turn: 0.0,
         };
         t.validate()?;
         Ok(t)
@@ -400,49 +415,5 @@ impl SmoothTask {
                 via
             })
             .collect()
-    }
-
-    /// How far a flange pose (with the tool tip at `R` along its z axis for contours) is outside the
-    /// neighbourhood at its nearest `k`: `(position excess m, angle excess rad)`, both 0 when inside.
-    pub fn deviation(&self, flange: &Isometry3<f64>) -> (f64, f64) {
-        let h = &self.hood;
-        let z = flange.rotation * Vector3::z();
-        match &self.path {
-            NominalPath::Contour { contour, k0, dir } => {
-                let tip = flange.translation.vector + z * h.nominal_length;
-                let kk = contour.param_of(&tip);
-                let k = ((kk - k0) * dir).rem_euclid(1.0);
-                let (p, m) = self.frame(k);
-                let d = m.transpose() * (tip - p);
-                let pos = (d.norm() - h.radius).max(0.0);
-                let ap = m.transpose() * (-z);
-                let a = ap.z.clamp(-1.0, 1.0).acos();
-                let b = ap.y.atan2(ap.x);
-                let ex = |v: f64, [lo, hi]: [f64; 2]| (lo - v).max(v - hi).max(0.0);
-                (pos, ex(a, h.window[0]).max(ex(b, h.window[1])))
-            }
-            NominalPath::Arc {
-                isocentre,
-                axis,
-                start,
-                sweep,
-            } => {
-                let v = flange.translation.vector - isocentre;
-                let dist = v.norm();
-                let pos = (h.length[0] - dist).max(dist - h.length[1]).max(0.0);
-                // Angle of the source direction from the nominal arc (its plane and its ends).
-                let dir = v / dist;
-                let inplane = dir - axis * axis.dot(&dir);
-                let phi =
-                    axis.dot(&start.cross(&inplane)).atan2(start.dot(&inplane)) * sweep.signum();
-                let phi_c = phi.clamp(0.0, sweep.abs());
-                let (_, m) = self.frame(phi_c / sweep.abs());
-                let nominal_dir = m.column(0).into_owned();
-                let cone = h.cone.unwrap_or(0.0);
-                let dev_pos = dir.dot(&nominal_dir).clamp(-1.0, 1.0).acos();
-                let dev_axis = (-z).dot(&nominal_dir).clamp(-1.0, 1.0).acos();
-                (pos, (dev_pos.max(dev_axis) - cone).max(0.0))
-            }
-        }
     }
 }

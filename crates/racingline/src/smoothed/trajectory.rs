@@ -73,6 +73,9 @@ pub struct Evaluation {
     /// units of its position and angle half-widths; 0 inside or when not graded ([`Evaluator::set_graded`]:
     /// such a path is then degenerate). A path with an excess is infeasible.
     pub outside: f64,
+    /// The sum of the excesses over the arc samples (same units; graded paths only): ranks the paths of
+    /// the repair phase that start outside the guard ([`super::start::search_key`]).
+    pub outside_sum: f64,
     /// `(Σ |jerk|^LP)^(1/LP)` over samples and joints ([`LP`]): a smooth stand-in for the maximum that
     /// the CMA-ES stage ranks by.
     pub lp: f64,
@@ -113,8 +116,9 @@ pub struct Evaluator {
     check: LimitCheck,
     /// If set, the tool path must stay inside this task's (shrunk) relaxation at every arc sample.
     guard: Option<SmoothTask>,
-    /// Largest guard excess of the last build (see [`Evaluation::outside`]).
+    /// Largest guard excess of the last build (see [`Evaluation::outside`]) and their sum.
     outside: f64,
+    outside_sum: f64,
     /// Scale of the jerk in the L^p sum (keeps the powers finite), rad/s³.
     lp_scale: f64,
     /// Whether a path outside the guard is still evaluated (its jerk, limits and excess), not only rejected.
@@ -150,6 +154,7 @@ impl Evaluator {
             check: LimitCheck::new(robot),
             guard: None,
             outside: 0.0,
+            outside_sum: 0.0,
             lp_scale: 1.0,
             graded: false,
             evaluations: 0,
@@ -223,6 +228,7 @@ impl Evaluator {
     /// does not advance between two arc samples). The guard excess is left in `self.outside`.
     fn build(&mut self, q_via: &[Joints]) -> Result<bool> {
         self.outside = 0.0;
+        self.outside_sum = 0.0;
         let m = q_via.len();
         if m < 4 {
             return Err(Error::invalid(
@@ -255,7 +261,9 @@ impl Evaluator {
                         .cone
                         .unwrap_or(0.5 * (h.window[1][1] - h.window[1][0]))
                         .max(1e-3);
-                    self.outside = self.outside.max(dp / pos).max(da / ang);
+                    let x = (dp / pos).max(da / ang);
+                    self.outside = self.outside.max(x);
+                    self.outside_sum += x;
                     if !self.graded {
                         return Ok(false);
                     }
@@ -325,6 +333,7 @@ impl Evaluator {
             violation: None,
             l8: f64::INFINITY,
             outside: 0.0,
+            outside_sum: 0.0,
             lp: f64::INFINITY,
         };
         if !self.build(q_via)? {
@@ -344,6 +353,7 @@ impl Evaluator {
             violation: check.violation,
             l8: check.sum8.powf(0.125),
             outside: self.outside,
+            outside_sum: self.outside_sum,
             lp: self.lp_scale * sum_p.powf(1.0 / LP as f64),
         };
         self.check = check;

@@ -73,36 +73,12 @@ pub fn verify(scenario: &Scenario, plan: &PlanFile) -> Result<Summary, Violation
     }
 }
 
-/// Whether `v` is one of the two gaps of the Smoothed RBA's guard the verifier found (docs/verify.md,
-/// Findings): the window angle beyond its bound, or the tool tip off a disk's plane, between via points.
-/// The planner notes these in the plan instead of refusing it; `racingline verify` reports them.
-pub fn is_guard_gap(v: &Violation) -> bool {
-    matches!(
-        v.kind,
-        ViolationKind::Orientation | ViolationKind::OutOfPlane
-    )
-}
-
 /// [`verify`] of a plan in memory (the planner's check before it returns): the same checks on the plan
 /// as it will be written.
 pub fn check_plan(scenario: &Scenario, plan: &crate::plan::Plan) -> Result<Summary, Violation> {
     let file = PlanFile::from_plan(scenario, plan)
         .map_err(|e| Violation::new(ViolationKind::Structure, e.to_string()))?;
     verify(scenario, &file)
-}
-
-/// The clearance re-check alone of a plan in memory: `None` when it holds or the job declares no solids.
-/// The planner asks it when the full check stops at a known guard gap (which it notes rather than
-/// refuses), so that a collision later in the plan is never hidden behind that gap.
-pub fn check_plan_clearance(scenario: &Scenario, plan: &crate::plan::Plan) -> Option<Violation> {
-    let check = match clearance::CertifiedClearance::of(scenario)? {
-        Ok(c) => c,
-        Err(v) => return Some(v),
-    };
-    match PlanFile::from_plan(scenario, plan) {
-        Ok(file) => check.check(scenario, &file),
-        Err(e) => Some(Violation::new(ViolationKind::Structure, e.to_string())),
-    }
 }
 
 /// [`verify`] with a clearance check.

@@ -1,0 +1,143 @@
+//! Unit tests of [`SmoothTask::deviation`] (the guard of the Smoothed RBA).
+
+use super::*;
+use crate::geometry::{Contour, Curve};
+use crate::smoothed::task::{goal, Neighbourhood};
+use std::f64::consts::PI;
+
+/// A task on `curve` in the xy plane, a 2 mm disk, a ±5° window about (90°, 0°, 0°).
+fn task_on(curve: Curve) -> SmoothTask {
+    let w = 5f64.to_radians();
+    let half = 0.5 * PI;
+    let t = SmoothTask {
+        name: "t".into(),
+        path: NominalPath::Contour {
+            contour: Contour::planar(curve),
+            k0: 0.1,
+            dir: 1.0,
+        },
+        hood: Neighbourhood {
+            radius: 0.002,
+            plane: PLANE_TOLERANCE,
+            window: [[half - w, half + w], [-w, w], [-w, w]],
+            nominal: [half, 0.0, 0.0],
+            cone: None,
+            length: [0.2, 0.2],
+            nominal_length: 0.2,
+        },
+        entry: None,
+        corner_turn: 0.0,
+    };
+    t.validate().unwrap();
+    t
+}
+
+/// A 100 mm × 60 mm rectangle with sharp corners.
+fn rectangle() -> SmoothTask {
+    task_on(Curve::Polyline {
+        vertices: vec![[0.0, 0.0], [0.1, 0.0], [0.1, 0.06], [0.0, 0.06]],
+    })
+}
+
+fn pose(t: &SmoothTask, k: f64, off: [f64; 3], angles: [f64; 3]) -> Isometry3<f64> {
+    let (p, m) = t.frame(k);
+    goal(
+        &(p + m * Vector3::from(off)),
+        &m,
+        angles,
+        t.hood.nominal_length,
+    )
+}
+
+#[test]
+fn c_outside_its_window_is_a_deviation_and_inside_is_not() {
+    let t = rectangle();
+    let half = 0.5 * PI;
+    let inside = pose(&t, 0.3, [0.0, 0.001, 0.0], [half, 0.0, 4f64.to_radians()]);
+    assert_eq!(t.deviation(&inside), (0.0, 0.0));
+    // 0.7° beyond c's bound on a straight side: the overshoot the verifier found between via points.
+    let out = pose(&t, 0.3, [0.0, 0.0, 0.0], [half, 0.0, 5.7f64.to_radians()]);
+    let (dp, da) = t.deviation(&out);
+    assert_eq!(dp, 0.0);
+    assert!(
+        (da - 0.7f64.to_radians()).abs() < 1e-9,
+        "{}",
+        da.to_degrees()
+    );
+    // a and b too.
+    let out = pose(&t, 0.3, [0.0; 3], [half + 6f64.to_radians(), 0.0, 0.0]);
+    assert!((t.deviation(&out).1 - 1f64.to_radians()).abs() < 1e-9);
+    let out = pose(&t, 0.3, [0.0; 3], [half, -7f64.to_radians(), 0.0]);
+    assert!((t.deviation(&out).1 - 2f64.to_radians()).abs() < 1e-9);
+}
+
+#[test]
+fn the_tip_off_the_disk_plane_is_a_deviation_beyond_the_plane_tolerance() {
+    let t = rectangle();
+    let a = [0.5 * PI, 0.0, 0.0];
+    // 1 mm in plane and 0.14 mm off it: inside; 0.2 mm off it: 50 µm outside (a ball of the disk's
+    // radius, the guard before, held both).
+    assert_eq!(t.deviation(&pose(&t, 0.3, [1.4e-4, 0.001, 0.0], a)).0, 0.0);
+    let (dp, _) = t.deviation(&pose(&t, 0.3, [2e-4, 0.001, 0.0], a));
+    assert!((dp - 5e-5).abs() < 1e-9, "{dp}");
+    // In plane beyond the radius.
+    let (dp, _) = t.deviation(&pose(&t, 0.3, [0.0, 0.0025, 0.0], a));
+    assert!((dp - 5e-4).abs() < 1e-9, "{dp}");
+}
+
+#[test]
+fn at_a_sharp_corner_the_knife_may_turn_while_the_tip_is_in_the_corners_disk() {
+    let t = rectangle();
+    let half = 0.5 * PI;
+    // The corner at (0.1, 0): contour parameter 0.3125, path k = 0.2125 from k0 = 0.1.
+    let corner = 0.2125;
+    // The tip 0.5 mm before it, the knife turned 40° towards the outgoing tangent: inside (a frame of
+    // the corner's fan); 3 mm before it (outside the corner's 2 mm disk): outside; on a straight
+    // stretch: outside.
+    let g = pose(&t, corner - 0.0005 / 0.32, [0.0; 3], [half, 0.0, 40f64.to_radians()]);
+    assert_eq!(t.deviation(&g), (0.0, 0.0));
+    let g = pose(&t, corner - 0.003 / 0.32, [0.0; 3], [half, 0.0, 40f64.to_radians()]);
+    assert!(t.deviation(&g).1 > 0.5, "{:?}", t.deviation(&g));
+    let g = pose(&t, 0.1, [0.0; 3], [half, 0.0, 40f64.to_radians()]);
+    assert!(t.deviation(&g).1 > 0.5, "{:?}", t.deviation(&g));
+    // With the case studies' corner turn (one via interval, 10 mm) the 3 mm case is inside.
+    let mut wide = t.clone();
+    wide.corner_turn = 0.01;
+    let g = pose(&wide, corner - 0.003 / 0.32, [0.0; 3], [half, 0.0, 40f64.to_radians()]);
+    assert_eq!(wide.deviation(&g), (0.0, 0.0));
+}
+
+#[test]
+fn on_a_tight_arc_the_frame_of_a_neighbouring_point_within_the_disk_counts() {
+    // A circle of 10 mm radius: 2 mm of arc turn the tangent by 11.5°.
+    let t = task_on(Curve::Circle {
+        center: [0.0, 0.0],
+        radius: 0.01,
+    });
+    let half = 0.5 * PI;
+    // c = 12° in the nearest frame: the frame of the point 1.6 mm ahead (9.2° further) sees 2.8°.
+    let g = pose(&t, 0.3, [0.0; 3], [half, 0.0, 12f64.to_radians()]);
+    assert_eq!(t.deviation(&g), (0.0, 0.0));
+    let g = pose(&t, 0.3, [0.0; 3], [half, 0.0, -12f64.to_radians()]);
+    assert_eq!(t.deviation(&g), (0.0, 0.0));
+    // 18°: beyond every frame within the disk's reach (at most 11.5° + 5°).
+    let g = pose(&t, 0.3, [0.0; 3], [half, 0.0, 18f64.to_radians()]);
+    let (_, da) = t.deviation(&g);
+    assert!(da > 1f64.to_radians(), "{}", da.to_degrees());
+    // 14°: inside with the tip on the path; with the tip 1.5 mm off it the disks of the points beyond
+    // about 8° of arc no longer hold it: outside.
+    let g = pose(&t, 0.3, [0.0; 3], [half, 0.0, 14f64.to_radians()]);
+    assert_eq!(t.deviation(&g), (0.0, 0.0));
+    for side in [-1.0, 1.0] {
+        let g = pose(&t, 0.3, [0.0, side * 0.0015, 0.0], [half, 0.0, 14f64.to_radians()]);
+        assert!(t.deviation(&g).1 > 0.0, "{side}");
+    }
+}
+
+#[test]
+fn b_and_c_are_compared_modulo_a_full_turn() {
+    assert_eq!(excess(2.0 * PI + 0.01, [-0.1, 0.1], true), 0.0);
+    assert!((excess(0.3, [-0.1, 0.1], true) - 0.2).abs() < 1e-12);
+    assert_eq!(excess(5.0, [-PI, PI], true), 0.0);
+    assert!((excess(2.0 * PI + 0.01, [-0.1, 0.1], false) - (2.0 * PI - 0.09)).abs() < 1e-12);
+}

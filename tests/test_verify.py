@@ -27,21 +27,17 @@ def files(tmp_path_factory):
     return path, job, p
 
 
-def test_a_real_plan_passes_or_fails_as_its_notes_say(files, capsys):
-    """The planner runs the same verifier: a plan passes, or it carries the note of one of the two known
-    gaps of the Smoothed RBA's guard (docs/verify.md) and the CLI reports that violation."""
+def test_a_real_plan_passes(files, capsys):
+    """The planner runs the same verifier and refuses a plan that fails it (no exception since the Smoothed
+    RBA's guard keeps the disk's plane and the whole window, docs/verify.md): the written plan passes."""
     path, job, p = files
-    noted = [n for n in p.notes if "independent check fails" in n]
+    assert not [n for n in p.notes if "independent check" in n], p.notes
     code = main(["verify", str(path), "--job", str(job)])
     out = capsys.readouterr().out
     r = racingline.verify(p, job)
-    if noted:
-        assert code == 1 and "FAILED" in out and not r.ok
-        assert r.violation["kind"] in ("orientation", "out_of_plane") and r.violation["message"] in noted[0]
-    else:
-        assert code == 0, out
-        assert out.startswith(f"racingline verify: {path}: OK: 3 tasks,") and "costs agree" in out
-        assert r.ok and r.violation is None
+    assert code == 0, out
+    assert out.startswith(f"racingline verify: {path}: OK: 3 tasks,") and "costs agree" in out
+    assert r.ok and r.violation is None
 
 
 def test_a_spiked_joint_fails_with_the_violation(files, capsys, tmp_path):

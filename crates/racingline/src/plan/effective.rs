@@ -67,6 +67,10 @@ pub struct Effective {
 /// The most via intervals a task gets when its start path needs more than the settings give.
 pub const MAX_VIAS: usize = 400;
 
+/// Time a probe (the start path only, `iterations: Some(0)`) may spend repairing a start path that no via
+/// count makes feasible, s: the repair sweeps do not count against the iteration cap.
+pub const PROBE_REPAIR: f64 = 3.0;
+
 /// Whether the Smoothed RBA takes this task (closed contour, no or a disk relaxation).
 pub fn smoothable(task: &Task) -> bool {
     matches!(task.kind, TaskKind::Contour(_))
@@ -147,15 +151,13 @@ pub fn effective_motion(
                         settings.vias *= 2;
                         settings.time_limit = left;
                     }
-                    Err(_)
-                        if !settings.repair_outside
-                            && settings.vias > s.vias
-                            && s.iterations != Some(0) =>
-                    {
+                    Err(_) if !settings.repair_outside && settings.vias > s.vias => {
+                        // A probe (no search) repairs within PROBE_REPAIR seconds at most.
+                        let probe = s.iterations == Some(0);
                         settings = SmoothSettings {
                             repair_outside: true,
                             vias: s.vias,
-                            time_limit: left,
+                            time_limit: if probe { left.min(PROBE_REPAIR) } else { left },
                             ..settings
                         };
                     }

@@ -15,10 +15,11 @@
 //! frame may be any one turning about the normal from the incoming to the outgoing tangent (the knife turns
 //! on the spot, the corner rule of [`SmoothTask::discretise_at`]).
 //!
-//! The case-study files of the dissertation (a rectangle with sharp corners) let the knife turn at a corner
-//! over one via interval on each side ([`SmoothTask::corner_turn`]), the discretisation of Section 6.3.1:
-//! the corner via's window of `c` spans both tangents and the spline spreads the turn to its neighbours.
-//! Plans use `corner_turn = 0` (what the verifier checks).
+//! The case-study files of the dissertation ([`SmoothTask::case_study`]) keep the discretised model their
+//! figures were measured with: between the vias a ball of the disk's radius and `a`, `b` in the nearest
+//! frame; `c` at the vias only (a sharp corner's via window spans both tangents, and the spline spreads the
+//! knife's turn over the neighbouring intervals — measured: with `c` guarded between the vias the
+//! rectangle case study reaches 36.7 % at 27 000 evaluations instead of 91.1 %). Plans use the check above.
 //!
 //! An earlier version measured a disk as a ball and left `c` out; the independent verifier found both
 //! (docs/verify.md, *Findings*).
@@ -126,12 +127,17 @@ impl SmoothTask {
         let k = ((kk - k0) * dir).rem_euclid(1.0);
         let (p, m) = self.frame(k);
         let d = m.transpose() * (tip - p);
+        if self.case_study {
+            let [a, b, _] = angles_of(&flange.rotation, &m);
+            let ang = excess(a, h.window[0], false).max(excess(b, h.window[1], true));
+            return ((d.norm() - h.radius).max(0.0), ang);
+        }
         let pos = (d.y.hypot(d.z) - h.radius)
             .max(d.x.abs() - h.plane)
             .max(0.0);
         let mut ang = self.window_excess(&flange.rotation, &m);
         let length = contour.length();
-        if ang == 0.0 || length <= 0.0 || (h.radius <= 0.0 && self.corner_turn <= 0.0) {
+        if ang == 0.0 || length <= 0.0 || h.radius <= 0.0 {
             return (pos, ang);
         }
         // Other points whose disk holds the tip: the verifier's grid within the radius, nearest first.
@@ -148,11 +154,10 @@ impl SmoothTask {
                 }
             }
         }
-        // Sharp corners within the radius (or the case studies' corner turn): the fan of frames.
-        let span = (h.radius + self.corner_turn) / length;
-        for kc in self.corners(k, span) {
+        // Sharp corners within the radius whose disk holds the tip: the fan of frames.
+        for kc in self.corners(k, h.radius / length) {
             let (pc, mc) = self.frame(kc);
-            if self.corner_turn <= 0.0 && !self.holds(&pc, &mc, &tip) {
+            if !self.holds(&pc, &mc, &tip) {
                 continue;
             }
             for f in self.fan(kc) {

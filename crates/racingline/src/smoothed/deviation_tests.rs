@@ -26,7 +26,7 @@ fn task_on(curve: Curve) -> SmoothTask {
             nominal_length: 0.2,
         },
         entry: None,
-        corner_turn: 0.0,
+        case_study: false,
     };
     t.validate().unwrap();
     t
@@ -100,11 +100,16 @@ fn at_a_sharp_corner_the_knife_may_turn_while_the_tip_is_in_the_corners_disk() {
     assert!(t.deviation(&g).1 > 0.5, "{:?}", t.deviation(&g));
     let g = pose(&t, 0.1, [0.0; 3], [half, 0.0, 40f64.to_radians()]);
     assert!(t.deviation(&g).1 > 0.5, "{:?}", t.deviation(&g));
-    // With the case studies' corner turn (one via interval, 10 mm) the 3 mm case is inside.
-    let mut wide = t.clone();
-    wide.corner_turn = 0.01;
-    let g = pose(&wide, corner - 0.003 / 0.32, [0.0; 3], [half, 0.0, 40f64.to_radians()]);
-    assert_eq!(wide.deviation(&g), (0.0, 0.0));
+    // The case studies' model leaves c to the vias (and measures a ball): the 3 mm case is inside, and
+    // so is 0.2 mm off the plane, while a beyond its window is not.
+    let mut study = t.clone();
+    study.case_study = true;
+    let g = pose(&study, corner - 0.003 / 0.32, [0.0; 3], [half, 0.0, 40f64.to_radians()]);
+    assert_eq!(study.deviation(&g), (0.0, 0.0));
+    let g = pose(&study, 0.3, [2e-4, 0.001, 0.0], [half, 0.0, 0.0]);
+    assert_eq!(study.deviation(&g), (0.0, 0.0));
+    let g = pose(&study, 0.3, [0.0; 3], [half + 6f64.to_radians(), 0.0, 0.0]);
+    assert!((study.deviation(&g).1 - 1f64.to_radians()).abs() < 1e-9);
 }
 
 #[test]

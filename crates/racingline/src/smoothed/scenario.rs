@@ -243,7 +243,7 @@ impl SmoothScenario {
                         nominal_length: tool_length,
                     },
                     entry: None,
-                    corner_turn: 0.0,
+                    case_study: true,
                 }
             }
             RawTask::Arc {
@@ -280,15 +280,13 @@ impl SmoothScenario {
                         nominal_length: distance,
                     },
                     entry: None,
-                    corner_turn: 0.0,
+                    case_study: true,
                 }
             }
         };
+        // The dissertation's discretised model between the via points (`SmoothTask::case_study`).
         let mut task = task;
-        if task.is_closed() {
-            // The dissertation's corner rule (module docs of `deviation`): one via interval.
-            task.corner_turn = task.length() / raw.vias.max(1) as f64;
-        }
+        task.case_study = true;
         task.validate()
             .map_err(|e| Error::parse(origin, 0, "task", "", e.to_string()))?;
         Ok(SmoothScenario {
@@ -355,15 +353,6 @@ pub fn run_scenario(
     use super::{nominal_start, optimise_law, smooth_until, tip_offset, Evaluator, GUARD_MARGIN};
     let base = sc.law.clone();
     super::limits::check(settings, base.duration())?;
-    // The corner turn spans one via interval of this run (`--vias` may differ from the file's).
-    let mut task = sc.task.clone();
-    if task.corner_turn > 0.0 {
-        task.corner_turn = task.length() / settings.vias.max(1) as f64;
-    }
-    let sc = &SmoothScenario {
-        task,
-        ..sc.clone()
-    };
     let mut ev = Evaluator::new(&sc.robot, tip_offset(&sc.task), &base, settings.frequency)?;
     ev.set_guard(&sc.task, GUARD_MARGIN);
     let (q_via, e0) = nominal_start(&sc.robot, &sc.task, &mut ev, settings.vias, None, None)?;

@@ -165,10 +165,12 @@ impl<'a> Search<'a> {
     }
 
     fn step(&mut self) -> Result<Option<Termination>> {
+        // The repair of a start path outside the guard is not bounded by the cap (see below).
         if self
             .settings
             .iterations
             .is_some_and(|cap| self.iterations >= cap)
+            && self.cost.0 < super::start::GUARD_SCALE
         {
             return Ok(Some(Termination::IterationLimit));
         }
@@ -185,7 +187,12 @@ impl<'a> Search<'a> {
         }
         self.sweep_evals += self.worker_evaluations() - evals_before;
         self.sweeps += 1;
-        self.iterations += 1;
+        // Sweeps that leave the path outside the guard (the repair of a start path, see
+        // `SmoothSettings::repair_outside`) do not count against an iteration cap: a capped run still ends
+        // with a path inside the relaxation, or at its time limit.
+        if self.cost.0 < super::start::GUARD_SCALE {
+            self.iterations += 1;
+        }
         self.history.push(self.cost.0);
         let late = !self.global_done && self.spent() > self.settings.global_after;
         if !active || (late && self.settings.global_sigma > 0.0) {

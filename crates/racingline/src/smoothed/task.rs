@@ -179,11 +179,13 @@ pub struct SmoothTask {
     /// Variables of the entry via (and of the exit via of a closed contour) when they are given, e.g. by
     /// an entry point of Component2; `None`: the nominal ones.
     pub entry: Option<ViaVars>,
-    /// Arc length (m) beyond the disk's radius over which the knife may still turn at a sharp corner
-    /// ([`SmoothTask::deviation`]): 0 from [`SmoothTask::from_task`] (the knife turns while the tip is in the
-    /// corner's disk, what the independent verifier checks); one via interval for the dissertation's case
-    /// studies ([`super::scenario`]), whose rectangle has sharp corners.
-    pub corner_turn: f64,
+    /// The dissertation's case studies ([`super::scenario`], `racingline smooth`): between the via points
+    /// the guard keeps the tip in a ball of the disk's radius and the angles `a`, `b` in the nearest frame,
+    /// and leaves `c` to the vias (whose window spans both tangents at a sharp corner) — the discretised model
+    /// of Section 6.3.1 that the Component3 figures were measured with. `false` (from
+    /// [`SmoothTask::from_task`], plans): the disk's true shape and all three angles, as the independent
+    /// verifier checks ([`SmoothTask::deviation`]).
+    pub case_study: bool,
 }
 
 /// Unit approach `(sin a cos b, sin a sin b, cos a)`.
@@ -252,7 +254,7 @@ impl SmoothTask {
                 nominal_length: tool_length,
             },
             entry: None,
-            corner_turn: 0.0,
+            case_study: false,
         };
         t.validate()?;
         Ok(t)

@@ -23,13 +23,12 @@ use crate::task::{Relaxation, Task, TaskKind};
 
 /// Slack on the position relaxation, m.
 pub const POSITION_SLACK: f64 = 1e-6;
-/// Out-of-plane offset allowed on a disk relaxation, m: 0.5 mm. The Smoothed RBA's guard treats a disk as a
-/// ball of its radius, and the joint-space spline between its via points (each in the plane) leaves the
-/// plane by up to 0.1 mm on the example jobs (docs/verify.md); tighten this once the guard keeps the plane.
+/// Out-of-plane offset allowed on a disk relaxation, m: 0.5 mm. The joint-space spline between the Smoothed
+/// RBA's via points (each in the plane) may leave the plane; its guard keeps it within 0.15 mm
+/// (`smoothed::deviation::PLANE_TOLERANCE`, docs/verify.md, *Findings*).
 pub const PLANE_SLACK: f64 = 5e-4;
-/// Slack on the orientation window, rad: 0.5°. The Smoothed RBA guards `a` and `b` between its via points
-/// but not `c`, and the spline between vias (each inside its window) overshoots the window of `c` by up to
-/// 0.3° on the example jobs (docs/verify.md); tighten this once the guard checks `c`.
+/// Slack on the orientation window, rad: 0.5°. The Smoothed RBA's guard keeps all three angles inside the
+/// window (shrunk to 95 %) at its arc samples and inside it at every output sample (docs/verify.md).
 pub const WINDOW_SLACK: f64 = 0.5 * std::f64::consts::PI / 180.0;
 
 /// The largest admissible distance of the tip from its nominal point, m.

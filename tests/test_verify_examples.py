@@ -76,7 +76,7 @@ def test_the_example_plan_passes_the_verifier(planned, name, capsys):
 
 
 def test_a_knife_turned_out_of_its_window_still_fails(planned, tmp_path, capsys):
-    p, _, job = planned["plastic-cover"]
+    p, _, job = planned["clamped-plate"]
     data = json.loads(json.dumps(p.data))
     seg = next(s for s in data["segments"] if s["kind"] == "effective")
     k = (seg["start"] + seg["end"]) // 2

@@ -3,14 +3,14 @@
 angles between its via points, and the planner refuses a plan its verifier fails — no plan is written with a
 violation in its notes). Each job of examples/jobs/ at small budgets (2 Smoothed RBA iterations per task, 3
 sequence iterations, so that the result does not depend on the machine's speed), planned, written and
-re-checked by the CLI from its file; and the same plan with the knife turned 10° about the tool axis on one
-effective sample still fails, as an orientation violation at that sample.
+re-checked by the CLI from its file: the test fails if the planner refuses any of them or the verifier fails
+one. And the same plan with the knife turned 10° about the tool axis on one effective sample still fails, as
+an orientation violation at that sample (the check can fail).
 
-One example is refused, not written: the dashboard casing's instrument cluster (a 40-vertex polyline from a
-point file, about 9° of turn at each vertex 21 mm apart, at 50 mm/s) has no start path inside the window at
-any via count — the spline through 24 to 192 vias overshoots ``c``, through more it turns A6 faster than it
-may accelerate — and the repair from its entries' start paths fails (docs/verify.md, *Findings*). The test
-holds the planner to refusing it with the task named (it fails, to be updated, once that plan is made)."""
+The sharp-cornered contours (the plastic cover's rectangle, the dashboard's instrument cluster, cutouts and
+vents) plan from the led start path (``smoothed::lead``: the knife's heading follows the tangent smoothed
+along the path), where the tangent-following start path leaves the window or A6's acceleration bound at
+every via count."""
 
 from __future__ import annotations
 
@@ -27,8 +27,6 @@ from racingline.job import load_job
 
 EXAMPLES = Path(__file__).resolve().parents[1] / "examples" / "jobs"
 JOBS = sorted(EXAMPLES.glob("*.yaml"))
-# Jobs the planner refuses today, with the task its message names (module docstring).
-REFUSED = {"dashboard-casing": "task instrument-cluster"}
 
 
 def small(path: Path):
@@ -62,12 +60,9 @@ def planned(tmp_path_factory):
 
 @pytest.mark.parametrize("name", [p.stem for p in JOBS])
 def test_the_example_plan_passes_the_verifier(planned, name, capsys):
-    if name in REFUSED:
-        e = planned[name]
-        assert isinstance(e, racingline.RacinglineError), "the plan is made now: update REFUSED"
-        assert REFUSED[name] in str(e) and "\n" not in str(e), str(e)
-        return
-    p, plan, job = planned[name]
+    got = planned[name]
+    assert not isinstance(got, Exception), f"{name}: the planner refused the example job: {got}"
+    p, plan, job = got
     assert not [n for n in p.notes if "independent check" in n], p.notes
     code = main(["verify", str(plan), "--job", str(job)])
     out = capsys.readouterr().out

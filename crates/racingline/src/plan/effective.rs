@@ -71,6 +71,81 @@ pub const MAX_VIAS: usize = 400;
 /// count makes feasible, s: the repair sweeps do not count against the iteration cap.
 pub const PROBE_REPAIR: f64 = 3.0;
 
+/// The smoothing lengths of the led start paths tried, in turn, when the tangent-following start path is
+/// outside the guard or the limits at every via count (m; `smoothed::lead`). Measured on the example jobs
+/// (2 Smoothed RBA iterations): 16 mm gives a feasible start path at 48 vias to the plastic cover's
+/// rectangle (10 mm fillets at 30 mm/s; 10 and 12 mm: A6 at 109 % and 104 % of its acceleration bound) and
+/// to the dashboard's instrument cluster (9° corners every 21 mm), cutout-2 and rect-vent-1; 24 mm is the
+/// second try (longer smoothing: lower acceleration, more lead).
+pub const LEADS: [f64; 2] = [0.016, 0.024];
+
+/// The Smoothed RBA of `task` from `ep` in stages (the settings' budget shared): the start path through the
+/// settings' vias following the tangent, doubled (up to [`MAX_VIAS`]) while it leaves the guard between
+/// them; if no via count gives a feasible start path (the knife turning at a tight bend: through fewer vias
+/// the spline overshoots the window, through more it turns faster than A6 may accelerate), the led start
+/// paths of [`LEADS`], doubled likewise; failing those, the search repairs the first start path at the
+/// settings' count (a probe, `iterations: Some(0)`, within [`PROBE_REPAIR`] seconds).
+#[allow(clippy::too_many_arguments)]
+fn smooth_staged(
+    cell: &Cell,
+    task: &Task,
+    ep: &EntryPoint,
+    law: &MotionLaw,
+    s: &SmoothSettings,
+    frequency: f64,
+    stop: Option<&AtomicBool>,
+    mut progress: impl FnMut(usize, f64),
+) -> Result<crate::smoothed::SmoothResult> {
+    let started = std::time::Instant::now();
+    let left = || (s.time_limit - started.elapsed().as_secs_f64()).max(0.0);
+    let mut first = None;
+    for lead in std::iter::once(0.0).chain(LEADS) {
+        let mut settings = SmoothSettings {
+            frequency,
+            repair_outside: false,
+            lead,
+            time_limit: left(),
+            ..*s
+        };
+        loop {
+            match smooth_entry(cell, task, ep, law, &settings, stop, &mut progress) {
+                Ok(r) => return Ok(r),
+                Err(Error::BetweenVias { .. }) if 2 * settings.vias <= MAX_VIAS => {
+                    settings.vias *= 2;
+                    settings.time_limit = left();
+                }
+                // Not a guard failure of the settings' start path: the error as it is (e.g. a duration
+                // too short for the joint limits).
+                Err(e) if lead == 0.0 && settings.vias == s.vias => return Err(named(task, e)),
+                Err(e) => {
+                    first.get_or_insert(e);
+                    break;
+                }
+            }
+            if stop.is_some_and(|f| f.load(std::sync::atomic::Ordering::Relaxed)) {
+                break;
+            }
+        }
+    }
+    let first = first.expect("at least one stage ran");
+    if stop.is_some_and(|f| f.load(std::sync::atomic::Ordering::Relaxed)) {
+        return Err(named(task, first));
+    }
+    // The search repairs the tangent-following start path at the settings' count.
+    let probe = s.iterations == Some(0);
+    let settings = SmoothSettings {
+        frequency,
+        repair_outside: true,
+        time_limit: if probe {
+            left().min(PROBE_REPAIR)
+        } else {
+            left()
+        },
+        ..*s
+    };
+    smooth_entry(cell, task, ep, law, &settings, stop, &mut progress).map_err(|e| named(task, e))
+}
+
 /// Whether the Smoothed RBA takes this task (closed contour, no or a disk relaxation).
 pub fn smoothable(task: &Task) -> bool {
     matches!(task.kind, TaskKind::Contour(_))
@@ -134,36 +209,7 @@ pub fn effective_motion(
             // bend: the spline through fewer vias overshoots the window, through more it turns faster
             // than A6 may accelerate), the search repairs the start path at the settings' count instead.
             // A retry gets what is left of the budget.
-            let mut settings = SmoothSettings {
-                frequency,
-                repair_outside: false,
-                ..*s
-            };
-            let mut progress = progress;
-            let started = std::time::Instant::now();
-            let r = loop {
-                let r = smooth_entry(cell, task, ep, &law, &settings, stop, &mut progress);
-                let left = (s.time_limit - started.elapsed().as_secs_f64()).max(0.0);
-                match r {
-                    Err(Error::BetweenVias { .. })
-                        if !settings.repair_outside && 2 * settings.vias <= MAX_VIAS =>
-                    {
-                        settings.vias *= 2;
-                        settings.time_limit = left;
-                    }
-                    Err(_) if !settings.repair_outside && settings.vias > s.vias => {
-                        // A probe (no search) repairs within PROBE_REPAIR seconds at most.
-                        let probe = s.iterations == Some(0);
-                        settings = SmoothSettings {
-                            repair_outside: true,
-                            vias: s.vias,
-                            time_limit: if probe { left.min(PROBE_REPAIR) } else { left },
-                            ..settings
-                        };
-                    }
-                    other => break other.map_err(|e| named(task, e))?,
-                }
-            };
+            let r = smooth_staged(cell, task, ep, &law, s, frequency, stop, progress)?;
             let status = r.status.name();
             Ok(Some(Effective {
                 motion: EffectiveMotion::Smoothed,
@@ -286,7 +332,11 @@ pub fn nominal_trajectory(
                     "the nominal path through {} via points leaves the relaxation by {:.6} m{}",
                     m + 1,
                     (worst - radius).max(0.0),
-                    if outside { " or the orientation window" } else { "" }
+                    if outside {
+                        " or the orientation window"
+                    } else {
+                        ""
+                    }
                 ),
             ));
         }

@@ -142,7 +142,13 @@ impl SmoothTask {
         }
         // Other points whose disk holds the tip: the verifier's grid within the radius, nearest first.
         let n = ((h.radius / GRID).ceil() as usize).min(50);
-        let frac = |j: f64| if n == 0 { 0.0 } else { j / n as f64 * h.radius / length };
+        let frac = |j: f64| {
+            if n == 0 {
+                0.0
+            } else {
+                j / n as f64 * h.radius / length
+            }
+        };
         for i in 1..=n {
             for s in [-1.0, 1.0] {
                 let (pj, mj) = self.frame(k + frac(s * i as f64));

@@ -27,6 +27,7 @@ fn task_on(curve: Curve) -> SmoothTask {
         },
         entry: None,
         case_study: false,
+        lead: 0.0,
     };
     t.validate().unwrap();
     t
@@ -94,9 +95,19 @@ fn at_a_sharp_corner_the_knife_may_turn_while_the_tip_is_in_the_corners_disk() {
     // The tip 0.5 mm before it, the knife turned 40° towards the outgoing tangent: inside (a frame of
     // the corner's fan); 3 mm before it (outside the corner's 2 mm disk): outside; on a straight
     // stretch: outside.
-    let g = pose(&t, corner - 0.0005 / 0.32, [0.0; 3], [half, 0.0, 40f64.to_radians()]);
+    let g = pose(
+        &t,
+        corner - 0.0005 / 0.32,
+        [0.0; 3],
+        [half, 0.0, 40f64.to_radians()],
+    );
     assert_eq!(t.deviation(&g), (0.0, 0.0));
-    let g = pose(&t, corner - 0.003 / 0.32, [0.0; 3], [half, 0.0, 40f64.to_radians()]);
+    let g = pose(
+        &t,
+        corner - 0.003 / 0.32,
+        [0.0; 3],
+        [half, 0.0, 40f64.to_radians()],
+    );
     assert!(t.deviation(&g).1 > 0.5, "{:?}", t.deviation(&g));
     let g = pose(&t, 0.1, [0.0; 3], [half, 0.0, 40f64.to_radians()]);
     assert!(t.deviation(&g).1 > 0.5, "{:?}", t.deviation(&g));
@@ -104,7 +115,12 @@ fn at_a_sharp_corner_the_knife_may_turn_while_the_tip_is_in_the_corners_disk() {
     // so is 0.2 mm off the plane, while a beyond its window is not.
     let mut study = t.clone();
     study.case_study = true;
-    let g = pose(&study, corner - 0.003 / 0.32, [0.0; 3], [half, 0.0, 40f64.to_radians()]);
+    let g = pose(
+        &study,
+        corner - 0.003 / 0.32,
+        [0.0; 3],
+        [half, 0.0, 40f64.to_radians()],
+    );
     assert_eq!(study.deviation(&g), (0.0, 0.0));
     let g = pose(&study, 0.3, [2e-4, 0.001, 0.0], [half, 0.0, 0.0]);
     assert_eq!(study.deviation(&g), (0.0, 0.0));
@@ -134,7 +150,12 @@ fn on_a_tight_arc_the_frame_of_a_neighbouring_point_within_the_disk_counts() {
     let g = pose(&t, 0.3, [0.0; 3], [half, 0.0, 14f64.to_radians()]);
     assert_eq!(t.deviation(&g), (0.0, 0.0));
     for side in [-1.0, 1.0] {
-        let g = pose(&t, 0.3, [0.0, side * 0.0015, 0.0], [half, 0.0, 14f64.to_radians()]);
+        let g = pose(
+            &t,
+            0.3,
+            [0.0, side * 0.0015, 0.0],
+            [half, 0.0, 14f64.to_radians()],
+        );
         assert!(t.deviation(&g).1 > 0.0, "{side}");
     }
 }

@@ -28,6 +28,7 @@
 mod cma;
 pub mod deviation;
 pub mod law_opt;
+mod lead;
 pub mod limits;
 mod pattern;
 pub mod scenario;
@@ -107,6 +108,9 @@ pub struct SmoothSettings {
     /// such a start is the error [`Error::BetweenVias`] and the caller adds via points (the planner does,
     /// and repairs only when more via points do not give a feasible start path).
     pub repair_outside: bool,
+    /// The led start path's smoothing length, m: the knife's heading follows the contour's tangent
+    /// averaged over this length ([`lead`]); 0: the tangent itself. Only with a given entry (plans).
+    pub lead: f64,
 }
 
 impl Default for SmoothSettings {
@@ -126,6 +130,7 @@ impl Default for SmoothSettings {
             global_after: 0.1,
             via_spacing: 0.0,
             repair_outside: true,
+            lead: 0.0,
         }
     }
 }
@@ -327,6 +332,7 @@ pub fn smooth_entry(
         ));
     };
     let mut st = SmoothTask::from_task(task, cell.tool_length, ep.k, ep.dir)?;
+    st.lead = settings.lead;
     st.entry = Some([
         ep.offset[1],
         ep.offset[2],

@@ -244,6 +244,7 @@ impl SmoothScenario {
                     },
                     entry: None,
                     case_study: true,
+                    lead: 0.0,
                 }
             }
             RawTask::Arc {
@@ -281,6 +282,7 @@ impl SmoothScenario {
                     },
                     entry: None,
                     case_study: true,
+                    lead: 0.0,
                 }
             }
         };

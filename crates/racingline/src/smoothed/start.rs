@@ -117,7 +117,10 @@ pub(super) fn search_key(e: &Evaluation) -> (f64, f64) {
                     && e.max_jerk.is_finite()
                     && e.outside == 0.0 =>
             {
-                ((INFEASIBLE_SCALE * v.ratio).min(0.5 * GUARD_SCALE), f64::INFINITY)
+                (
+                    (INFEASIBLE_SCALE * v.ratio).min(0.5 * GUARD_SCALE),
+                    f64::INFINITY,
+                )
             }
             _ => (f64::INFINITY, f64::INFINITY),
         }

@@ -186,6 +186,8 @@ pub struct SmoothTask {
     /// [`SmoothTask::from_task`], plans): the disk's true shape and all three angles, as the independent
     /// verifier checks ([`SmoothTask::deviation`]).
     pub case_study: bool,
+    /// The led start path's smoothing length, m (0: none; [`super::lead`], plans only).
+    pub lead: f64,
 }
 
 /// Unit approach `(sin a cos b, sin a sin b, cos a)`.
@@ -255,6 +257,7 @@ impl SmoothTask {
             },
             entry: None,
             case_study: false,
+            lead: 0.0,
         };
         t.validate()?;
         Ok(t)
@@ -413,6 +416,10 @@ impl SmoothTask {
                             self.hood.window[2][1] + 0.5 * turn,
                         ];
                     }
+                }
+                // A led start path (plans with a lead): the knife's heading smoothed along the path.
+                if let Some(x) = self.led_start(&via) {
+                    via.start = Some(x);
                 }
                 via
             })

@@ -1,0 +1,103 @@
+//! The led start path of a plan's task: the knife's heading follows the contour's tangent smoothed along
+//! the path, instead of the tangent itself.
+//!
+//! # Why
+//! The start path puts every via at the entry's variables, so the knife's heading (its turn about the
+//! surface normal) is the tangent's. Where the tangent turns abruptly — a sharp corner of a polyline, the
+//! start of a small fillet or of a slot's end — a spline through those vias either overshoots the window of
+//! `c` between the vias (few vias) or turns A6 from rest at the tangent's full rate within one short via
+//! interval (many vias: the acceleration grows as the interval shrinks). Neither is repaired by adding vias.
+//!
+//! # The led heading
+//! With [`SmoothTask::lead`] = `L` > 0 (m), the via at arc length `s` takes the frame whose tangent is the
+//! mean of the contour's tangent over `[s − L/2, s + L/2]` under a triangular weight (shrunk near the entry
+//! and the exit so that both keep the entry's variables); the entry's angles and tip offset are kept in that
+//! frame, converted back into the via's own frame; and the angle `c` moves from the entry's value to the
+//! window's middle over the first and the last `L` of the path (a cosine ramp), so that the lead has the
+//! window's whole half-width on either side. Every via stays inside its neighbourhood shrunk by
+//! [`super::GUARD_MARGIN`] (clamped).
+//!
+//! # Bounds (a heading `θ` along the path, curvature `κ`, speed `v`)
+//! The triangular mean of half-width `h = L/2` is a linear filter with unit weight, so the lead `θ̄ − θ`:
+//! - at a sharp corner of turn `Δ` is at most `Δ/2` (at the corner, where the corner's fan of frames
+//!   admits any heading between the two tangents), and `Δ (1 − d/h)² / 2` at a distance `d < h` past it;
+//! - along a constant curvature is zero (the mean of a linear heading is the heading), and at a jump of the
+//!   curvature by `κ` (a fillet's ends) at most `κ h / 6 = κ L / 12`;
+//!
+//! and the led heading's second derivative along the path is bounded by the weight's: at a corner of turn
+//! `Δ`, `|θ̄''| ≤ Δ / h²`, i.e. an angular acceleration of at most `Δ v² / h²` about the normal; at a
+//! curvature jump `κ`, `|θ̄''| ≤ κ / h`, i.e. `κ v² / h`. The spline through vias spaced `δ` along the path
+//! follows a heading with a bounded second derivative to `O(δ²)`, so doubling the vias converges to the led
+//! heading instead of sharpening the knife's turn (the acceleration blow-up of the tangent-following start
+//! path). Example: the dashboard's instrument cluster (Δ ≈ 9° every 21 mm, 50 mm/s) with `L` = 20 mm:
+//! lead below 4.5° from the corner's disk on, acceleration below 0.16·0.0025/1e-4 ≈ 3.9 rad/s² (A6's bound
+//! 17.45); the plastic cover's slot ends (κ = 40 /m, 30 mm/s): lead ≤ 3.8°, ≤ 3.6 rad/s².
+
+use nalgebra::{Matrix3, Vector3};
+
+use super::task::{NominalPath, SmoothTask, Via, ViaVars};
+use super::GUARD_MARGIN;
+use crate::task::angles_of;
+
+/// Points of the triangular weight on each side of `s` (the mean is a sum over `2 N + 1` tangents).
+const N: usize = 12;
+
+impl SmoothTask {
+    /// The led start variables of `via` (module documentation); `None` when the task has no lead, no
+    /// given entry, is a case study, or is not a contour.
+    pub(super) fn led_start(&self, via: &Via) -> Option<ViaVars> {
+        let (NominalPath::Contour { .. }, Some(entry)) = (&self.path, self.entry) else {
+            return None;
+        };
+        if self.lead <= 0.0 || self.case_study {
+            return None;
+        }
+        let len = self.length();
+        if len <= 0.0 {
+            return None;
+        }
+        let s = via.k * len;
+        let edge = s.min(len - s).max(0.0);
+        let h = (0.5 * self.lead).min(edge);
+        if h <= 0.0 {
+            return Some(entry);
+        }
+        let x = via.frame.column(0).into_owned();
+        let mut z = Vector3::zeros();
+        for i in 0..=2 * N {
+            let u = (i as f64 - N as f64) / N as f64;
+            let w = 1.0 - u.abs();
+            let (_, m) = self.frame(via.k + u * h / len);
+            z += m.column(2) * w;
+        }
+        let z = z - x * x.dot(&z);
+        if z.norm() < 1e-9 {
+            return None;
+        }
+        let z = z.normalize();
+        let led = Matrix3::from_columns(&[x, z.cross(&x), z]);
+        // The entry's pose in the led frame, read in the via's frame.
+        let pose = super::task::goal(
+            &(via.point + led * Vector3::new(0.0, entry[0], entry[1])),
+            &led,
+            [entry[2], entry[3], entry[4]],
+            entry[5],
+        );
+        let [a, b, c] = angles_of(&pose.rotation, &via.frame);
+        let d = via.frame.transpose() * (led * Vector3::new(0.0, entry[0], entry[1]));
+        // c from the entry's value to the window's middle over the first and the last L of the path.
+        let t = (edge / self.lead).min(1.0);
+        let ramp = 0.5 * (1.0 - (std::f64::consts::PI * t).cos());
+        let hood = via.hood.shrunk(GUARD_MARGIN);
+        let c = c + ramp * (hood.nominal[2] - entry[4]);
+        let clamp = |v: f64, [lo, hi]: [f64; 2]| v.clamp(lo.min(hi), hi.max(lo));
+        Some([
+            d.y,
+            d.z,
+            clamp(a, hood.window[0]),
+            clamp(b, hood.window[1]),
+            clamp(c, hood.window[2]),
+            entry[5],
+        ])
+    }
+}

@@ -79,6 +79,16 @@ pub const PROBE_REPAIR: f64 = 3.0;
 /// second try (longer smoothing: lower acceleration, more lead).
 pub const LEADS: [f64; 2] = [0.016, 0.024];
 
+/// The most via intervals of a led start path: four times the settings' count (every led start path of the
+/// example jobs that is feasible at all is so at two or four times 24; beyond, the probes only cost time).
+fn max_vias(lead: f64, vias: usize) -> usize {
+    if lead > 0.0 {
+        (4 * vias).min(MAX_VIAS)
+    } else {
+        MAX_VIAS
+    }
+}
+
 /// The Smoothed RBA of `task` from `ep` in stages (the settings' budget shared): the start path through the
 /// settings' vias following the tangent, doubled (up to [`MAX_VIAS`]) while it leaves the guard between
 /// them; if no via count gives a feasible start path (the knife turning at a tight bend: through fewer vias
@@ -110,7 +120,7 @@ fn smooth_staged(
         loop {
             match smooth_entry(cell, task, ep, law, &settings, stop, &mut progress) {
                 Ok(r) => return Ok(r),
-                Err(Error::BetweenVias { .. }) if 2 * settings.vias <= MAX_VIAS => {
+                Err(Error::BetweenVias { .. }) if 2 * settings.vias <= max_vias(lead, s.vias) => {
                     settings.vias *= 2;
                     settings.time_limit = left();
                 }

@@ -167,3 +167,64 @@ fn b_and_c_are_compared_modulo_a_full_turn() {
     assert_eq!(excess(5.0, [-PI, PI], true), 0.0);
     assert!((excess(2.0 * PI + 0.01, [-0.1, 0.1], false) - (2.0 * PI - 0.09)).abs() < 1e-12);
 }
+
+/// The led start path (`smoothed::lead`) on a 40-gon (9° corners every 21 mm, the dashboard's instrument
+/// cluster): the entry's variables at both ends, every via inside its window, and the knife's heading
+/// turning in small steps where the tangent-following start path turns it by half a corner at once.
+#[test]
+fn the_led_start_path_turns_the_knife_gradually_and_keeps_every_via_inside() {
+    let half = 0.5 * PI;
+    let r = 0.134;
+    let vertices = (0..40)
+        .map(|i| {
+            let t = i as f64 * 2.0 * PI / 40.0;
+            [r * t.cos(), r * t.sin()]
+        })
+        .collect();
+    let entry = [0.0, 0.001, half, 0.0, 4f64.to_radians(), 0.2];
+    let mut t = task_on(Curve::Polyline { vertices });
+    t.entry = Some(entry);
+    let ks = crate::smoothed::via_params(1024);
+    let steps = |t: &SmoothTask| {
+        let vias = t.discretise_at(&ks);
+        for v in &vias {
+            assert!(
+                v.contains(&v.nominal()),
+                "via at k = {} outside: {:?}",
+                v.k,
+                v.nominal()
+            );
+        }
+        // Away from the ends (the entry is at a vertex; there the mean shrinks to the tangent).
+        let r: Vec<_> = vias[100..924]
+            .iter()
+            .map(|v| v.pose(&v.nominal()).rotation)
+            .collect();
+        let worst = r
+            .windows(2)
+            .map(|w| w[0].angle_to(&w[1]))
+            .fold(0.0, f64::max);
+        (vias, worst)
+    };
+    let (_, plain) = steps(&t);
+    t.lead = 0.024;
+    let (vias, led) = steps(&t);
+    assert_eq!(vias[0].nominal(), entry);
+    assert_eq!(vias[1024].nominal(), entry);
+    // Away from the ends no via is clamped: the lead (at most half a corner, 4.5°) fits the window about
+    // its middle (4.75° after the guard's margin).
+    for v in &vias[100..924] {
+        assert!(
+            v.nominal()[4].abs() < 4.7f64.to_radians(),
+            "k = {}: {:?}",
+            v.k,
+            v.nominal()
+        );
+    }
+    assert!(
+        plain > 4f64.to_radians(),
+        "tangent-following: {}",
+        plain.to_degrees()
+    );
+    assert!(led < 1.5f64.to_radians(), "led: {}", led.to_degrees());
+}

@@ -21,6 +21,7 @@ pub mod effective;
 mod effective_check;
 mod effective_stage;
 mod entries;
+mod law_spec;
 pub mod limits;
 mod run;
 mod sequence;

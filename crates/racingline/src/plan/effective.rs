@@ -67,34 +67,54 @@ pub struct Effective {
 /// The most via intervals a task gets when its start path needs more than the settings give.
 pub const MAX_VIAS: usize = 400;
 
-/// Time a probe (the start path only, `iterations: Some(0)`) may spend repairing a start path that no via
-/// count makes feasible, s: the repair sweeps do not count against the iteration cap.
-pub const PROBE_REPAIR: f64 = 3.0;
+/// Trajectory evaluations a probe (the start path only, `iterations: Some(0)`) may spend repairing a start
+/// path that no via count or lead makes feasible: a work bound, so a probe decides the same on any machine
+/// (the repair sweeps do not count against the iteration cap). About one pattern-search sweep over 44 vias
+/// (up to 10 polls per free variable and via); the probe repairs that succeeded on the rounded cover
+/// (hole-d100, 44 vias) took 290 to 313 evaluations.
+pub const PROBE_REPAIR_EVALUATIONS: usize = 1000;
 
 /// The smoothing lengths of the led start paths tried, in turn, when the tangent-following start path is
-/// outside the guard or the limits at every via count (m; `smoothed::lead`). Measured on the example jobs
-/// (2 Smoothed RBA iterations): 16 mm gives a feasible start path at 48 vias to the plastic cover's
+/// outside the guard or the limits at every via count (m; `smoothed::lead`): [`LEADS`]`[i]` or the
+/// distance the task covers in [`LEAD_TIMES`]`[i]` at its mean speed, the longer. Measured on the example
+/// jobs (2 Smoothed RBA iterations): 16 mm gives a feasible start path at 48 vias to the plastic cover's
 /// rectangle (10 mm fillets at 30 mm/s; 10 and 12 mm: A6 at 109 % and 104 % of its acceleration bound) and
 /// to the dashboard's instrument cluster (9° corners every 21 mm), cutout-2 and rect-vent-1; 24 mm is the
 /// second try (longer smoothing: lower acceleration, more lead).
 pub const LEADS: [f64; 2] = [0.016, 0.024];
 
-/// The most via intervals of a led start path: four times the settings' count (every led start path of the
-/// example jobs that is feasible at all is so at two or four times 24; beyond, the probes only cost time).
-fn max_vias(lead: f64, vias: usize) -> usize {
-    if lead > 0.0 {
-        (4 * vias).min(MAX_VIAS)
-    } else {
-        MAX_VIAS
-    }
+/// The lead's time scale, s: 16 mm and 24 mm at the rectangle's 30 mm/s. The knife's heading accelerates
+/// by up to `κ v² / h` at a curvature jump `κ` (`smoothed::lead`): at a faster task the same length turns
+/// A6 faster. Measured on the plastic cover's border (60 mm fillets at 0.1 m/s, entries tilted and offset
+/// at 94 % of their relaxation): 16 mm leaves A6 at 125 % of its acceleration bound at 176 vias (A6's
+/// acceleration grows with the vias: the heading's turn sharpens), 53 mm (0.53 s) is feasible at 88, 176
+/// and 352 vias.
+pub const LEAD_TIMES: [f64; 2] = [0.53, 0.8];
+
+/// The led start paths' lengths for a task of `length` m processed in `duration` s ([`LEADS`],
+/// [`LEAD_TIMES`]).
+fn leads(length: f64, duration: f64) -> [f64; 2] {
+    let speed = length / duration.max(1e-9);
+    std::array::from_fn(|i| LEADS[i].max(speed * LEAD_TIMES[i]))
 }
 
+/// The most via intervals of a start path, tangent-following or led: four times the settings' count, at
+/// least [`MIN_DOUBLED`], at most [`MAX_VIAS`]. Every start path of the example jobs and the plan tests that
+/// is feasible at all is so at two or four times 24 or 44 (the rounded cover's probes, tests/plan.rs: 62
+/// tangent-following start paths through 352 vias, none feasible); beyond, the probes only cost time.
+fn max_vias(vias: usize) -> usize {
+    (4 * vias).max(MIN_DOUBLED).min(MAX_VIAS)
+}
+
+/// The fewest via intervals the doubling may reach (for settings with few vias).
+const MIN_DOUBLED: usize = 96;
+
 /// The Smoothed RBA of `task` from `ep` in stages (the settings' budget shared): the start path through the
-/// settings' vias following the tangent, doubled (up to [`MAX_VIAS`]) while it leaves the guard between
+/// settings' vias following the tangent, doubled (up to [`max_vias`]) while it leaves the guard between
 /// them; if no via count gives a feasible start path (the knife turning at a tight bend: through fewer vias
 /// the spline overshoots the window, through more it turns faster than A6 may accelerate), the led start
-/// paths of [`LEADS`], doubled likewise; failing those, the search repairs the first start path at the
-/// settings' count (a probe, `iterations: Some(0)`, within [`PROBE_REPAIR`] seconds).
+/// paths of [`leads`], doubled likewise; failing those, the search repairs the first start path at the
+/// settings' count (a probe, `iterations: Some(0)`, within [`PROBE_REPAIR_EVALUATIONS`]).
 #[allow(clippy::too_many_arguments)]
 fn smooth_staged(
     cell: &Cell,
@@ -109,7 +129,7 @@ fn smooth_staged(
     let started = std::time::Instant::now();
     let left = || (s.time_limit - started.elapsed().as_secs_f64()).max(0.0);
     let mut first = None;
-    for lead in std::iter::once(0.0).chain(LEADS) {
+    for lead in std::iter::once(0.0).chain(leads(task.length(), law.duration())) {
         let mut settings = SmoothSettings {
             frequency,
             repair_outside: false,
@@ -120,7 +140,7 @@ fn smooth_staged(
         loop {
             match smooth_entry(cell, task, ep, law, &settings, stop, &mut progress) {
                 Ok(r) => return Ok(r),
-                Err(Error::BetweenVias { .. }) if 2 * settings.vias <= max_vias(lead, s.vias) => {
+                Err(Error::BetweenVias { .. }) if 2 * settings.vias <= max_vias(s.vias) => {
                     settings.vias *= 2;
                     settings.time_limit = left();
                 }
@@ -146,10 +166,13 @@ fn smooth_staged(
     let settings = SmoothSettings {
         frequency,
         repair_outside: true,
-        time_limit: if probe {
-            left().min(PROBE_REPAIR)
+        time_limit: left(),
+        max_evaluations: if probe {
+            Some(s.max_evaluations.map_or(PROBE_REPAIR_EVALUATIONS, |m| {
+                m.min(PROBE_REPAIR_EVALUATIONS)
+            }))
         } else {
-            left()
+            s.max_evaluations
         },
         ..*s
     };
@@ -213,12 +236,8 @@ pub fn effective_motion(
     let frequency = 1.0 / dt;
     match smooth {
         Some(s) if smoothable(task) => {
-            // Too few via points for the contour's curvature make the start path leave the relaxation
-            // between them: double them (up to MAX_VIAS) until it stays inside.
-            // If no via count up to MAX_VIAS gives a feasible start path (the knife turning at a tight
-            // bend: the spline through fewer vias overshoots the window, through more it turns faster
-            // than A6 may accelerate), the search repairs the start path at the settings' count instead.
-            // A retry gets what is left of the budget.
+            // The start paths of `smooth_staged`: tangent-following, then led, each through doubled via
+            // counts, then the search's repair; a retry gets what is left of the budget.
             let r = smooth_staged(cell, task, ep, &law, s, frequency, stop, progress)?;
             let status = r.status.name();
             Ok(Some(Effective {

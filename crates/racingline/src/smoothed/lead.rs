@@ -11,12 +11,25 @@
 //! # The led heading
 //! With [`SmoothTask::lead`] = `L` > 0 (m), the via at arc length `s` takes the frame whose tangent is the
 //! mean of the contour's tangent over `[s − L/2, s + L/2]` under a triangular weight (shrunk near the entry
-//! and the exit so that both keep the entry's variables); the entry's angles and tip offset are kept in that
-//! frame, converted back into the via's own frame; and the angle `c` moves from the entry's value to the
-//! window's middle over the first and the last `L` of the path (a cosine ramp), so that the lead has the
-//! window's whole half-width on either side. Every via stays inside its neighbourhood shrunk by
-//! [`super::GUARD_MARGIN`] (clamped).
+//! and the exit so that both keep the entry's variables). The entry's variables are held in that frame and
+//! blended toward the middle of the neighbourhood (cosine ramps from the entry and to the exit): the angle
+//! `c` over the first and the last `L` of the path, so that the lead has the window's whole half-width on
+//! either side; the tip offset and the angles `a`, `b` over the first and the last [`BLEND`] of the path
+//! (at least `L`). The pose is then read in the via's own frame; every via stays inside its neighbourhood
+//! shrunk by [`super::GUARD_MARGIN`] (clamped).
 //!
+//! # Why the blend
+//! Component2 puts entries on the boundary of their relaxation (the planner pulls them to 94 % of it,
+//! `plan::effective::ENTRY_MARGIN`), a start path that keeps the entry's variables all round keeps that
+//! pose in the moving frame: 1 % inside the guard (95 %) at every sample, and the entry's tilt turned
+//! with the tangent round the whole contour. Measured on the plastic cover's border (60 mm fillets at
+//! 0.1 m/s, entries with the tip 2.8 mm along the tangent, `a` = 71°, `c` = ±4.7°): such start paths
+//! leave the guard at 44 to 352 vias (the tool 8.5 mm off the board's plane between 44 vias where A4 swings
+//! at the far side, `c` beyond its window at every count) or exceed A4's or A6's acceleration bound; the
+//! blended ones are feasible at 88 to 352 vias. The middle of the neighbourhood is the dissertation's
+//! start (every via at its nominal point and angles); the blend keeps the entry and the exit where
+//! Component2 put them and tracked them.
+
 //! # Bounds (a heading `θ` along the path, curvature `κ`, speed `v`)
 //! The triangular mean of half-width `h = L/2` is a linear filter with unit weight, so the lead `θ̄ − θ`:
 //! - at a sharp corner of turn `Δ` is at most `Δ/2` (at the corner, where the corner's fan of frames
@@ -41,6 +54,12 @@ use crate::task::angles_of;
 
 /// Points of the triangular weight on each side of `s` (the mean is a sum over `2 N + 1` tangents).
 const N: usize = 12;
+
+/// The fraction of the path over which the tip offset and the angles `a`, `b` blend from the entry's
+/// values to the middle of the neighbourhood (and back to the exit's). Measured on the plastic cover's
+/// border at 88 vias: blended over `L` = 53 mm alone (two via intervals), the spline rings after the
+/// blend and leaves the board's plane by 0.57 mm; over 10 % of the path, 9 µm.
+pub const BLEND: f64 = 0.1;
 
 impl SmoothTask {
     /// The led start variables of `via` (module documentation); `None` when the task has no lead, no
@@ -76,20 +95,26 @@ impl SmoothTask {
         }
         let z = z.normalize();
         let led = Matrix3::from_columns(&[x, z.cross(&x), z]);
-        // The entry's pose in the led frame, read in the via's frame.
-        let pose = super::task::goal(
-            &(via.point + led * Vector3::new(0.0, entry[0], entry[1])),
-            &led,
-            [entry[2], entry[3], entry[4]],
-            entry[5],
-        );
-        let [a, b, c] = angles_of(&pose.rotation, &via.frame);
-        let d = via.frame.transpose() * (led * Vector3::new(0.0, entry[0], entry[1]));
-        // c from the entry's value to the window's middle over the first and the last L of the path.
-        let t = (edge / self.lead).min(1.0);
-        let ramp = 0.5 * (1.0 - (std::f64::consts::PI * t).cos());
+        // The entry's variables blended toward the middle of the neighbourhood (cosine ramps: `c` over L,
+        // the rest over BLEND of the path), held in the led frame.
         let hood = via.hood.shrunk(GUARD_MARGIN);
-        let c = c + ramp * (hood.nominal[2] - entry[4]);
+        let ramp = |l: f64| {
+            let t = (edge / l).min(1.0);
+            0.5 * (1.0 - (std::f64::consts::PI * t).cos())
+        };
+        let (rc, rt) = (ramp(self.lead), ramp(self.lead.max(BLEND * len)));
+        let mix = |v: f64, middle: f64, r: f64| v + r * (middle - v);
+        let (dy, dz) = (mix(entry[0], 0.0, rt), mix(entry[1], 0.0, rt));
+        let angles = [
+            mix(entry[2], self.hood.nominal[0], rt),
+            mix(entry[3], self.hood.nominal[1], rt),
+            mix(entry[4], self.hood.nominal[2], rc),
+        ];
+        // That pose read in the via's frame.
+        let offset = led * Vector3::new(0.0, dy, dz);
+        let pose = super::task::goal(&(via.point + offset), &led, angles, entry[5]);
+        let [a, b, c] = angles_of(&pose.rotation, &via.frame);
+        let d = via.frame.transpose() * offset;
         let clamp = |v: f64, [lo, hi]: [f64; 2]| v.clamp(lo.min(hi), hi.max(lo));
         Some([
             d.y,

@@ -96,8 +96,9 @@ pub struct SmoothSettings {
     /// Seed of the CMA-ES samples.
     pub seed: u64,
     /// After this fraction of the budget (of the evaluations when [`SmoothSettings::max_evaluations`] is
-    /// set, else of the time limit) the CMA-ES stage also runs when the pattern search has not converged
-    /// yet (once; afterwards only on convergence).
+    /// set, else of the iteration cap when [`SmoothSettings::iterations`] is, else of the time limit) the
+    /// CMA-ES stage also runs when the pattern search has not converged yet (once; afterwards only on
+    /// convergence).
     pub global_after: f64,
     /// Via placement: 0 = uniform in the path parameter `k` (`k_j = j / m`); 1 = uniform in the law's time
     /// (`k_j = ML(j·T/m)`: dense where the tool moves slowly, in the ramps); in between, the blend
@@ -256,17 +257,26 @@ pub fn finish(search: Search<'_>, status: Termination) -> Result<SmoothResult> {
             (d.0.max(e.0), d.1.max(e.1))
         })
     };
-    let mut trajectory = out.trajectory(&q_via)?;
-    let worse = (start_feasible && trajectory.max_jerk() > initial_trajectory.max_jerk())
-        || trajectory.check_limits(robot).is_some()
-        || deviation(&trajectory) != (0.0, 0.0);
+    // The start's trajectory is the result's when the search did not move it (a probe).
+    let moved = q_via != q_start;
+    let mut trajectory = if moved {
+        out.trajectory(&q_via)?
+    } else {
+        initial_trajectory.clone()
+    };
+    let mut dev = deviation(&trajectory);
+    let worse = moved
+        && ((start_feasible && trajectory.max_jerk() > initial_trajectory.max_jerk())
+            || trajectory.check_limits(robot).is_some()
+            || dev != (0.0, 0.0));
     if worse {
         // Not better at the output frequency than the start: return the start.
         q_via = q_start;
         xs = vias.iter().map(|v| v.nominal()).collect();
         trajectory = initial_trajectory.clone();
+        dev = deviation(&trajectory);
     }
-    if deviation(&trajectory) != (0.0, 0.0) {
+    if dev != (0.0, 0.0) {
         // The start path itself leaves the relaxation between its via points and the search did not
         // repair it: more via points (the planner doubles them).
         return Err(Error::BetweenVias {
@@ -294,7 +304,6 @@ pub fn finish(search: Search<'_>, status: Termination) -> Result<SmoothResult> {
     let double = output(2.0 * settings.frequency)?
         .trajectory(&q_via)?
         .max_jerk();
-    let dev = deviation(&trajectory);
     Ok(SmoothResult {
         initial_max_jerk: initial_trajectory.max_jerk(),
         final_max_jerk: trajectory.max_jerk(),

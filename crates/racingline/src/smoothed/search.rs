@@ -5,7 +5,7 @@
 //!
 //! One iteration is a sweep of the pattern search over the free vias ([`super::pattern::visit`]). When
 //! the sweep finds every step below the minimum (or, once, after [`SmoothSettings::global_after`] of the
-//! time budget) the global CMA-ES stage ([`super::cma`]) runs from the current point; if it improves, the
+//! budget) the global CMA-ES stage ([`super::cma`]) runs from the current point; if it improves, the
 //! steps restart at a quarter of the ranges, and so they do after a converged sweep as long as the
 //! previous restart improved the cost.
 //!
@@ -14,6 +14,10 @@
 //! set. With a cap, a CMA-ES stage may spend as many evaluations as the remaining iterations would at the
 //! mean cost of a sweep and counts as that many iterations (as before); without one it runs to its own
 //! stagnation rule or the time limit, and counts as the sweeps its evaluations would have paid for.
+//! Under a cap the schedule is work too: the late CMA-ES stage comes after `global_after` of the cap's
+//! iterations (not of the time limit), and the repair of a start path outside the guard, whose sweeps do
+//! not count against the cap, ends after [`REPAIR_SWEEPS`] of them: a capped run that its time limit does
+//! not cut ends the same on any machine.
 
 use std::sync::atomic::AtomicBool;
 use std::time::{Duration, Instant};
@@ -66,8 +70,15 @@ pub struct Search<'a> {
     global_done: bool,
     sweep_evals: usize,
     sweeps: usize,
+    /// Sweeps that ended with the path still outside the guard.
+    repairs: usize,
     termination: Option<Termination>,
 }
+
+/// Under an iteration cap ([`SmoothSettings::iterations`]), the most sweeps that may end with the path
+/// still outside the guard (the repair of a start path, which does not count against the cap): a work
+/// bound, so a capped run ends the same on any machine (without a cap the time limit bounds the repair).
+pub const REPAIR_SWEEPS: usize = 8;
 
 impl<'a> Search<'a> {
     /// The start of a search of `task` entered at `entry` (exit `exit`; both `None` when the task runs
@@ -139,6 +150,7 @@ impl<'a> Search<'a> {
             global_done: false,
             sweep_evals: 0,
             sweeps: 0,
+            repairs: 0,
             termination: None,
             vias,
             ks,
@@ -165,14 +177,13 @@ impl<'a> Search<'a> {
     }
 
     fn step(&mut self) -> Result<Option<Termination>> {
-        // The repair of a start path outside the guard is not bounded by the cap (see below).
-        if self
-            .settings
-            .iterations
-            .is_some_and(|cap| self.iterations >= cap)
-            && self.cost.0 < super::start::GUARD_SCALE
-        {
-            return Ok(Some(Termination::IterationLimit));
+        // The repair of a start path outside the guard is not bounded by the cap (see below), but by
+        // REPAIR_SWEEPS of its own under a cap.
+        let outside = self.cost.0 >= super::start::GUARD_SCALE;
+        if let Some(cap) = self.settings.iterations {
+            if (!outside && self.iterations >= cap) || (outside && self.repairs >= REPAIR_SWEEPS) {
+                return Ok(Some(Termination::IterationLimit));
+            }
         }
         let evals_before = self.worker_evaluations();
         let mut active = false;
@@ -192,6 +203,8 @@ impl<'a> Search<'a> {
         // with a path inside the relaxation, or at its time limit.
         if self.cost.0 < super::start::GUARD_SCALE {
             self.iterations += 1;
+        } else {
+            self.repairs += 1;
         }
         self.history.push(self.cost.0);
         let late = !self.global_done && self.spent() > self.settings.global_after;
@@ -280,11 +293,13 @@ impl<'a> Search<'a> {
     }
 
     /// The fraction of the budget spent: of the evaluations under [`SmoothSettings::max_evaluations`]
-    /// (runs at equal work follow the same schedule on any machine), else of the time limit.
+    /// (runs at equal work follow the same schedule on any machine), else of the iteration cap (likewise),
+    /// else of the time limit.
     fn spent(&self) -> f64 {
-        match self.settings.max_evaluations {
-            Some(cap) => self.evaluations() as f64 / cap.max(1) as f64,
-            None => self.clock.elapsed().as_secs_f64() / self.settings.time_limit,
+        match (self.settings.max_evaluations, self.settings.iterations) {
+            (Some(cap), _) => self.evaluations() as f64 / cap.max(1) as f64,
+            (None, Some(cap)) => self.iterations as f64 / cap.max(1) as f64,
+            (None, None) => self.clock.elapsed().as_secs_f64() / self.settings.time_limit,
         }
     }
 

@@ -10,7 +10,7 @@ use super::settings::TaskMotion;
 use crate::budget::{Termination, Work};
 use crate::kinematics::Joints;
 use crate::motion::{CspaceTrajectory, MotionLaw};
-use crate::smoothed::{chain_ik, smooth_entry, Evaluator, SmoothSettings};
+use crate::smoothed::{chain_ik, smooth_entry, Evaluator, SmoothSettings, SmoothTask};
 use crate::task::{get_goal, Cell, EntryPoint, Relaxation, Task, TaskKind};
 use crate::{Error, Result};
 
@@ -66,6 +66,118 @@ pub struct Effective {
 
 /// The most via intervals a task gets when its start path needs more than the settings give.
 pub const MAX_VIAS: usize = 400;
+
+/// Trajectory evaluations a probe (the start path only, `iterations: Some(0)`) may spend repairing a start
+/// path that no via count or lead makes feasible: a work bound, so a probe decides the same on any machine
+/// (the repair sweeps do not count against the iteration cap). About one pattern-search sweep over 44 vias
+/// (up to 10 polls per free variable and via); the probe repairs that succeeded on the rounded cover
+/// (hole-d100, 44 vias) took 290 to 313 evaluations.
+pub const PROBE_REPAIR_EVALUATIONS: usize = 1000;
+
+/// The smoothing lengths of the led start paths tried, in turn, when the tangent-following start path is
+/// outside the guard or the limits at every via count (m; `smoothed::lead`): [`LEADS`]`[i]` or the
+/// distance the task covers in [`LEAD_TIMES`]`[i]` at its mean speed, the longer. Measured on the example
+/// jobs (2 Smoothed RBA iterations): 16 mm gives a feasible start path at 48 vias to the plastic cover's
+/// rectangle (10 mm fillets at 30 mm/s; 10 and 12 mm: A6 at 109 % and 104 % of its acceleration bound) and
+/// to the dashboard's instrument cluster (9° corners every 21 mm), cutout-2 and rect-vent-1; 24 mm is the
+/// second try (longer smoothing: lower acceleration, more lead).
+pub const LEADS: [f64; 2] = [0.016, 0.024];
+
+/// The lead's time scale, s: 16 mm and 24 mm at the rectangle's 30 mm/s. The knife's heading accelerates
+/// by up to `κ v² / h` at a curvature jump `κ` (`smoothed::lead`): at a faster task the same length turns
+/// A6 faster. Measured on the plastic cover's border (60 mm fillets at 0.1 m/s, entries tilted and offset
+/// at 94 % of their relaxation): 16 mm leaves A6 at 125 % of its acceleration bound at 176 vias (A6's
+/// acceleration grows with the vias: the heading's turn sharpens), 53 mm (0.53 s) is feasible at 88, 176
+/// and 352 vias.
+pub const LEAD_TIMES: [f64; 2] = [0.53, 0.8];
+
+/// The led start paths' lengths for a task of `length` m processed in `duration` s ([`LEADS`],
+/// [`LEAD_TIMES`]).
+fn leads(length: f64, duration: f64) -> [f64; 2] {
+    let speed = length / duration.max(1e-9);
+    std::array::from_fn(|i| LEADS[i].max(speed * LEAD_TIMES[i]))
+}
+
+/// The most via intervals of a start path, tangent-following or led: four times the settings' count, at
+/// least [`MIN_DOUBLED`], at most [`MAX_VIAS`]. Every start path of the example jobs and the plan tests that
+/// is feasible at all is so at two or four times 24 or 44 (the rounded cover's probes, tests/plan.rs: 62
+/// tangent-following start paths through 352 vias, none feasible); beyond, the probes only cost time.
+fn max_vias(vias: usize) -> usize {
+    (4 * vias).max(MIN_DOUBLED).min(MAX_VIAS)
+}
+
+/// The fewest via intervals the doubling may reach (for settings with few vias).
+const MIN_DOUBLED: usize = 96;
+
+/// The Smoothed RBA of `task` from `ep` in stages (the settings' budget shared): the start path through the
+/// settings' vias following the tangent, doubled (up to [`max_vias`]) while it leaves the guard between
+/// them; if no via count gives a feasible start path (the knife turning at a tight bend: through fewer vias
+/// the spline overshoots the window, through more it turns faster than A6 may accelerate), the led start
+/// paths of [`leads`], doubled likewise; failing those, the search repairs the first start path at the
+/// settings' count (a probe, `iterations: Some(0)`, within [`PROBE_REPAIR_EVALUATIONS`]).
+#[allow(clippy::too_many_arguments)]
+fn smooth_staged(
+    cell: &Cell,
+    task: &Task,
+    ep: &EntryPoint,
+    law: &MotionLaw,
+    s: &SmoothSettings,
+    frequency: f64,
+    stop: Option<&AtomicBool>,
+    mut progress: impl FnMut(usize, f64),
+) -> Result<crate::smoothed::SmoothResult> {
+    let started = std::time::Instant::now();
+    let left = || (s.time_limit - started.elapsed().as_secs_f64()).max(0.0);
+    let mut first = None;
+    for lead in std::iter::once(0.0).chain(leads(task.length(), law.duration())) {
+        let mut settings = SmoothSettings {
+            frequency,
+            repair_outside: false,
+            lead,
+            time_limit: left(),
+            ..*s
+        };
+        loop {
+            match smooth_entry(cell, task, ep, law, &settings, stop, &mut progress) {
+                Ok(r) => return Ok(r),
+                Err(Error::BetweenVias { .. }) if 2 * settings.vias <= max_vias(s.vias) => {
+                    settings.vias *= 2;
+                    settings.time_limit = left();
+                }
+                // Not a guard failure of the settings' start path: the error as it is (e.g. a duration
+                // too short for the joint limits).
+                Err(e) if lead == 0.0 && settings.vias == s.vias => return Err(named(task, e)),
+                Err(e) => {
+                    first.get_or_insert(e);
+                    break;
+                }
+            }
+            if stop.is_some_and(|f| f.load(std::sync::atomic::Ordering::Relaxed)) {
+                break;
+            }
+        }
+    }
+    let first = first.expect("at least one stage ran");
+    if stop.is_some_and(|f| f.load(std::sync::atomic::Ordering::Relaxed)) {
+        return Err(named(task, first));
+    }
+    // The search repairs the tangent-following start path at the settings' count.
+    let probe = s.iterations == Some(0);
+    let settings = SmoothSettings {
+        frequency,
+        repair_outside: true,
+        time_limit: left(),
+        max_evaluations: if probe {
+            Some(s.max_evaluations.map_or(PROBE_REPAIR_EVALUATIONS, |m| {
+                m.min(PROBE_REPAIR_EVALUATIONS)
+            }))
+        } else {
+            s.max_evaluations
+        },
+        ..*s
+    };
+    smooth_entry(cell, task, ep, law, &settings, stop, &mut progress).map_err(|e| named(task, e))
+}
 
 /// Whether the Smoothed RBA takes this task (closed contour, no or a disk relaxation).
 pub fn smoothable(task: &Task) -> bool {
@@ -124,18 +236,9 @@ pub fn effective_motion(
     let frequency = 1.0 / dt;
     match smooth {
         Some(s) if smoothable(task) => {
-            // Too few via points for the contour's curvature make the start path leave the relaxation
-            // between them: double them (up to MAX_VIAS) until it stays inside.
-            let mut settings = SmoothSettings { frequency, ..*s };
-            let mut progress = progress;
-            let r = loop {
-                match smooth_entry(cell, task, ep, &law, &settings, stop, &mut progress) {
-                    Err(Error::BetweenVias { .. }) if 2 * settings.vias <= MAX_VIAS => {
-                        settings.vias *= 2;
-                    }
-                    other => break other.map_err(|e| named(task, e))?,
-                }
-            };
+            // The start paths of `smooth_staged`: tangent-following, then led, each through doubled via
+            // counts, then the search's repair; a retry gets what is left of the budget.
+            let r = smooth_staged(cell, task, ep, &law, s, frequency, stop, progress)?;
             let status = r.status.name();
             Ok(Some(Effective {
                 motion: EffectiveMotion::Smoothed,
@@ -208,8 +311,12 @@ pub fn nominal_trajectory(
     frequency: f64,
     q0: &Joints,
 ) -> Result<CspaceTrajectory> {
-    // Double the via points until the sampled tool tip stays within the position relaxation.
+    // Double the via points until the sampled tool tip stays within the position relaxation (and, where
+    // the Smoothed RBA's task model applies, the disk's plane and the orientation window).
     let radius = task.tolerance.radius();
+    let guard = smoothable(task)
+        .then(|| SmoothTask::from_task(task, cell.tool_length, ep.k, ep.dir))
+        .transpose()?;
     let mut m = vias.max(3);
     let tr = loop {
         let poses: Vec<_> = (0..=m)
@@ -240,16 +347,25 @@ pub fn nominal_trajectory(
             tr.q.iter()
                 .map(|q| task.distance(&cell.tip(q)))
                 .fold(0.0, f64::max);
-        if worst <= radius + 1e-7 {
+        let outside = guard.as_ref().is_some_and(|g| {
+            tr.q.iter()
+                .any(|q| g.deviation(&cell.robot().fk(q)) != (0.0, 0.0))
+        });
+        if worst <= radius + 1e-7 && !outside {
             break tr;
         }
         if 2 * m > MAX_VIAS {
             return Err(Error::task_infeasible(
                 &task.name,
                 format!(
-                    "the nominal path through {} via points leaves the relaxation by {:.6} m",
+                    "the nominal path through {} via points leaves the relaxation by {:.6} m{}",
                     m + 1,
-                    worst - radius
+                    (worst - radius).max(0.0),
+                    if outside {
+                        " or the orientation window"
+                    } else {
+                        ""
+                    }
                 ),
             ));
         }

@@ -26,7 +26,9 @@
 //! The result is never worse than the start; the cost after every iteration is reported (Figure 7.10).
 
 mod cma;
+pub mod deviation;
 pub mod law_opt;
+mod lead;
 pub mod limits;
 mod pattern;
 pub mod scenario;
@@ -94,13 +96,22 @@ pub struct SmoothSettings {
     /// Seed of the CMA-ES samples.
     pub seed: u64,
     /// After this fraction of the budget (of the evaluations when [`SmoothSettings::max_evaluations`] is
-    /// set, else of the time limit) the CMA-ES stage also runs when the pattern search has not converged
-    /// yet (once; afterwards only on convergence).
+    /// set, else of the iteration cap when [`SmoothSettings::iterations`] is, else of the time limit) the
+    /// CMA-ES stage also runs when the pattern search has not converged yet (once; afterwards only on
+    /// convergence).
     pub global_after: f64,
     /// Via placement: 0 = uniform in the path parameter `k` (`k_j = j / m`); 1 = uniform in the law's time
     /// (`k_j = ML(j·T/m)`: dense where the tool moves slowly, in the ramps); in between, the blend
     /// `(1 − w)·j/m + w·ML(j·T/m)`. The spline knots follow the vias.
     pub via_spacing: f64,
+    /// Whether a start path that leaves the guard between its via points (e.g. the knife turning late at a
+    /// tight bend) is searched from, to be moved inside (the repair phase, [`start::GUARD_SCALE`]); `false`:
+    /// such a start is the error [`Error::BetweenVias`] and the caller adds via points (the planner does,
+    /// and repairs only when more via points do not give a feasible start path).
+    pub repair_outside: bool,
+    /// The led start path's smoothing length, m: the knife's heading follows the contour's tangent
+    /// averaged over this length ([`lead`]); 0: the tangent itself. Only with a given entry (plans).
+    pub lead: f64,
 }
 
 impl Default for SmoothSettings {
@@ -119,6 +130,8 @@ impl Default for SmoothSettings {
             seed: 0,
             global_after: 0.1,
             via_spacing: 0.0,
+            repair_outside: true,
+            lead: 0.0,
         }
     }
 }
@@ -244,15 +257,32 @@ pub fn finish(search: Search<'_>, status: Termination) -> Result<SmoothResult> {
             (d.0.max(e.0), d.1.max(e.1))
         })
     };
-    let mut trajectory = out.trajectory(&q_via)?;
-    let worse = (start_feasible && trajectory.max_jerk() > initial_trajectory.max_jerk())
-        || trajectory.check_limits(robot).is_some()
-        || deviation(&trajectory) != (0.0, 0.0);
+    // The start's trajectory is the result's when the search did not move it (a probe).
+    let moved = q_via != q_start;
+    let mut trajectory = if moved {
+        out.trajectory(&q_via)?
+    } else {
+        initial_trajectory.clone()
+    };
+    let mut dev = deviation(&trajectory);
+    let worse = moved
+        && ((start_feasible && trajectory.max_jerk() > initial_trajectory.max_jerk())
+            || trajectory.check_limits(robot).is_some()
+            || dev != (0.0, 0.0));
     if worse {
         // Not better at the output frequency than the start: return the start.
         q_via = q_start;
         xs = vias.iter().map(|v| v.nominal()).collect();
         trajectory = initial_trajectory.clone();
+        dev = deviation(&trajectory);
+    }
+    if dev != (0.0, 0.0) {
+        // The start path itself leaves the relaxation between its via points and the search did not
+        // repair it: more via points (the planner doubles them).
+        return Err(Error::BetweenVias {
+            task: task.name.clone(),
+            vias: vias.len(),
+        });
     }
     if let Some(v) = trajectory.check_limits(robot) {
         if !start_feasible && v.kind != crate::motion::LimitKind::Position {
@@ -274,7 +304,6 @@ pub fn finish(search: Search<'_>, status: Termination) -> Result<SmoothResult> {
     let double = output(2.0 * settings.frequency)?
         .trajectory(&q_via)?
         .max_jerk();
-    let dev = deviation(&trajectory);
     Ok(SmoothResult {
         initial_max_jerk: initial_trajectory.max_jerk(),
         final_max_jerk: trajectory.max_jerk(),
@@ -312,6 +341,7 @@ pub fn smooth_entry(
         ));
     };
     let mut st = SmoothTask::from_task(task, cell.tool_length, ep.k, ep.dir)?;
+    st.lead = settings.lead;
     st.entry = Some([
         ep.offset[1],
         ep.offset[2],

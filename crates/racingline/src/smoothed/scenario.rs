@@ -160,7 +160,9 @@ impl SmoothScenario {
             } => MotionLaw::trapezoidal(raw.duration, accel, decel, blend)?,
             RawLaw::MinJerk => MotionLaw::min_jerk(raw.duration)?,
         };
-        let task = raw.task.build(&raw.name, origin)?;
+        let mut task = raw.task.build(&raw.name, origin)?;
+        // The dissertation's discretised model between the via points (`SmoothTask::case_study`).
+        task.case_study = true;
         task.validate()
             .map_err(|e| Error::parse(origin, 0, "task", "", e.to_string()))?;
         Ok(SmoothScenario {
@@ -244,6 +246,7 @@ impl RawTask {
                     },
                     hood: Neighbourhood {
                         radius: tolerance,
+                        plane: super::deviation::PLANE_TOLERANCE,
                         window: window_deg.radians(),
                         nominal: nominal_deg.map(d),
                         cone: None,
@@ -251,6 +254,8 @@ impl RawTask {
                         nominal_length: tool_length,
                     },
                     entry: None,
+                    case_study: true,
+                    lead: 0.0,
                 })
             }
             RawTask::Arc {
@@ -305,6 +310,7 @@ fn arc_task(
         },
         hood: Neighbourhood {
             radius: 0.0,
+            plane: 0.0,
             window: [
                 [half - d(cone_deg), half + d(cone_deg)],
                 [-d(cone_deg), d(cone_deg)],
@@ -316,6 +322,8 @@ fn arc_task(
             nominal_length: distance,
         },
         entry: None,
+        case_study: true,
+        lead: 0.0,
     }
 }
 

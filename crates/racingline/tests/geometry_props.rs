@@ -117,7 +117,7 @@ fn curve() -> impl Strategy<Value = Curve> {
 
 fn contour() -> impl Strategy<Value = Shape> {
     (curve(), prop::option::of(frame()))
-        .prop_map(|(curve, frame)| Shape::Contour(Contour { curve, frame }))
+        .prop_map(|(curve, frame)| Shape::Contour(Contour::new(curve, frame)))
 }
 
 fn plane_region() -> impl Strategy<Value = PlaneRegion> {

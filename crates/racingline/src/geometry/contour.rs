@@ -9,14 +9,15 @@
 //! current one.
 
 pub use super::curve::Curve;
-use super::curve::Pieces;
+use super::curve::Piece;
 use super::frame::Frame;
 use super::minimise::{keep_better, nearest, Best};
 use super::{Aabb, Point, Region};
 use serde::{Deserialize, Serialize};
+use std::sync::OnceLock;
 
 /// A closed curve, optionally placed in 3-D by a frame.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Contour {
     /// The curve in local coordinates.
@@ -24,18 +25,51 @@ pub struct Contour {
     /// Placement of the local axes; without it the curve lies in z = 0.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub frame: Option<Frame>,
+    /// The curve's pieces and their lengths, built on first use: the Smoothed RBA's guard looks the
+    /// contour up at every arc sample, and building a rounded rectangle's pieces (their corner arcs) for
+    /// each look-up was a third of a plan's time (perf, the demo job). A contour's curve is not changed
+    /// after it is made.
+    #[serde(skip)]
+    table: OnceLock<PieceTable>,
+}
+
+/// The pieces of a curve in order, their lengths and the total.
+#[derive(Clone)]
+struct PieceTable {
+    pieces: Vec<(Piece, f64)>,
+    length: f64,
+}
+
+impl PartialEq for Contour {
+    fn eq(&self, other: &Self) -> bool {
+        self.curve == other.curve && self.frame == other.frame
+    }
+}
+
+impl std::fmt::Debug for Contour {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Contour")
+            .field("curve", &self.curve)
+            .field("frame", &self.frame)
+            .finish()
+    }
 }
 
 impl Contour {
     /// A contour in the plane z = 0.
     pub fn planar(curve: Curve) -> Self {
-        Contour { curve, frame: None }
+        Contour::new(curve, None)
     }
     /// A contour placed by `frame`.
     pub fn placed(curve: Curve, frame: Frame) -> Self {
+        Contour::new(curve, Some(frame))
+    }
+    /// A contour in the plane z = 0 (`frame` = `None`) or placed by `frame`.
+    pub fn new(curve: Curve, frame: Option<Frame>) -> Self {
         Contour {
             curve,
-            frame: Some(frame),
+            frame,
+            table: OnceLock::new(),
         }
     }
 
@@ -47,14 +81,24 @@ impl Contour {
     fn global(&self, q: &Point) -> Point {
         self.frame.as_ref().map_or(*q, |f| f.to_global(q))
     }
+    fn table(&self) -> &PieceTable {
+        self.table.get_or_init(|| {
+            let pieces: Vec<(Piece, f64)> = self.curve.pieces().map(|p| (p, p.length())).collect();
+            // Summed in the pieces' order (as the uncached sum was: the same value to the bit).
+            let length = pieces.iter().map(|(_, l)| l).sum();
+            PieceTable { pieces, length }
+        })
+    }
+
+    /// The pieces of the curve, in order (local coordinates).
     #[inline]
-    fn pieces(&self) -> Pieces<'_> {
-        self.curve.pieces()
+    pub(crate) fn pieces(&self) -> impl Iterator<Item = Piece> + '_ {
+        self.table().pieces.iter().map(|(p, _)| *p)
     }
 
     /// Length of the curve.
     pub fn length(&self) -> f64 {
-        self.curve.length()
+        self.table().length
     }
 
     /// The point at parameter `k` (arc length / total length, taken modulo 1).
@@ -74,14 +118,14 @@ impl Contour {
     pub fn param_of(&self, p: &Point) -> f64 {
         let q = self.local(p);
         let (mut acc, mut best, mut best_d2) = (0.0, 0.0, f64::INFINITY);
-        for piece in self.pieces() {
+        for (piece, l) in &self.table().pieces {
             let (s, c) = piece.closest(&q);
             let d2 = (q - c).norm_squared();
             if d2 < best_d2 {
                 best_d2 = d2;
                 best = acc + s;
             }
-            acc += piece.length();
+            acc += l;
         }
         if acc > 0.0 {
             (best / acc).rem_euclid(1.0)
@@ -91,11 +135,11 @@ impl Contour {
     }
 
     /// The piece holding parameter `k` and the arc length within it.
-    fn locate(&self, k: f64) -> (super::curve::Piece, f64) {
-        let mut s = k.rem_euclid(1.0) * self.length();
+    fn locate(&self, k: f64) -> (Piece, f64) {
+        let table = self.table();
+        let mut s = k.rem_euclid(1.0) * table.length;
         let mut last = None;
-        for piece in self.pieces() {
-            let l = piece.length();
+        for &(piece, l) in &table.pieces {
             if s <= l {
                 return (piece, s);
             }
@@ -135,13 +179,13 @@ impl Region for Contour {
         };
         for piece in self.pieces() {
             match piece {
-                super::curve::Piece::Seg(p, q) => {
+                Piece::Seg(p, q) => {
                     add(self.global(&p), Point::zeros());
                     add(self.global(&q), Point::zeros());
                 }
                 // The box of the arc's full circle: exact for circles, stadiums and rounded rectangles, whose
                 // corner circles together span the same box as the curve.
-                super::curve::Piece::Arc(a) => {
+                Piece::Arc(a) => {
                     let (u, v) = match &self.frame {
                         Some(f) => (f.rotate(&a.u), f.rotate(&a.v)),
                         None => (a.u, a.v),

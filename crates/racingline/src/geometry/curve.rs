@@ -250,7 +250,8 @@ impl Curve {
         }
     }
 
-    /// Total length of the curve.
+    /// Total length of the curve (the code uses [`super::Contour::length`], which keeps it).
+    #[cfg(test)]
     pub(crate) fn length(&self) -> f64 {
         self.pieces().map(|p| p.length()).sum()
     }

@@ -194,7 +194,7 @@ impl SmoothTask {
                 }
             }
         };
-        for piece in contour.curve.pieces() {
+        for piece in contour.pieces() {
             let l = piece.length();
             if l <= 1e-12 {
                 continue;

@@ -109,12 +109,15 @@ fn max_vias(vias: usize) -> usize {
 /// The fewest via intervals the doubling may reach (for settings with few vias).
 const MIN_DOUBLED: usize = 96;
 
-/// The Smoothed RBA of `task` from `ep` in stages (the settings' budget shared): the start path through the
-/// settings' vias following the tangent, doubled (up to [`max_vias`]) while it leaves the guard between
-/// them; if no via count gives a feasible start path (the knife turning at a tight bend: through fewer vias
-/// the spline overshoots the window, through more it turns faster than A6 may accelerate), the led start
-/// paths of [`leads`], doubled likewise; failing those, the search repairs the first start path at the
-/// settings' count (a probe, `iterations: Some(0)`, within [`PROBE_REPAIR_EVALUATIONS`]).
+/// The Smoothed RBA of `task` from `ep` in stages (the settings' budget shared). The start paths: the one
+/// following the tangent and the led ones of [`leads`], each through the settings' vias doubled (up to
+/// [`max_vias`]) while it leaves the guard between them (the knife turning at a tight bend: through fewer
+/// vias the spline overshoots the window, through more it turns faster than A6 may accelerate). A probe
+/// (`iterations: Some(0)`) takes the first feasible one; a search starts from the feasible one of least
+/// max jerk (measured on the demo job, plastic cover: the slot's start path 19.7 rad/s³ instead of the
+/// first feasible one's 37.0; its search then ended at 18.5 instead of 37.0). Failing all, the
+/// search repairs the tangent-following start path at the settings' count (a probe within
+/// [`PROBE_REPAIR_EVALUATIONS`]).
 #[allow(clippy::too_many_arguments)]
 fn smooth_staged(
     cell: &Cell,
@@ -128,41 +131,49 @@ fn smooth_staged(
 ) -> Result<crate::smoothed::SmoothResult> {
     let started = std::time::Instant::now();
     let left = || (s.time_limit - started.elapsed().as_secs_f64()).max(0.0);
-    let mut first = None;
+    let stopped = || stop.is_some_and(|f| f.load(std::sync::atomic::Ordering::Relaxed));
+    let probe = s.iterations == Some(0);
+    let start_only = SmoothSettings {
+        frequency,
+        repair_outside: false,
+        iterations: Some(0),
+        ..*s
+    };
+    let (mut first, mut best) = (None, None::<(SmoothSettings, f64)>);
     for lead in std::iter::once(0.0).chain(leads(task.length(), law.duration())) {
-        let mut settings = SmoothSettings {
-            frequency,
-            repair_outside: false,
-            lead,
-            time_limit: left(),
-            ..*s
-        };
-        loop {
-            match smooth_entry(cell, task, ep, law, &settings, stop, &mut progress) {
-                Ok(r) => return Ok(r),
-                Err(Error::BetweenVias { .. }) if 2 * settings.vias <= max_vias(s.vias) => {
-                    settings.vias *= 2;
-                    settings.time_limit = left();
-                }
-                // Not a guard failure of the settings' start path: the error as it is (e.g. a duration
-                // too short for the joint limits).
-                Err(e) if lead == 0.0 && settings.vias == s.vias => return Err(named(task, e)),
-                Err(e) => {
-                    first.get_or_insert(e);
-                    break;
+        let base = SmoothSettings { lead, ..start_only };
+        match feasible_start(cell, task, ep, law, &base, stop, &left, &mut progress) {
+            Ok((_, r)) if probe => return Ok(r),
+            Ok((found, r)) => {
+                if best.is_none_or(|(_, jerk)| r.initial_max_jerk < jerk) {
+                    best = Some((found, r.initial_max_jerk));
                 }
             }
-            if stop.is_some_and(|f| f.load(std::sync::atomic::Ordering::Relaxed)) {
-                break;
+            // Not a guard failure of the settings' start path: the error as it is (e.g. a duration too
+            // short for the joint limits).
+            Err((e, vias)) if lead == 0.0 && vias == s.vias => return Err(named(task, e)),
+            Err((e, _)) => {
+                first.get_or_insert(e);
             }
         }
+        if stopped() {
+            break;
+        }
+    }
+    if let Some((found, _)) = best {
+        let settings = SmoothSettings {
+            iterations: s.iterations,
+            time_limit: left(),
+            ..found
+        };
+        return smooth_entry(cell, task, ep, law, &settings, stop, &mut progress)
+            .map_err(|e| named(task, e));
     }
     let first = first.expect("at least one stage ran");
-    if stop.is_some_and(|f| f.load(std::sync::atomic::Ordering::Relaxed)) {
+    if stopped() {
         return Err(named(task, first));
     }
     // The search repairs the tangent-following start path at the settings' count.
-    let probe = s.iterations == Some(0);
     let settings = SmoothSettings {
         frequency,
         repair_outside: true,
@@ -177,6 +188,39 @@ fn smooth_staged(
         ..*s
     };
     smooth_entry(cell, task, ep, law, &settings, stop, &mut progress).map_err(|e| named(task, e))
+}
+
+/// The start path of `base` (its lead, the start only) through the fewest of its vias doubled (up to
+/// [`max_vias`]) that is inside the guard and the limits: the settings that give it and the probe's result;
+/// else the last error and the via count it came at.
+#[allow(clippy::too_many_arguments)]
+fn feasible_start(
+    cell: &Cell,
+    task: &Task,
+    ep: &EntryPoint,
+    law: &MotionLaw,
+    base: &SmoothSettings,
+    stop: Option<&AtomicBool>,
+    left: &dyn Fn() -> f64,
+    progress: &mut impl FnMut(usize, f64),
+) -> std::result::Result<(SmoothSettings, crate::smoothed::SmoothResult), (Error, usize)> {
+    let mut settings = SmoothSettings {
+        time_limit: left(),
+        ..*base
+    };
+    loop {
+        match smooth_entry(cell, task, ep, law, &settings, stop, &mut *progress) {
+            Ok(r) => return Ok((settings, r)),
+            Err(Error::BetweenVias { .. })
+                if 2 * settings.vias <= max_vias(base.vias)
+                    && !stop.is_some_and(|f| f.load(std::sync::atomic::Ordering::Relaxed)) =>
+            {
+                settings.vias *= 2;
+                settings.time_limit = left();
+            }
+            Err(e) => return Err((e, settings.vias)),
+        }
+    }
 }
 
 /// Whether the Smoothed RBA takes this task (closed contour, no or a disk relaxation).

@@ -49,5 +49,10 @@ def test_cli_json():
 def test_progress_reports_every_iteration():
     calls = []
     r = racingline.smooth("c-arm", iterations=2, frequency=100.0, progress=lambda i, c: calls.append((i, c)))
-    assert [i for i, _ in calls] == list(range(r.iterations + 1))
+    # One call per step of the search: a pattern sweep counts one iteration, the late CMA-ES stage the
+    # sweeps' worth of evaluations it spent (under the cap it comes after `global_after` of the cap's
+    # iterations), so the index may jump; it starts at 0, rises, and ends at the result's count.
+    idx = [i for i, _ in calls]
+    assert idx[0] == 0 and idx[-1] == r.iterations and r.iterations == 2
+    assert all(a < b for a, b in zip(idx, idx[1:]))
     assert [c for _, c in calls] == pytest.approx(list(r.history))

@@ -10,7 +10,8 @@ use super::settings::TaskMotion;
 use crate::budget::{Termination, Work};
 use crate::kinematics::Joints;
 use crate::motion::{CspaceTrajectory, MotionLaw};
-use crate::smoothed::{chain_ik, smooth_entry, Evaluator, SmoothSettings, SmoothTask};
+use super::start_paths::Staged;
+use crate::smoothed::{chain_ik, Evaluator, SmoothSettings, SmoothTask};
 use crate::task::{get_goal, Cell, EntryPoint, Relaxation, Task, TaskKind};
 use crate::{Error, Result};
 
@@ -66,162 +67,6 @@ pub struct Effective {
 
 /// The most via intervals a task gets when its start path needs more than the settings give.
 pub const MAX_VIAS: usize = 400;
-
-/// Trajectory evaluations a probe (the start path only, `iterations: Some(0)`) may spend repairing a start
-/// path that no via count or lead makes feasible: a work bound, so a probe decides the same on any machine
-/// (the repair sweeps do not count against the iteration cap). About one pattern-search sweep over 44 vias
-/// (up to 10 polls per free variable and via); the probe repairs that succeeded on the rounded cover
-/// (hole-d100, 44 vias) took 290 to 313 evaluations.
-pub const PROBE_REPAIR_EVALUATIONS: usize = 1000;
-
-/// The smoothing lengths of the led start paths tried, in turn, when the tangent-following start path is
-/// outside the guard or the limits at every via count (m; `smoothed::lead`): [`LEADS`]`[i]` or the
-/// distance the task covers in [`LEAD_TIMES`]`[i]` at its mean speed, the longer. Measured on the example
-/// jobs (2 Smoothed RBA iterations): 16 mm gives a feasible start path at 48 vias to the plastic cover's
-/// rectangle (10 mm fillets at 30 mm/s; 10 and 12 mm: A6 at 109 % and 104 % of its acceleration bound) and
-/// to the dashboard's instrument cluster (9° corners every 21 mm), cutout-2 and rect-vent-1; 24 mm is the
-/// second try (longer smoothing: lower acceleration, more lead).
-pub const LEADS: [f64; 2] = [0.016, 0.024];
-
-/// The lead's time scale, s: 16 mm and 24 mm at the rectangle's 30 mm/s. The knife's heading accelerates
-/// by up to `κ v² / h` at a curvature jump `κ` (`smoothed::lead`): at a faster task the same length turns
-/// A6 faster. Measured on the plastic cover's border (60 mm fillets at 0.1 m/s, entries tilted and offset
-/// at 94 % of their relaxation): 16 mm leaves A6 at 125 % of its acceleration bound at 176 vias (A6's
-/// acceleration grows with the vias: the heading's turn sharpens), 53 mm (0.53 s) is feasible at 88, 176
-/// and 352 vias.
-pub const LEAD_TIMES: [f64; 2] = [0.53, 0.8];
-
-/// The led start paths' lengths for a task of `length` m processed in `duration` s ([`LEADS`],
-/// [`LEAD_TIMES`]).
-fn leads(length: f64, duration: f64) -> [f64; 2] {
-    let speed = length / duration.max(1e-9);
-    std::array::from_fn(|i| LEADS[i].max(speed * LEAD_TIMES[i]))
-}
-
-/// The most via intervals of a start path, tangent-following or led: four times the settings' count, at
-/// least [`MIN_DOUBLED`], at most [`MAX_VIAS`]. Every start path of the example jobs and the plan tests that
-/// is feasible at all is so at two or four times 24 or 44 (the rounded cover's probes, tests/plan.rs: 62
-/// tangent-following start paths through 352 vias, none feasible); beyond, the probes only cost time.
-fn max_vias(vias: usize) -> usize {
-    (4 * vias).max(MIN_DOUBLED).min(MAX_VIAS)
-}
-
-/// The fewest via intervals the doubling may reach (for settings with few vias).
-const MIN_DOUBLED: usize = 96;
-
-/// The Smoothed RBA of `task` from `ep` in stages (the settings' budget shared). The start paths: the one
-/// following the tangent and the led ones of [`leads`], each through the settings' vias doubled (up to
-/// [`max_vias`]) while it leaves the guard between them (the knife turning at a tight bend: through fewer
-/// vias the spline overshoots the window, through more it turns faster than A6 may accelerate). A probe
-/// (`iterations: Some(0)`) takes the first feasible one; a search starts from the feasible one of least
-/// max jerk (measured on the demo job, plastic cover: the slot's start path 19.7 rad/s³ instead of the
-/// first feasible one's 37.0; its search then ended at 18.5 instead of 37.0). Failing all, the
-/// search repairs the tangent-following start path at the settings' count (a probe within
-/// [`PROBE_REPAIR_EVALUATIONS`]).
-#[allow(clippy::too_many_arguments)]
-fn smooth_staged(
-    cell: &Cell,
-    task: &Task,
-    ep: &EntryPoint,
-    law: &MotionLaw,
-    s: &SmoothSettings,
-    frequency: f64,
-    stop: Option<&AtomicBool>,
-    mut progress: impl FnMut(usize, f64),
-) -> Result<crate::smoothed::SmoothResult> {
-    let started = std::time::Instant::now();
-    let left = || (s.time_limit - started.elapsed().as_secs_f64()).max(0.0);
-    let stopped = || stop.is_some_and(|f| f.load(std::sync::atomic::Ordering::Relaxed));
-    let probe = s.iterations == Some(0);
-    let start_only = SmoothSettings {
-        frequency,
-        repair_outside: false,
-        iterations: Some(0),
-        ..*s
-    };
-    let (mut first, mut best) = (None, None::<(SmoothSettings, f64)>);
-    for lead in std::iter::once(0.0).chain(leads(task.length(), law.duration())) {
-        let base = SmoothSettings { lead, ..start_only };
-        match feasible_start(cell, task, ep, law, &base, stop, &left, &mut progress) {
-            Ok((_, r)) if probe => return Ok(r),
-            Ok((found, r)) => {
-                if best.is_none_or(|(_, jerk)| r.initial_max_jerk < jerk) {
-                    best = Some((found, r.initial_max_jerk));
-                }
-            }
-            // Not a guard failure of the settings' start path: the error as it is (e.g. a duration too
-            // short for the joint limits).
-            Err((e, vias)) if lead == 0.0 && vias == s.vias => return Err(named(task, e)),
-            Err((e, _)) => {
-                first.get_or_insert(e);
-            }
-        }
-        if stopped() {
-            break;
-        }
-    }
-    if let Some((found, _)) = best {
-        let settings = SmoothSettings {
-            iterations: s.iterations,
-            time_limit: left(),
-            ..found
-        };
-        return smooth_entry(cell, task, ep, law, &settings, stop, &mut progress)
-            .map_err(|e| named(task, e));
-    }
-    let first = first.expect("at least one stage ran");
-    if stopped() {
-        return Err(named(task, first));
-    }
-    // The search repairs the tangent-following start path at the settings' count.
-    let settings = SmoothSettings {
-        frequency,
-        repair_outside: true,
-        time_limit: left(),
-        max_evaluations: if probe {
-            Some(s.max_evaluations.map_or(PROBE_REPAIR_EVALUATIONS, |m| {
-                m.min(PROBE_REPAIR_EVALUATIONS)
-            }))
-        } else {
-            s.max_evaluations
-        },
-        ..*s
-    };
-    smooth_entry(cell, task, ep, law, &settings, stop, &mut progress).map_err(|e| named(task, e))
-}
-
-/// The start path of `base` (its lead, the start only) through the fewest of its vias doubled (up to
-/// [`max_vias`]) that is inside the guard and the limits: the settings that give it and the probe's result;
-/// else the last error and the via count it came at.
-#[allow(clippy::too_many_arguments)]
-fn feasible_start(
-    cell: &Cell,
-    task: &Task,
-    ep: &EntryPoint,
-    law: &MotionLaw,
-    base: &SmoothSettings,
-    stop: Option<&AtomicBool>,
-    left: &dyn Fn() -> f64,
-    progress: &mut impl FnMut(usize, f64),
-) -> std::result::Result<(SmoothSettings, crate::smoothed::SmoothResult), (Error, usize)> {
-    let mut settings = SmoothSettings {
-        time_limit: left(),
-        ..*base
-    };
-    loop {
-        match smooth_entry(cell, task, ep, law, &settings, stop, &mut *progress) {
-            Ok(r) => return Ok((settings, r)),
-            Err(Error::BetweenVias { .. })
-                if 2 * settings.vias <= max_vias(base.vias)
-                    && !stop.is_some_and(|f| f.load(std::sync::atomic::Ordering::Relaxed)) =>
-            {
-                settings.vias *= 2;
-                settings.time_limit = left();
-            }
-            Err(e) => return Err((e, settings.vias)),
-        }
-    }
-}
 
 /// Whether the Smoothed RBA takes this task (closed contour, no or a disk relaxation).
 pub fn smoothable(task: &Task) -> bool {
@@ -280,9 +125,18 @@ pub fn effective_motion(
     let frequency = 1.0 / dt;
     match smooth {
         Some(s) if smoothable(task) => {
-            // The start paths of `smooth_staged`: tangent-following, then led, each through doubled via
+            // The start paths of `Staged::run`: tangent-following, then led, each through doubled via
             // counts, then the search's repair; a retry gets what is left of the budget.
-            let r = smooth_staged(cell, task, ep, &law, s, frequency, stop, progress)?;
+            let staged = Staged {
+                cell,
+                task,
+                ep,
+                law: &law,
+                s,
+                frequency,
+                stop,
+            };
+            let r = staged.run(progress)?;
             let status = r.status.name();
             Ok(Some(Effective {
                 motion: EffectiveMotion::Smoothed,
@@ -323,7 +177,7 @@ pub fn effective_motion(
 }
 
 /// The error with the task named.
-fn named(task: &Task, e: Error) -> Error {
+pub(super) fn named(task: &Task, e: Error) -> Error {
     match e {
         Error::InvalidInput {
             field,

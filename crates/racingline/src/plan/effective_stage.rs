@@ -1,7 +1,7 @@
 //! Stage 3 of a plan: the effective motions of the chosen entries (they depend on the entry only, not on
 //! the order), each with its share of the time budget, made once per entry ([`Maker`] caches them).
 
-use super::effective::{self, smoothable, Effective, EffectiveMotion};
+use super::effective::{self, smoothable, Effective};
 use super::effective_check::checked_motion;
 use super::entries::task_motion;
 use super::run::Run;
@@ -55,8 +55,12 @@ impl Maker {
                 effective::duration(task, &motion, dt) / (self.total_work - self.done_work).max(dt);
             smooth.time_limit = smooth.time_limit.min(0.9 * left * share.min(1.0));
         }
-        let search =
-            (settings.smooth_enabled && !run.interrupted && smoothable(task)).then_some(&smooth);
+        if run.interrupted {
+            // After a stop request: the start path only (feasible by construction, or repaired within
+            // the probe's work bound), not the nominal path, which may leave the relaxation's window.
+            smooth.iterations = Some(0);
+        }
+        let search = (settings.smooth_enabled && smoothable(task)).then_some(&smooth);
         let base = 1.0 + self.made.len() as f64;
         // Progress within the task: by iterations under a cap, else by its time budget.
         let started = std::time::Instant::now();
@@ -83,14 +87,9 @@ impl Maker {
                 "interrupted while smoothing task {}: its best trajectory so far is kept",
                 task.name
             ));
-        } else if eff
-            .as_ref()
-            .is_some_and(|x| x.motion == EffectiveMotion::Nominal)
-            && settings.smooth_enabled
-            && smoothable(task)
-        {
+        } else if run.interrupted && search.is_some() {
             run.notes.push(format!(
-                "task {}: interrupted before its Smoothed RBA: it follows its nominal path",
+                "task {}: interrupted before its Smoothed RBA: it follows its start path (no search)",
                 task.name
             ));
         }

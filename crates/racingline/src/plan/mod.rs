@@ -25,6 +25,7 @@ mod law_spec;
 pub mod limits;
 mod run;
 mod sequence;
+mod start_paths;
 pub mod settings;
 pub mod supporting;
 

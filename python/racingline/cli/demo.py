@@ -26,8 +26,9 @@ DEMO_INSTANCE = "tspn2DE12_2"
 DEMO_JOB = "plastic-cover"
 #: The wall time (s) of the whole ``racingline demo`` run: start-up, planning, outputs.
 DEMO_WALL = 20.0
-#: What the planner leaves of :data:`DEMO_WALL` (s) for loading the job and writing the outputs.
-OUTPUT_RESERVE = 3.5
+#: What the planner leaves of :data:`DEMO_WALL` (s) for loading the job and writing the outputs. Round 7 (idle,
+#: a slower machine than round 6): 21.1 s wall with 3.5 s, 20.9 s with 5.0 s, 19.65 s with 6.0 s, the same plan.
+OUTPUT_RESERVE = 6.0
 #: The least planning time (s) the demo gives the planner, however slow the start-up was.
 MIN_PLANNING = 5.0
 

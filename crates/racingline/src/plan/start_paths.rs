@@ -5,6 +5,7 @@
 use std::sync::atomic::{AtomicBool, Ordering};
 
 use super::effective::{named, MAX_VIAS};
+use crate::budget::MAX_TIME_LIMIT;
 use crate::motion::MotionLaw;
 use crate::smoothed::{smooth_entry, SmoothResult, SmoothSettings};
 use crate::task::{Cell, EntryPoint, Task};
@@ -129,40 +130,28 @@ impl Staged<'_> {
                 .smooth(&settings, self.stop, &mut progress)
                 .map_err(|e| named(self.task, e));
         }
-        // A repair that a stop request cut short is done again within its work bound.
-        let before = self.stopped();
+        // A repair that a stop request or the end of the task's time share cut short (or that had no
+        // time left to start with) is done again within its work bound.
+        let before = self.stopped() || left() <= 0.0;
         match self.repair(left(), before, &mut progress) {
-            Err(_) if !before && self.stopped() => self.repair(left(), true, &mut progress),
+            Err(_) if !before && (self.stopped() || left() <= 0.0) => {
+                self.repair(left(), true, &mut progress)
+            }
             r => r,
         }
         .map_err(|e| named(self.task, e))
     }
 
-    /// The search's repair of the tangent-following start path at the settings' count, within `left` s.
-    /// A probe, and a run asked to stop (`interrupted`: its tasks left still need an effective motion for
-    /// the best plan so far to be written), repair within [`PROBE_REPAIR_EVALUATIONS`], the latter
-    /// without the stop request and with the task's whole time share.
+    /// The search's repair of the tangent-following start path at the settings' count, within `left` s
+    /// ([`repair_settings`]); `bounded` (a run asked to stop, or out of time) without the stop request.
     fn repair(
         &self,
         left: f64,
-        interrupted: bool,
+        bounded: bool,
         progress: &mut impl FnMut(usize, f64),
     ) -> Result<SmoothResult> {
-        let s = self.s;
-        let settings = SmoothSettings {
-            frequency: self.frequency,
-            repair_outside: true,
-            time_limit: if interrupted { s.time_limit } else { left },
-            max_evaluations: if s.iterations == Some(0) || interrupted {
-                Some(s.max_evaluations.map_or(PROBE_REPAIR_EVALUATIONS, |m| {
-                    m.min(PROBE_REPAIR_EVALUATIONS)
-                }))
-            } else {
-                s.max_evaluations
-            },
-            ..*s
-        };
-        self.smooth(&settings, self.stop.filter(|_| !interrupted), progress)
+        let settings = repair_settings(self.s, self.frequency, left, bounded);
+        self.smooth(&settings, self.stop.filter(|_| !bounded), progress)
     }
 
     /// The start path of `base` (its lead, the start only) through the fewest of its vias doubled (up to
@@ -188,5 +177,55 @@ impl Staged<'_> {
                 Err(e) => return Err((e, settings.vias)),
             }
         }
+    }
+}
+
+/// The settings of [`Staged::repair`]: the repair of the tangent-following start path, within `left` s.
+/// A probe repairs within [`PROBE_REPAIR_EVALUATIONS`]; so does a `bounded` repair — a run asked to stop,
+/// or whose task share of the time limit has run out: its tasks left still need an effective motion for
+/// the best plan so far to be written — with no time limit but that work bound.
+fn repair_settings(s: &SmoothSettings, frequency: f64, left: f64, bounded: bool) -> SmoothSettings {
+    let capped = Some(s.max_evaluations.map_or(PROBE_REPAIR_EVALUATIONS, |m| {
+        m.min(PROBE_REPAIR_EVALUATIONS)
+    }));
+    SmoothSettings {
+        frequency,
+        repair_outside: true,
+        time_limit: if bounded { MAX_TIME_LIMIT } else { left },
+        max_evaluations: if s.iterations == Some(0) || bounded {
+            capped
+        } else {
+            s.max_evaluations
+        },
+        ..*s
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_repair_out_of_time_is_bounded_by_work_not_by_the_exhausted_time() {
+        let s = SmoothSettings {
+            time_limit: 0.0,
+            ..SmoothSettings::default()
+        };
+        let r = repair_settings(&s, 250.0, 0.0, true);
+        assert_eq!(r.time_limit, MAX_TIME_LIMIT);
+        assert_eq!(r.max_evaluations, Some(PROBE_REPAIR_EVALUATIONS));
+        assert!(r.repair_outside);
+        assert_eq!(r.frequency, 250.0);
+        // With time left and a search (not a probe): the time left, and the settings' own work cap.
+        let r = repair_settings(&s, 250.0, 3.0, false);
+        assert_eq!(r.time_limit, 3.0);
+        assert_eq!(r.max_evaluations, s.max_evaluations);
+        // A probe's own smaller cap is kept.
+        let p = SmoothSettings {
+            iterations: Some(0),
+            max_evaluations: Some(10),
+            ..s
+        };
+        assert_eq!(repair_settings(&p, 250.0, 3.0, false).max_evaluations, Some(10));
     }
 }

@@ -59,6 +59,9 @@ pub enum MotionLaw {
     },
 }
 
+/// Intervals of the duration at which [`MotionLaw::peak_speed`] samples the law.
+pub const PEAK_SAMPLES: usize = 1000;
+
 impl MotionLaw {
     /// A trapezoidal velocity profile (validated).
     pub fn trapezoidal(duration: f64, accel: f64, decel: f64, blend: f64) -> Result<Self> {
@@ -175,6 +178,14 @@ impl MotionLaw {
             ));
         }
         Ok(MotionLaw::Sampled { spline })
+    }
+
+    /// The largest `ds/dt`, 1/s (sampled at [`PEAK_SAMPLES`] intervals of the duration).
+    pub fn peak_speed(&self) -> f64 {
+        let t = self.duration();
+        (0..=PEAK_SAMPLES)
+            .map(|i| self.eval(i as f64 / PEAK_SAMPLES as f64 * t).v.abs())
+            .fold(0.0, f64::max)
     }
 
     /// The duration T, s.

@@ -105,8 +105,16 @@ impl Staged<'_> {
         // A stop request does not end the stages: each start path is one bounded evaluation per via
         // count, and an interrupted plan still needs a feasible start path for every task left (the
         // search from it then returns at once).
-        for lead in std::iter::once(0.0).chain(leads(self.task.length(), self.law.duration())) {
-            let base = SmoothSettings { lead, ..start_only };
+        let led = leads(self.task.length(), self.law.duration()).map(|lead| SmoothSettings {
+            lead,
+            ..start_only
+        });
+        let designed = SmoothSettings {
+            designed_lead: true,
+            ..start_only
+        };
+        for base in std::iter::once(start_only).chain(led).chain([designed]) {
+            let lead = base.lead;
             match self.feasible(&base, &left, &mut progress) {
                 Ok((_, r)) if probe => return Ok(r),
                 Ok((found, r)) => {
@@ -116,7 +124,9 @@ impl Staged<'_> {
                 }
                 // Not a guard failure of the settings' start path: the error as it is (e.g. a duration
                 // too short for the joint limits).
-                Err((e, vias)) if lead == 0.0 && vias == s.vias => return Err(named(self.task, e)),
+                Err((e, vias)) if !base.designed_lead && lead == 0.0 && vias == s.vias => {
+                    return Err(named(self.task, e))
+                }
                 Err(_) => {}
             }
         }

@@ -28,6 +28,7 @@ fn task_on(curve: Curve) -> SmoothTask {
         entry: None,
         case_study: false,
         lead: 0.0,
+        designed_lead: None,
     };
     t.validate().unwrap();
     t
@@ -227,4 +228,73 @@ fn the_led_start_path_turns_the_knife_gradually_and_keeps_every_via_inside() {
         plain.to_degrees()
     );
     assert!(led < 1.5f64.to_radians(), "led: {}", led.to_degrees());
+}
+
+/// The designed start path (`smoothed::heading`) on the plastic cover's rectangle-140x80 (10 mm fillets):
+/// every via inside its window, the entry's variables at both ends, and the knife's heading across the
+/// vias smoother than the tangent's (its largest third difference a fraction of the tangent's).
+#[test]
+fn the_designed_start_path_turns_the_knife_as_an_s_curve_inside_the_window() {
+    let half = 0.5 * PI;
+    let entry = [0.0, 0.001, half, 0.0, 4f64.to_radians(), 0.2];
+    let mut t = task_on(Curve::RoundedRectangle {
+        center: [0.0, 0.0],
+        width: 0.14,
+        height: 0.08,
+        corner_radius: 0.01,
+        angle: 0.0,
+    });
+    t.entry = Some(entry);
+    t.designed_lead = Some(crate::smoothed::heading::HeadingLimits {
+        speed: 0.0375,
+        velocity: 7.85,
+        acceleration: 17.45,
+    });
+    let ks = crate::smoothed::via_params(192);
+    let vias = t.discretise_at(&ks);
+    assert_eq!(vias[0].nominal(), entry);
+    assert_eq!(vias[192].nominal(), entry);
+    // The knife's heading about the normal (+z) at every via, unwrapped.
+    let knife: Vec<f64> = vias
+        .iter()
+        .map(|v| {
+            let r = v.pose(&v.nominal()).rotation;
+            let x = r * Vector3::x();
+            x.y.atan2(x.x)
+        })
+        .collect();
+    let tangent: Vec<f64> = vias
+        .iter()
+        .map(|v| {
+            let z = v.frame.column(2);
+            z.y.atan2(z.x)
+        })
+        .collect();
+    let unwrap = |a: &[f64]| {
+        let mut out = vec![a[0]];
+        for w in a.windows(2) {
+            let mut d = w[1] - w[0];
+            d -= (d / (2.0 * PI)).round() * 2.0 * PI;
+            out.push(out.last().unwrap() + d);
+        }
+        out
+    };
+    let third = |a: &[f64]| {
+        a.windows(4)
+            .map(|w| (w[3] - 3.0 * w[2] + 3.0 * w[1] - w[0]).abs())
+            .fold(0.0, f64::max)
+    };
+    let (k, z) = (unwrap(&knife), unwrap(&tangent));
+    // The window is used: the knife turns against a fillet before it (c near both edges).
+    let c: Vec<f64> = vias.iter().map(|v| v.nominal()[4]).collect();
+    let guard = 5f64.to_radians() * crate::smoothed::GUARD_MARGIN;
+    assert!(c.iter().cloned().fold(f64::INFINITY, f64::min) < -0.8 * guard);
+    assert!(c.iter().cloned().fold(f64::NEG_INFINITY, f64::max) > 0.8 * guard);
+    for (i, v) in vias.iter().enumerate() {
+        assert!(v.contains(&v.nominal()), "via {i} outside: {:?}", v.nominal());
+        // The knife's heading is the tangent's turned by c (the window's convention).
+        let d = k[i] - z[i] - PI - v.nominal()[4];
+        assert!((d - (d / (2.0 * PI)).round() * 2.0 * PI).abs() < 1e-9, "via {i}: {d}");
+    }
+    assert!(third(&k) < 0.3 * third(&z), "knife {} tangent {}", third(&k), third(&z));
 }

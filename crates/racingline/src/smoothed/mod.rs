@@ -28,6 +28,7 @@
 mod cma;
 pub mod deviation;
 pub mod law_opt;
+pub mod heading;
 mod lead;
 pub mod limits;
 mod pattern;
@@ -112,6 +113,9 @@ pub struct SmoothSettings {
     /// The led start path's smoothing length, m: the knife's heading follows the contour's tangent
     /// averaged over this length ([`lead`]); 0: the tangent itself. Only with a given entry (plans).
     pub lead: f64,
+    /// Whether the start path's knife follows the designed heading of least max jerk inside the window
+    /// ([`heading`]) instead of the tangent or the led heading. Only with a given entry (plans).
+    pub designed_lead: bool,
 }
 
 impl Default for SmoothSettings {
@@ -132,6 +136,7 @@ impl Default for SmoothSettings {
             via_spacing: 0.0,
             repair_outside: true,
             lead: 0.0,
+            designed_lead: false,
         }
     }
 }
@@ -342,6 +347,14 @@ pub fn smooth_entry(
     };
     let mut st = SmoothTask::from_task(task, cell.tool_length, ep.k, ep.dir)?;
     st.lead = settings.lead;
+    if settings.designed_lead {
+        let spec = cell.robot().spec();
+        st.designed_lead = Some(heading::HeadingLimits {
+            speed: st.length() * law.peak_speed(),
+            velocity: spec.max_velocity[5],
+            acceleration: spec.max_acceleration[5],
+        });
+    }
     st.entry = Some([
         ep.offset[1],
         ep.offset[2],

@@ -256,6 +256,7 @@ impl RawTask {
                     entry: None,
                     case_study: true,
                     lead: 0.0,
+                    designed_lead: None,
                 })
             }
             RawTask::Arc {
@@ -324,6 +325,7 @@ fn arc_task(
         entry: None,
         case_study: true,
         lead: 0.0,
+        designed_lead: None,
     }
 }
 

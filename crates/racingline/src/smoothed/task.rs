@@ -188,6 +188,9 @@ pub struct SmoothTask {
     pub case_study: bool,
     /// The led start path's smoothing length, m (0: none; [`super::lead`], plans only).
     pub lead: f64,
+    /// With the path's peak speed and A6's bounds, the start path follows the designed heading of least
+    /// max jerk instead ([`super::heading`], plans only; it takes precedence over `lead`).
+    pub designed_lead: Option<super::heading::HeadingLimits>,
 }
 
 /// Unit approach `(sin a cos b, sin a sin b, cos a)`.
@@ -258,6 +261,7 @@ impl SmoothTask {
             entry: None,
             case_study: false,
             lead: 0.0,
+            designed_lead: None,
         };
         t.validate()?;
         Ok(t)
@@ -385,6 +389,7 @@ impl SmoothTask {
 
     /// The via-neighbourhoods at the parameters `ks` (increasing, from 0 to 1).
     pub fn discretise_at(&self, ks: &[f64]) -> Vec<Via> {
+        let designed = self.designed_heading();
         ks.iter()
             .map(|&k| {
                 let (point, frame) = self.frame(k);
@@ -418,7 +423,11 @@ impl SmoothTask {
                     }
                 }
                 // A led start path (plans with a lead): the knife's heading smoothed along the path.
-                if let Some(x) = self.led_start(&via) {
+                let start = match &designed {
+                    Some(d) => self.designed_start(&via, d),
+                    None => self.led_start(&via),
+                };
+                if let Some(x) = start {
                     via.start = Some(x);
                 }
                 via

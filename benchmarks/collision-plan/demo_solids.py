@@ -10,10 +10,18 @@ order and entries (same task, parameter k and entry configuration to 1e-9 rad).
 iterations``, no ``time_limit``), so that the time measures the work of the collision checks rather than
 the anytime budget (with the budget, both runs last about the job's 20 s by construction).
 
+``--per-task`` adds Component3 with collision checking on, per task (in the with-solids plan's order):
+the Smoothed RBA's final max jerk (Equation 7.1, ``tasks[i].effective.final_max_jerk``) and its status in
+each plan, whether the effective motion is the same (the same samples to 1e-9 rad), and its minimal
+clearance in processing mode — the with-solids plan's ``segments[j].clearance.min`` and pair, and the
+no-solids plan's effective samples measured with the with-solids plan's collision model
+(``CollisionModel.clearance_batch``). The jerks and clearances are deterministic at fixed work.
+
 Run on an idle machine::
 
     python benchmarks/collision-plan/demo_solids.py --runs 5
     python benchmarks/collision-plan/demo_solids.py --runs 5 --fixed-work 30
+    python benchmarks/collision-plan/demo_solids.py --runs 1 --fixed-work 2 --per-task
 """
 
 from __future__ import annotations
@@ -50,10 +58,35 @@ def entries(p: racingline.Plan) -> list:
     return [(t["name"], round(t["k"], 12), np.round(t["q_entry"], 9).tolist()) for t in p.tasks]
 
 
+def effective(p: racingline.Plan, name: str) -> dict:
+    """The effective segment of the task ``name`` in ``p``."""
+    return next(g for g in p.segments if g["kind"] == "effective" and p.tasks[g["task"]]["name"] == name)
+
+
+def per_task(plans: dict) -> None:
+    a, b = plans["without solids"], plans["with solids"]
+    model = b.collision
+    print(f"{'task':17s} {'max jerk without':>17s} {'with (rad/s^3)':>15s} {'same motion':>12s}  "
+          "min clearance with solids / without (processing mode, with the solids)")
+    for tb in b.tasks:
+        name = tb["name"]
+        ta = next(t for t in a.tasks if t["name"] == name)
+        ga, gb = effective(a, name), effective(b, name)
+        qa, qb = (p.q[g["start"]:g["end"] + 1] for p, g in ((a, ga), (b, gb)))
+        same = qa.shape == qb.shape and float(np.abs(qa - qb).max()) <= 1e-9
+        ea, eb = ta["effective"], tb["effective"]
+        c = gb["clearance"]
+        without = float(np.min(model.clearance_batch(qa, mode="processing")))
+        print(f"{name:17s} {ea['final_max_jerk']:10.2f} ({ea['status'][:9]}) {eb['final_max_jerk']:8.2f} "
+              f"({eb['status'][:9]}) {str(same):>6s}  {1000 * c['min']:.1f} mm ({c['pair'][0]} / {c['pair'][1]})"
+              f" / {1000 * without:.1f} mm")
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--runs", type=int, default=3)
     ap.add_argument("--fixed-work", type=int, default=None, metavar="ITERATIONS")
+    ap.add_argument("--per-task", action="store_true", help="Component3 per task (module docs)")
     args = ap.parse_args()
     times: dict = {k: [] for k in jobs(args.fixed_work)}
     plans: dict = {}
@@ -73,6 +106,8 @@ def main() -> None:
     print(f"ratio with/without: {b / a:.3f} (target <= 1.10)")
     same = entries(plans["without solids"]) == entries(plans["with solids"])
     print(f"same order and entries: {same}")
+    if args.per_task:
+        per_task(plans)
 
 
 if __name__ == "__main__":

@@ -4,32 +4,21 @@
 //! (`--fast`: `c1+c2` with the coarse stage accuracies of `Coarsening::FAST` instead of full accuracy).
 //! Besides the costs and the wall time it prints the work: Stage 3 evaluations (one IK call each) and
 //! full trackings, which do not depend on the machine's load.
+#[path = "common/table_args.rs"]
+mod table_args;
+
 use racingline::strategy::{
     parse_metric, sequence, verify_sequence, Coarsening, SequenceSettings, Strategy,
 };
 use racingline::task::Scenario;
 
 fn main() -> racingline::Result<()> {
-    let all: Vec<String> = std::env::args().skip(1).collect();
-    let fast = all.iter().any(|a| a == "--fast");
-    let metrics: Vec<String> = match all.iter().find_map(|a| a.strip_prefix("--metric=")) {
-        Some(m) => vec![m.to_string()],
-        None => vec!["cspace".into(), "time".into()],
-    };
-    let args: Vec<String> = all.into_iter().filter(|a| !a.starts_with("--")).collect();
-    let scenarios: Vec<String> = if args.is_empty() {
-        vec!["plastic-cover".into(), "dashboard-casing".into()]
-    } else {
-        vec![args[0].clone()]
-    };
-    let strategies: Vec<Strategy> = if args.len() > 1 {
-        args[1..]
-            .iter()
-            .map(|s| s.parse())
-            .collect::<racingline::Result<_>>()?
-    } else {
-        vec![Strategy::C1, Strategy::C1C2, Strategy::C1PlusC2]
-    };
+    let table_args::TableArgs {
+        fast,
+        metrics,
+        scenarios,
+        strategies,
+    } = table_args::table_args()?;
     for name in &scenarios {
         let sc = Scenario::builtin(name)?;
         for metric in &metrics {

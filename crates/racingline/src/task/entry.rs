@@ -7,7 +7,9 @@ use crate::geometry::Point;
 use crate::kinematics::{IkSolution, Joints, Robot};
 use crate::{Error, Result};
 use nalgebra::{Isometry3, Vector3};
-use std::sync::Arc;
+use std::collections::HashSet;
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::{Arc, Mutex};
 
 /// The robot and its tool: a straight tool of length `tool_length` m along the z axis of its mount frame,
 /// as the knife of Section 7.2. The mount frame is `tool0` (z out of the flange) times `mount`, the identity
@@ -32,6 +34,43 @@ pub struct Cell {
 /// sees it, through [`Cell::ik`].
 #[derive(Clone)]
 pub struct ConfigFilter(pub Arc<dyn Fn(&Joints) -> bool + Send + Sync>);
+
+/// How often a counted [`ConfigFilter`] was asked and how often it refused ([`Cell::count_filter`]).
+#[derive(Debug, Default)]
+pub struct FilterCounts {
+    /// Configurations put to the filter (every IK solution of every [`Cell::ik`] call).
+    pub checked: AtomicUsize,
+    /// Configurations it refused (collisions, for a cell with solids).
+    pub rejected: AtomicUsize,
+    /// The distinct configurations it refused (their bits): the calls repeat a pose when two of the
+    /// Nested RBA's threads solve it at once (`nested/ik_cache.rs`), so the two counts above vary by a few
+    /// per million between runs, this one does not.
+    pub refused: Mutex<HashSet<[u64; 6]>>,
+}
+
+impl FilterCounts {
+    /// `(checked, rejected, distinct refused)` so far; [`FilterCounts::reset`] sets them to zero.
+    pub fn get(&self) -> (usize, usize, usize) {
+        (
+            self.checked.load(Ordering::Relaxed),
+            self.rejected.load(Ordering::Relaxed),
+            self.refused.lock().unwrap_or_else(|e| e.into_inner()).len(),
+        )
+    }
+    /// The distinct configurations refused so far, sorted (rad).
+    pub fn refused(&self) -> Vec<Joints> {
+        let set = self.refused.lock().unwrap_or_else(|e| e.into_inner());
+        let mut bits: Vec<[u64; 6]> = set.iter().copied().collect();
+        bits.sort_unstable();
+        bits.into_iter().map(|b| b.map(f64::from_bits)).collect()
+    }
+    /// Sets the counts to zero.
+    pub fn reset(&self) {
+        self.checked.store(0, Ordering::Relaxed);
+        self.rejected.store(0, Ordering::Relaxed);
+        self.refused.lock().unwrap_or_else(|e| e.into_inner()).clear();
+    }
+}
 
 impl std::fmt::Debug for ConfigFilter {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
@@ -93,6 +132,24 @@ impl Cell {
             sols.retain(|s| (f.0)(&s.q));
         }
         sols
+    }
+    /// Counts the calls and refusals of [`Cell::accept`] from now on (work counts: how many IK solutions
+    /// the collision check removed); `None` when the cell has no filter.
+    pub fn count_filter(&mut self) -> Option<Arc<FilterCounts>> {
+        let inner = self.accept.clone()?;
+        let counts = Arc::new(FilterCounts::default());
+        let c = counts.clone();
+        self.accept = Some(ConfigFilter(Arc::new(move |q: &Joints| {
+            let ok = (inner.0)(q);
+            c.checked.fetch_add(1, Ordering::Relaxed);
+            if !ok {
+                c.rejected.fetch_add(1, Ordering::Relaxed);
+                let mut set = c.refused.lock().unwrap_or_else(|e| e.into_inner());
+                set.insert(q.map(f64::to_bits));
+            }
+            ok
+        })));
+        Some(counts)
     }
     /// Every IK solution within the limits, whether [`Cell::accept`] takes it or not.
     pub fn ik_unfiltered(&self, flange: &Isometry3<f64>) -> Vec<IkSolution> {

@@ -43,6 +43,7 @@ pub mod entry;
 pub mod model;
 pub mod scenario;
 mod scenario_robot;
+pub mod scenario_solids;
 mod scenario_tasks;
 mod scenario_urdf;
 pub mod solids;
@@ -51,7 +52,7 @@ mod solids_parse;
 pub mod track;
 pub mod window;
 
-pub use entry::{Cell, ConfigFilter, EntryPoint};
+pub use entry::{Cell, ConfigFilter, EntryPoint, FilterCounts};
 pub use model::{Dir, Direction, Relaxation, Task, TaskKind};
 pub use scenario::{default_home, scenario_robot, Scenario, BUILTIN_SCENARIOS};
 pub use solids::{collision_model, CellSolids, SharedModel, SolidShape, SolidSpec};

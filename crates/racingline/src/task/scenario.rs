@@ -34,6 +34,7 @@ use super::entry::{Cell, EntryPoint};
 use super::model::Task;
 pub use super::scenario_robot::scenario_robot;
 use super::scenario_robot::{mount_of, reason, RawMount};
+use super::scenario_solids::{with_solids, SOLIDS_SUFFIX};
 use super::scenario_tasks::{build_tasks, Defaults};
 use super::solids::{collision_model, CellSolids, RawSolids, SharedModel};
 use super::track::{track_exit, TrackSettings};
@@ -119,16 +120,29 @@ fn key_line(text: &str, key: &str) -> usize {
 }
 
 impl Scenario {
-    /// A built-in scenario by name (see [`BUILTIN_SCENARIOS`]).
+    /// A built-in scenario by name (see [`BUILTIN_SCENARIOS`]); `NAME-solids` is `NAME` with its
+    /// workpiece's body and the floor (`task/scenario_solids.rs`).
     pub fn builtin(name: &str) -> Result<Scenario> {
-        match BUILTIN_SCENARIOS.iter().find(|(n, _)| *n == name) {
-            Some((n, text)) => Scenario::from_yaml(text, &format!("{n}.yaml")),
+        let base = name.strip_suffix(SOLIDS_SUFFIX).unwrap_or(name);
+        let text = BUILTIN_SCENARIOS
+            .iter()
+            .find(|(n, _)| *n == base)
+            .and_then(|(n, text)| {
+                if base == name {
+                    Some(text.to_string())
+                } else {
+                    with_solids(n, text)
+                }
+            });
+        match text {
+            Some(text) => Scenario::from_yaml(&text, &format!("{name}.yaml")),
             None => Err(Error::invalid(
                 "scenario",
                 None,
                 name,
                 format!(
-                    "unknown built-in scenario; known: {}, or give a scenario file (.yaml)",
+                    "unknown built-in scenario; known: {} (each also as NAME{SOLIDS_SUFFIX}: with the \
+                     workpiece's body and the floor), or give a scenario file (.yaml)",
                     BUILTIN_SCENARIOS.map(|(n, _)| n).join(", ")
                 ),
             )),

@@ -35,7 +35,8 @@ fn builtins_load_with_the_issue_layout() {
     );
     assert_eq!(
         Scenario::builtin("nope").unwrap_err().to_string(),
-        "scenario: nope: unknown built-in scenario; known: plastic-cover, dashboard-casing, or give a scenario file (.yaml)"
+        "scenario: nope: unknown built-in scenario; known: plastic-cover, dashboard-casing (each also as \
+         NAME-solids: with the workpiece's body and the floor), or give a scenario file (.yaml)"
     );
 }
 

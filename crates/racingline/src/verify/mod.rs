@@ -14,7 +14,9 @@
 //! - costs ([`cost`]) recomputed by formula from `q`;
 //! - clearance ([`clearance`]): when the job declares solids, every segment re-checked by the certified
 //!   check of its samples against a collision model built afresh from the job; [`verify_with`] takes any
-//!   other [`ClearanceCheck`].
+//!   other [`ClearanceCheck`];
+//! - one configuration's clearance ([`sampled`]) bounded by sampling, with distances of its own (a second
+//!   computation of what the cell's IK filter decides, for chosen entries).
 //!
 //! The result is the first violation as a typed [`Violation`] (structure first, then in sample order,
 //! then the costs), or the [`Summary`] of a plan that holds. Decisions and tolerances: docs/verify.md.
@@ -23,6 +25,7 @@ pub mod clearance;
 pub mod cost;
 pub mod motion;
 pub mod pose;
+pub mod sampled;
 pub mod structure;
 pub mod tasks;
 pub mod violation;

@@ -66,8 +66,8 @@ def effective(p: racingline.Plan, name: str) -> dict:
 def per_task(plans: dict) -> None:
     a, b = plans["without solids"], plans["with solids"]
     model = b.collision
-    print(f"{'task':17s} {'max jerk without':>17s} {'with (rad/s^3)':>15s} {'same motion':>12s}  "
-          "min clearance with solids / without (processing mode, with the solids)")
+    print(f"{'task':17s} {'max jerk, rad/s^3: without':>27s} {'(status)':16s} {'with':>9s} {'(status)':16s} "
+          f"{'same':>4s}  min clearance, processing mode: with solids (pair) / without")
     for tb in b.tasks:
         name = tb["name"]
         ta = next(t for t in a.tasks if t["name"] == name)
@@ -77,9 +77,9 @@ def per_task(plans: dict) -> None:
         ea, eb = ta["effective"], tb["effective"]
         c = gb["clearance"]
         without = float(np.min(model.clearance_batch(qa, mode="processing")))
-        print(f"{name:17s} {ea['final_max_jerk']:10.2f} ({ea['status'][:9]}) {eb['final_max_jerk']:8.2f} "
-              f"({eb['status'][:9]}) {str(same):>6s}  {1000 * c['min']:.1f} mm ({c['pair'][0]} / {c['pair'][1]})"
-              f" / {1000 * without:.1f} mm")
+        print(f"{name:17s} {ea['final_max_jerk']:27.2f} {ea['status']:16s} {eb['final_max_jerk']:9.2f} "
+              f"{eb['status']:16s} {'yes' if same else 'no':>4s}  {1000 * c['min']:.1f} mm "
+              f"({c['pair'][0]} / {c['pair'][1]}) / {1000 * without:.1f} mm")
 
 
 def main() -> None:

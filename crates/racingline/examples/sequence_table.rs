@@ -1,7 +1,8 @@
 //! Table 7.4 of the dissertation for the built-in scenarios: `c1`, `c1-c2`, `c1+c2` with both metrics.
 //!
 //! `cargo run --release --example sequence_table [-- [--fast] [--metric=cspace|time] SCENARIO [STRATEGY...]]`
-//! (`--fast`: `c1+c2` with the coarse stage accuracies of `Coarsening::FAST` instead of full accuracy).
+//! (`--fast`: `c1+c2` with the coarse stage accuracies of `Coarsening::FAST` instead of full accuracy;
+//! `SCENARIO` may be `NAME-solids`, collision checking on: `task/scenario_solids.rs`, `collision_table`).
 //! Besides the costs and the wall time it prints the work: Stage 3 evaluations (one IK call each) and
 //! full trackings, which do not depend on the machine's load.
 #[path = "common/table_args.rs"]

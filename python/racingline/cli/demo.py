@@ -28,7 +28,10 @@ DEMO_JOB = "plastic-cover"
 DEMO_WALL = 20.0
 #: What the planner leaves of :data:`DEMO_WALL` (s) for loading the job and writing the outputs. Round 7 (idle,
 #: a slower machine than round 6): 21.1 s wall with 3.5 s, 20.9 s with 5.0 s, 19.65 s with 6.0 s, the same plan.
-OUTPUT_RESERVE = 6.0
+#: Round 8 (idle; main before this change also took 20.6 and 21.0 s with 6.0 s): 20.3-21.1 s with 6.0 s,
+#: 19.3-20.1 s with 7.0 s, 19.1-19.5 s with 7.5 s, three runs each, the same plan (4.3104 s supporting,
+#: 113.43-113.65 rad/s^3).
+OUTPUT_RESERVE = 7.5
 #: The least planning time (s) the demo gives the planner, however slow the start-up was.
 MIN_PLANNING = 5.0
 

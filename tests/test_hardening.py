@@ -246,12 +246,15 @@ def test_every_output_gets_the_mode_open_would_give(tmp_path, small_plan):
 def test_ctrl_c_while_writing_does_not_lose_the_finished_plan():
     from racingline.cli.plan import _deferred_interrupt
 
+    # The handler in place before is restored afterwards: Python's default, or SIG_IGN when the process
+    # started with SIGINT ignored (a background job of a non-interactive shell, e.g. `nohup ... &`).
+    before = signal.getsignal(signal.SIGINT)
     with _deferred_interrupt() as late:
         os.kill(os.getpid(), signal.SIGINT)
         time.sleep(0.05)
         done = True
     assert done and late == [signal.SIGINT]
-    assert signal.getsignal(signal.SIGINT) is signal.default_int_handler
+    assert signal.getsignal(signal.SIGINT) is before
 
 
 def test_formats_list_without_a_format_is_refused(capsys, tmp_path):
